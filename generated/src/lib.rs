@@ -1,0 +1,2 @@
+//! The generated models of the example hexapods.
+#![no_std]

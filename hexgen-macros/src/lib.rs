@@ -1,0 +1,1 @@
+//! `hexapod!("geometry.toml")`: the models of a geometry file, generated at compile time.

@@ -1,0 +1,111 @@
+//! The hexapod geometry file: reading, merging per-leg overrides, validation.
+//!
+//! [`Geometry`] is the one validated, typed description of a robot that the
+//! rest of the crate sees. It is only ever built by [`Geometry::from_toml_str`]
+//! (or [`Geometry::from_path`]), which refuses every file that
+//! `geometry.md` says must be refused; nothing of a bad file is half-used.
+//! Defaults that the file may leave out (the first U-joint axis, the zero
+//! direction of the passive joints) are resolved here, once.
+
+mod error;
+mod read;
+mod validate;
+
+pub use error::GeometryError;
+
+use std::path::Path;
+
+/// A validated Gough-Stewart platform (6-UPS). SI units; angles in degrees
+/// only where the field name ends in `_deg`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Geometry {
+    /// The `name` key.
+    pub name: String,
+    /// Gravity acceleration in the base frame F0 (m/s²).
+    pub gravity: [f64; 3],
+    /// The moving platform; `com` and `inertia` in the platform frame Fp.
+    pub platform: Body,
+    /// The six legs, in file order.
+    pub legs: [Leg; 6],
+    /// The reference pose.
+    pub home: Home,
+    /// The box that tests and benchmarks sample poses from.
+    pub workspace: Workspace,
+}
+
+/// A rigid body: mass (kg), centre of mass (m) and inertia tensor about the
+/// centre of mass (kg·m²), both in the body's own frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Body {
+    pub mass: f64,
+    pub com: [f64; 3],
+    /// The full symmetric tensor `[[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]]`.
+    pub inertia: [[f64; 3]; 3],
+}
+
+/// One U-P-S leg, with every default of the file resolved.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Leg {
+    /// `A`: centre of the U joint, in F0.
+    pub base: [f64; 3],
+    /// `b`: centre of the S joint, in Fp.
+    pub platform: [f64; 3],
+    /// `s`: the first U-joint axis, fixed in the base; unit, in F0.
+    pub u_axis: [f64; 3],
+    /// `u0`: the leg direction at `q1 = q2 = 0`; unit, orthogonal to `s`, in F0.
+    pub zero_direction: [f64; 3],
+    /// Cylinder: leg frame with origin `A`.
+    pub cylinder: Body,
+    /// Rod: leg frame with origin `B`.
+    pub rod: Body,
+    pub actuator: Actuator,
+    /// Viscous friction on the passive joints `q1`, `q2` (N·m·s/rad).
+    pub u_joint_viscous: [f64; 2],
+}
+
+/// The prismatic actuator of a leg.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Actuator {
+    /// Reflected rotor inertia along the leg (kg).
+    pub inertia: f64,
+    /// Viscous friction (N·s/m).
+    pub viscous: f64,
+    /// Coulomb friction (N), times `sign(dq3/dt)`.
+    pub coulomb: f64,
+    /// Allowed leg lengths `[min, max]` (m), between joint centres.
+    pub stroke: [f64; 2],
+}
+
+/// The `[home]` pose.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Home {
+    pub position: [f64; 3],
+    pub rpy_deg: [f64; 3],
+}
+
+/// The `[workspace]` box around home.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Workspace {
+    /// ± translation around home, per axis (m).
+    pub translation: [f64; 3],
+    /// ± roll, pitch, yaw around home (degrees).
+    pub rotation_deg: [f64; 3],
+}
+
+impl Geometry {
+    /// Reads and validates a geometry from TOML text. `origin` names the
+    /// source in error messages (a file path, or e.g. `"<stdin>"`).
+    pub fn from_toml_str(src: &str, origin: &str) -> Result<Geometry, GeometryError> {
+        let geometry = read::read(src, origin)?;
+        validate::validate(&geometry, src, origin)?;
+        Ok(geometry)
+    }
+
+    /// Reads and validates the geometry file at `path`.
+    pub fn from_path(path: impl AsRef<Path>) -> Result<Geometry, GeometryError> {
+        let path = path.as_ref();
+        let origin = path.display().to_string();
+        let src = std::fs::read_to_string(path).map_err(|e| GeometryError::io(&origin, &e))?;
+        Geometry::from_toml_str(&src, &origin)
+    }
+}

@@ -1,0 +1,24 @@
+//! hexgen: customized-symbolic dynamics of Gough-Stewart hexapods.
+//!
+//! ```text
+//! geometry.toml ─▶ geometry ─┬─▶ reference (nalgebra, any geometry at run time) ─▶ eval, tests
+//!                            └─▶ model over a Scalar ─(Scalar = Expr)─▶ symbolic graph
+//!                                   ─▶ emit (quote, prettyplease) ─▶ builder / macro / `hexgen generate`
+//!                                   └─▶ interpreter (`eval --engine symbolic`), op counts
+//! ```
+//!
+//! The reference and the symbolic model are two independent implementations
+//! of the Khalil-Guegan method; they share only the geometry, the state types
+//! and the [`limits`] where a configuration stops being computable.
+
+pub mod engine;
+pub mod geometry;
+pub mod limits;
+pub mod model;
+pub mod reference;
+pub mod state;
+pub mod symbolic;
+
+pub use engine::Engine;
+pub use geometry::Geometry;
+pub use limits::ModelError;

@@ -1,0 +1,125 @@
+//! Where a configuration stops being computable: the thresholds, and the
+//! typed errors that every engine (reference, symbolic, generated) reports.
+//!
+//! One source of truth: the reference reads these constants, the symbolic
+//! model emits them into the generated code, and the geometry validator uses
+//! them to refuse a singular home pose.
+
+use std::fmt;
+
+/// A U joint is singular when `|s × u|` (the sine of the angle between the
+/// first U-joint axis and the leg) falls below this. The passive joint rates
+/// scale as `1/|s × u|`.
+pub const U_JOINT_MIN_SINE: f64 = 1e-6;
+
+/// The platform is singular when the 6x6 matrix whose column i is
+/// `[u_i; r_i × u_i]` (leg directions and their moments about the platform
+/// origin `p`, `r_i = R b_i`) has `min_k |R_kk| / max_k |R_kk| <` this, where
+/// `R_kk` are the diagonal entries of its QR factorization (unique up to sign,
+/// so every engine measures the same number).
+pub const PLATFORM_MIN_RCOND: f64 = 1e-9;
+
+/// The direct model's 6x6 platform inertia matrix `A_R` is treated as not
+/// positive definite when a Cholesky pivot falls below this times its largest
+/// diagonal entry (massless platform and legs, or a degenerate mass model).
+pub const DDM_MIN_PIVOT: f64 = 1e-12;
+
+/// A rotation is refused when `max |RᵀR − I| >` this, or when `det R < 0`
+/// (`eval.md`). The generated functions trust their caller on this.
+pub const ROTATION_TOLERANCE: f64 = 1e-9;
+
+/// Why a model refused to answer for a state.
+///
+/// Every engine checks in the same order and reports the first failure:
+/// non-finite input, then (reference and eval only) the rotation, then for
+/// each leg in order its stroke and then its U joint, then the platform
+/// (IDM) or the mass matrix (DDM), then a non-finite result.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ModelError {
+    /// An input number is NaN or infinite (`what` names it, e.g. `"velocity"`).
+    NonFinite { what: &'static str },
+    /// `rotation` is not a rotation: `max |RᵀR − I|` is `deviation`, or `det R < 0`.
+    NotARotation { deviation: f64, determinant: f64 },
+    /// Leg `leg` (0-based) has length `length` outside its stroke.
+    OutOfStroke {
+        leg: usize,
+        length: f64,
+        stroke: [f64; 2],
+    },
+    /// Leg `leg`'s U joint is at (or within [`U_JOINT_MIN_SINE`] of) its singularity.
+    UJointSingular { leg: usize, sine: f64 },
+    /// The platform is at (or near, per [`PLATFORM_MIN_RCOND`]) a singularity.
+    PlatformSingular { rcond: f64 },
+    /// The direct model's mass matrix is not positive definite.
+    MassMatrixSingular,
+    /// The result overflowed to a non-finite number.
+    NonFiniteResult,
+}
+
+impl fmt::Display for ModelError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ModelError::NonFinite { what } => write!(f, "non-finite number in {what}"),
+            ModelError::NotARotation {
+                deviation,
+                determinant,
+            } => write!(
+                f,
+                "rotation is not a rotation: max |R^T R - I| = {deviation:e} (limit {ROTATION_TOLERANCE:e}), det R = {determinant}"
+            ),
+            ModelError::OutOfStroke {
+                leg,
+                length,
+                stroke,
+            } => write!(
+                f,
+                "leg {} outside its stroke: length {length} m not in [{}, {}]",
+                leg + 1,
+                stroke[0],
+                stroke[1]
+            ),
+            ModelError::UJointSingular { leg, sine } => write!(
+                f,
+                "leg {} U joint singular: |s x u| = {sine:e} < {U_JOINT_MIN_SINE:e}",
+                leg + 1
+            ),
+            ModelError::PlatformSingular { rcond } => write!(
+                f,
+                "singular platform configuration: rcond = {rcond:e} < {PLATFORM_MIN_RCOND:e}"
+            ),
+            ModelError::MassMatrixSingular => {
+                write!(
+                    f,
+                    "singular configuration: the platform mass matrix is not positive definite"
+                )
+            }
+            ModelError::NonFiniteResult => write!(f, "the result is not finite (overflow)"),
+        }
+    }
+}
+
+impl std::error::Error for ModelError {}
+
+/// Checks that `rotation` (row by row) is a proper rotation, per
+/// [`ROTATION_TOLERANCE`].
+pub fn check_rotation(rotation: &[[f64; 3]; 3]) -> Result<(), ModelError> {
+    let r = rotation;
+    let mut deviation: f64 = 0.0;
+    for i in 0..3 {
+        for j in 0..3 {
+            let rtr: f64 = (0..3).map(|k| r[k][i] * r[k][j]).sum();
+            let identity = if i == j { 1.0 } else { 0.0 };
+            deviation = deviation.max((rtr - identity).abs());
+        }
+    }
+    let determinant = r[0][0] * (r[1][1] * r[2][2] - r[1][2] * r[2][1])
+        - r[0][1] * (r[1][0] * r[2][2] - r[1][2] * r[2][0])
+        + r[0][2] * (r[1][0] * r[2][1] - r[1][1] * r[2][0]);
+    if deviation > ROTATION_TOLERANCE || determinant < 0.0 || deviation.is_nan() {
+        return Err(ModelError::NotARotation {
+            deviation,
+            determinant,
+        });
+    }
+    Ok(())
+}

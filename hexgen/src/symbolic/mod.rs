@@ -1,0 +1,1 @@
+//! The expression graph: hash-consed nodes, simplification as they are built.
