@@ -123,3 +123,47 @@ pub fn check_rotation(rotation: &[[f64; 3]; 3]) -> Result<(), ModelError> {
     }
     Ok(())
 }
+
+/// The platform's conditioning as [`PLATFORM_MIN_RCOND`] defines it:
+/// `min_k |R_kk| / max_k |R_kk|` of the QR factorization of the 6x6 matrix
+/// whose column i is `columns[i] = [u_i; r_i × u_i]`. Zero for a singular
+/// matrix, NaN for a non-finite one.
+pub fn platform_rcond(columns: &[[f64; 6]; 6]) -> f64 {
+    let m = nalgebra::Matrix6::from_fn(|row, col| columns[col][row]);
+    let r = m.qr().r();
+    let diagonal = r.diagonal().map(f64::abs);
+    let (min, max) = (diagonal.min(), diagonal.max());
+    if max > 0.0 { min / max } else { 0.0 }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rcond_is_one_for_orthonormal_columns_and_zero_for_repeated_ones() {
+        let mut columns = [[0.0; 6]; 6];
+        for (i, column) in columns.iter_mut().enumerate() {
+            column[i] = 2.0;
+        }
+        assert!((platform_rcond(&columns) - 1.0).abs() < 1e-15);
+        columns[5] = columns[4];
+        assert!(platform_rcond(&columns) < 1e-15);
+    }
+
+    #[test]
+    fn rotation_check_refuses_a_reflection_and_a_stretch() {
+        let identity = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+        assert!(check_rotation(&identity).is_ok());
+        let reflection = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, -1.0]];
+        assert!(matches!(
+            check_rotation(&reflection),
+            Err(ModelError::NotARotation { .. })
+        ));
+        let stretch = [[1.0 + 1e-8, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+        assert!(matches!(
+            check_rotation(&stretch),
+            Err(ModelError::NotARotation { .. })
+        ));
+    }
+}
