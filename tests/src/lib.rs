@@ -1,6 +1,10 @@
 //! Shared helpers of the cross-checks: the bundled geometries, the golden
 //! files, and one definition of "agrees to a relative tolerance".
 
+pub mod dual;
+pub mod second_formulation;
+pub mod vector;
+
 use std::path::PathBuf;
 
 use hexgen::Geometry;
