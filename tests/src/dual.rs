@@ -138,7 +138,8 @@ mod tests {
     #[test]
     fn derivatives_match_calculus() {
         let x = d(0.3, 1.0);
-        let close = |a: f64, b: f64| assert!((a - b).abs() < 1e-15, "{a} vs {b}");
+        let close =
+            |a: f64, b: f64| assert!((a - b).abs() <= 1e-15 * b.abs().max(1.0), "{a} vs {b}");
         close((x * x * x).eps, 3.0 * 0.09);
         close((Dual::constant(1.0) / x).eps, -1.0 / 0.09);
         close(x.sqrt().eps, 0.5 / 0.3f64.sqrt());

@@ -2,7 +2,10 @@
 //! files, and one definition of "agrees to a relative tolerance".
 
 pub mod dual;
+pub mod engines;
+pub mod physics;
 pub mod second_formulation;
+pub mod trajectory;
 pub mod vector;
 
 use std::path::PathBuf;

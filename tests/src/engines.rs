@@ -1,0 +1,13 @@
+//! Every engine available to the physics checks, built for one geometry.
+
+use hexgen::{Engine, Geometry};
+
+use crate::second_formulation::SecondFormulation;
+
+/// `(name, engine)` for each engine that implements [`Engine`] on this branch.
+pub fn all(geometry: &Geometry) -> Vec<(&'static str, Box<dyn Engine>)> {
+    vec![(
+        "second formulation",
+        Box::new(SecondFormulation::new(geometry.clone())),
+    )]
+}
