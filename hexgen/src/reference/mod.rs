@@ -1,1 +1,170 @@
 //! The generic numeric reference: nalgebra, f64, any geometry at run time.
+//!
+//! [`Reference`] computes both dynamic models of a 6-UPS platform by the
+//! Khalil-Guegan method, exactly as `method.md` writes it, with plain loops
+//! over the legs:
+//!
+//! - per leg ([`leg`]): the inverse geometric and kinematic models (`q`, `q̇`,
+//!   `q̈` from the platform's motion) and the leg's Newton-Euler equations
+//!   with its tip free, giving `H_i`, the joint forces its own motion needs
+//!   (friction and actuator inertia included), and its inertia matrix `A_i`;
+//! - the platform's Newton-Euler equations about its origin `p` ([`platform`]);
+//! - the IDM ([`idm`]): the U joints are passive, which fixes the normal part
+//!   of each leg's force on the platform; the platform's equilibrium gives the
+//!   six axial parts, hence the actuator forces;
+//! - the DDM ([`ddm`]): the same equations, affine in the platform
+//!   acceleration, assembled into a 6x6 SPD system solved by Cholesky.
+//!
+//! It is what everything else is checked against, so it shares nothing with
+//! the symbolic model (`crate::model`) but the geometry, the state types and
+//! the [`limits`](crate::limits). It is validated against the golden files
+//! (Pinocchio's answers, `tests/golden`) to 1e-9 relative on every output,
+//! and by unit tests of the identities golden files do not isolate (the leg's
+//! and the platform's affine forms, the Jacobians, the IDM-DDM round trip,
+//! every refusal).
+
+mod ddm;
+mod idm;
+mod leg;
+mod platform;
+
+#[cfg(test)]
+mod tests;
+
+use nalgebra::{Matrix3, Vector3};
+
+use crate::engine::Engine;
+use crate::geometry::Geometry;
+use crate::limits::{self, ModelError};
+use crate::state::{DdmInput, DdmOutput, IdmInput, IdmOutput, PlatformState};
+
+use leg::LegPose;
+
+/// The numeric reference engine for one geometry.
+#[derive(Clone, Debug)]
+pub struct Reference {
+    geometry: Geometry,
+}
+
+impl Reference {
+    pub fn new(geometry: Geometry) -> Self {
+        Reference { geometry }
+    }
+
+    /// The geometry this engine computes for.
+    pub fn geometry(&self) -> &Geometry {
+        &self.geometry
+    }
+
+    /// The six legs at the pose of `state`, after the checks that
+    /// [`ModelError`] lists before the model's own: the rotation, then each
+    /// leg in order, its stroke and then its U joint. (The inputs' finiteness
+    /// is checked by the caller, which knows every key.)
+    fn legs(&self, state: &PlatformState) -> Result<Pose, ModelError> {
+        limits::check_rotation(&state.rotation)?;
+        let position = Vector3::from(state.position);
+        let rotation = Matrix3::from_fn(|i, j| state.rotation[i][j]);
+        let mut legs = Vec::with_capacity(6);
+        for (index, leg) in self.geometry.legs.iter().enumerate() {
+            let pose = LegPose::new(leg, &position, &rotation);
+            let stroke = leg.actuator.stroke;
+            if !(stroke[0]..=stroke[1]).contains(&pose.length) {
+                return Err(ModelError::OutOfStroke {
+                    leg: index,
+                    length: pose.length,
+                    stroke,
+                });
+            }
+            if !(pose.sine >= limits::U_JOINT_MIN_SINE) {
+                return Err(ModelError::UJointSingular {
+                    leg: index,
+                    sine: pose.sine,
+                });
+            }
+            legs.push(pose);
+        }
+        let legs = legs.try_into().expect("a geometry has six legs");
+        Ok(Pose { rotation, legs })
+    }
+}
+
+/// The platform's rotation and its six legs at one checked pose.
+struct Pose {
+    rotation: Matrix3<f64>,
+    legs: [LegPose; 6],
+}
+
+/// `NonFinite` naming the first key (in `eval.md`'s order) holding a NaN or
+/// an infinity.
+fn check_finite(keys: &[(&'static str, &[f64])]) -> Result<(), ModelError> {
+    match keys
+        .iter()
+        .find(|(_, numbers)| numbers.iter().any(|x| !x.is_finite()))
+    {
+        Some(&(what, _)) => Err(ModelError::NonFinite { what }),
+        None => Ok(()),
+    }
+}
+
+fn check_state_finite(
+    state: &PlatformState,
+    rest: &[(&'static str, &[f64])],
+) -> Result<(), ModelError> {
+    let mut keys: Vec<(&'static str, &[f64])> = vec![
+        ("position", &state.position),
+        ("rotation", state.rotation.as_flattened()),
+        ("velocity", &state.velocity),
+        ("angular_velocity", &state.angular_velocity),
+    ];
+    keys.extend_from_slice(rest);
+    check_finite(&keys)
+}
+
+/// `NonFiniteResult` unless every output number is finite.
+fn check_result(numbers: &[f64]) -> Result<(), ModelError> {
+    if numbers.iter().all(|x| x.is_finite()) {
+        Ok(())
+    } else {
+        Err(ModelError::NonFiniteResult)
+    }
+}
+
+impl Engine for Reference {
+    fn idm(&self, input: &IdmInput) -> Result<IdmOutput, ModelError> {
+        check_state_finite(
+            &input.state,
+            &[
+                ("acceleration", &input.accel.acceleration),
+                ("angular_acceleration", &input.accel.angular_acceleration),
+            ],
+        )?;
+        let pose = self.legs(&input.state)?;
+        let output = idm::idm(&self.geometry, &pose, input)?;
+        check_result(
+            &[
+                &output.forces[..],
+                output.joint_positions.as_flattened(),
+                output.joint_velocities.as_flattened(),
+                output.joint_accelerations.as_flattened(),
+                output.spherical_forces.as_flattened(),
+            ]
+            .concat(),
+        )?;
+        Ok(output)
+    }
+
+    fn ddm(&self, input: &DdmInput) -> Result<DdmOutput, ModelError> {
+        check_state_finite(&input.state, &[("forces", &input.forces)])?;
+        let pose = self.legs(&input.state)?;
+        let output = ddm::ddm(&self.geometry, &pose, input)?;
+        check_result(
+            &[
+                &output.accel.acceleration[..],
+                &output.accel.angular_acceleration,
+                output.joint_accelerations.as_flattened(),
+            ]
+            .concat(),
+        )?;
+        Ok(output)
+    }
+}
