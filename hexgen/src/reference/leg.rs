@@ -177,7 +177,11 @@ fn angular_acceleration(pose: &LegPose, rates: &LegRates, qdd: &Vector3<f64>) ->
 
 /// `a_B` from the joint motion (the leg's forward second-order kinematics):
 /// `B = A + q3 u`, so `a_B = q̈3 u + 2 q̇3 u̇ + ℓ (ω̇_c × u + ω_c × (ω_c × u))`.
-fn tip_acceleration(pose: &LegPose, rates: &LegRates, qdd: &Vector3<f64>) -> Vector3<f64> {
+pub(super) fn tip_acceleration(
+    pose: &LegPose,
+    rates: &LegRates,
+    qdd: &Vector3<f64>,
+) -> Vector3<f64> {
     let (u, omega) = (&pose.u, &rates.omega);
     let omega_dot = angular_acceleration(pose, rates, qdd);
     qdd.z * u
