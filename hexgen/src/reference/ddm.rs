@@ -68,7 +68,9 @@ fn solve(mass: Matrix6<f64>, rhs: &Vector6<f64>) -> Result<Vector6<f64>, ModelEr
     let largest = mass.diagonal().max();
     let cholesky = Cholesky::new(mass).ok_or(ModelError::MassMatrixSingular)?;
     let smallest = cholesky.l_dirty().diagonal().map(|l| l * l).min();
-    if !(smallest >= limits::DDM_MIN_PIVOT * largest) || !(largest > 0.0) {
+    // Written so that a NaN pivot is refused too.
+    let positive_definite = largest > 0.0 && smallest >= limits::DDM_MIN_PIVOT * largest;
+    if !positive_definite {
         return Err(ModelError::MassMatrixSingular);
     }
     Ok(cholesky.solve(rhs))

@@ -35,7 +35,8 @@ pub(super) fn idm(
     let columns: [[f64; 6]; 6] =
         std::array::from_fn(|i| wrench_about_p(&pose.legs[i].r, &pose.legs[i].u).into());
     let rcond = limits::platform_rcond(&columns);
-    if !(rcond >= limits::PLATFORM_MIN_RCOND) {
+    let regular = rcond >= limits::PLATFORM_MIN_RCOND; // false for a NaN too
+    if !regular {
         return Err(ModelError::PlatformSingular { rcond });
     }
 

@@ -75,7 +75,8 @@ impl Reference {
                     stroke,
                 });
             }
-            if !(pose.sine >= limits::U_JOINT_MIN_SINE) {
+            let regular = pose.sine >= limits::U_JOINT_MIN_SINE; // false for a NaN too
+            if !regular {
                 return Err(ModelError::UJointSingular {
                     leg: index,
                     sine: pose.sine,
