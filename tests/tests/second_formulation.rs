@@ -4,12 +4,15 @@
 use hexgen::Engine;
 use hexgen::state::WorkspaceSampler;
 use hexgen_tests::dual::Dual;
-use hexgen_tests::physics::{Worst, golden};
+use hexgen_tests::physics::{Worst, agreement, golden};
 use hexgen_tests::second_formulation::{
     Pose, SecondFormulation, Twist, along_curve, partials, placement, velocities,
 };
 use hexgen_tests::vector::cross;
-use hexgen_tests::{EXAMPLES, example, flat};
+use hexgen_tests::{EXAMPLES, engines, example, flat};
+
+/// The name of the second formulation in [`engines::all`].
+const ORACLE: &str = "second formulation";
 
 #[test]
 fn idm_matches_golden() {
@@ -159,5 +162,43 @@ fn leg_chain_inverts_the_joint_angles() {
         }
         eprintln!("second formulation, {name} leg chain vs joint angles: worst {worst}");
         worst.assert_within("leg chain", 1e-12);
+    }
+}
+
+/// Every other engine agrees with the second formulation on random states
+/// beyond the golden files' 200.
+#[test]
+fn every_engine_agrees_with_the_second_formulation() {
+    for name in EXAMPLES {
+        let geometry = example(name);
+        let oracle = SecondFormulation::new(geometry.clone());
+        for (engine_name, engine) in engines::all(&geometry) {
+            if engine_name == ORACLE {
+                continue;
+            }
+            let worst = agreement::agree(engine.as_ref(), &oracle, &geometry, 1000, 31, 1e-9);
+            eprintln!("{engine_name} vs second formulation, {name} (1000 states): worst {worst}");
+        }
+    }
+}
+
+/// Every other engine refuses the same states as the second formulation, with
+/// the same error, on states from a workspace box three times too large.
+#[test]
+fn every_engine_refuses_what_the_second_formulation_refuses() {
+    for name in EXAMPLES {
+        let geometry = example(name);
+        let oracle = SecondFormulation::new(geometry.clone());
+        for (engine_name, engine) in engines::all(&geometry) {
+            if engine_name == ORACLE {
+                continue;
+            }
+            let refused =
+                agreement::refusals_agree(engine.as_ref(), &oracle, &geometry, 3.0, 1000, 41);
+            eprintln!(
+                "{engine_name} vs second formulation, {name}: same verdict on 1000 wide states ({refused} refused)"
+            );
+            assert!(refused > 100, "the wide box should leave the stroke often");
+        }
     }
 }

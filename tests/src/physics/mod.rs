@@ -2,6 +2,7 @@
 //! the same check runs for every engine (reference, symbolic, generated,
 //! second formulation), and returns the worst deviation it measured.
 
+pub mod agreement;
 pub mod energy;
 pub mod golden;
 pub mod power;

@@ -70,11 +70,20 @@ impl SecondFormulation {
         SecondFormulation { geometry }
     }
 
-    fn configure(&self, state: &PlatformState) -> Result<Configuration, ModelError> {
+    /// Checks every input number (the state's, then `rest`'s) and the
+    /// rotation, then evaluates what the pose and twist alone decide.
+    fn configure(
+        &self,
+        state: &PlatformState,
+        rest: &[(&'static str, &[f64])],
+    ) -> Result<Configuration, ModelError> {
         finite("position", &state.position)?;
         finite("rotation", state.rotation.as_flattened())?;
         finite("velocity", &state.velocity)?;
         finite("angular_velocity", &state.angular_velocity)?;
+        for (what, values) in rest {
+            finite(what, values)?;
+        }
         limits::check_rotation(&state.rotation)?;
         let pose = Pose {
             position: state.position,
@@ -177,9 +186,13 @@ fn joint(motion: &Velocities<f64>, pick: impl Fn(&LegVelocity<f64>) -> [f64; 3])
 
 impl Engine for SecondFormulation {
     fn idm(&self, input: &IdmInput) -> Result<IdmOutput, ModelError> {
-        let config = self.configure(&input.state)?;
-        finite("acceleration", &input.accel.acceleration)?;
-        finite("angular_acceleration", &input.accel.angular_acceleration)?;
+        let config = self.configure(
+            &input.state,
+            &[
+                ("acceleration", &input.accel.acceleration),
+                ("angular_acceleration", &input.accel.angular_acceleration),
+            ],
+        )?;
         let columns = std::array::from_fn(|i| std::array::from_fn(|k| config.jacobian[(i, k)]));
         let rcond = limits::platform_rcond(&columns);
         self.checks(&config, rcond)
@@ -218,8 +231,7 @@ impl Engine for SecondFormulation {
     }
 
     fn ddm(&self, input: &DdmInput) -> Result<DdmOutput, ModelError> {
-        let config = self.configure(&input.state)?;
-        finite("forces", &input.forces)?;
+        let config = self.configure(&input.state, &[("forces", &input.forces)])?;
         let (_, _, offset) = self.generalized_force(&config, &[0.0; 6]);
         let mut mass = Matrix6::zeros();
         for k in 0..6 {
