@@ -1,5 +1,8 @@
 //! Statics with massless legs, every engine: the forces hold the platform's
-//! weight (by a hand-written 6x6 equilibrium), each leg pushes along itself.
+//! weight, each leg pushes along itself. The hand computation is
+//! `physics::statics::holding_forces`: `Jᵀ tau = −(m g, (R c) × m g)` with
+//! `Jᵀ`'s column i `[u_i; r_i × u_i]` (moments about the platform origin `p`),
+//! solved by nalgebra's LU.
 
 use hexgen_tests::physics::statics::{check, massless_legs, rest_states};
 use hexgen_tests::{EXAMPLES, engines, example};

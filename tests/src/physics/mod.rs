@@ -59,14 +59,6 @@ impl Worst {
             self.at
         );
     }
-
-    /// The worse of two.
-    pub fn merge(mut self, other: Worst) -> Worst {
-        if other.deviation > self.deviation || self.at.is_empty() {
-            self = other;
-        }
-        self
-    }
 }
 
 impl fmt::Display for Worst {

@@ -12,8 +12,10 @@ use crate::trajectory::{Trajectory, derivative};
 /// fastest component (kinetic energy, at twice the trajectory's largest
 /// frequency, ≤ 21 rad/s, amplitude ≲ 1 J) gives `|E⁽⁹⁾| ≲ 21⁹ ≈ 8e11` W/s⁸,
 /// so ≲ 5e-10 W at this step; rounding is `≈ 2 ε |E| / h ≈ 1e-11` W for
-/// `|E| ≈ 100` J. Both are far below the 1e-6 relative tolerance of powers
-/// of some watts, and neither dominates by orders of magnitude.
+/// `|E| ≈ 100` J. Measured (worst relative residual over both geometries):
+/// 7e-7 at h = 2e-2, 3e-9 at 1e-2 (the h⁸ law: ÷256 per halving), then a
+/// rounding floor of ≈ 1e-11 from 5e-3 down to 1e-3. This step sits where
+/// the two meet, five orders of magnitude inside the 1e-6 tolerance.
 pub const STEP: f64 = 5e-3;
 
 /// At `samples` instants over `duration` seconds of the trajectory:
