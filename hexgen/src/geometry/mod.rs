@@ -5,11 +5,16 @@
 //! (or [`Geometry::from_path`]), which refuses every file that
 //! `geometry.md` says must be refused; nothing of a bad file is half-used.
 //! Defaults that the file may leave out (the first U-joint axis, the zero
-//! direction of the passive joints) are resolved here, once.
+//! direction of the passive joints) are resolved here, once. Every refusal
+//! names the key as a dotted path (`legs[3].rod.mass`, legs counted from 1)
+//! and its line; the decisions taken where `geometry.md` is silent are listed
+//! in `validate.rs`.
 
 mod error;
 mod read;
+mod spanned;
 mod validate;
+mod vector;
 
 pub use error::GeometryError;
 
@@ -96,8 +101,9 @@ impl Geometry {
     /// Reads and validates a geometry from TOML text. `origin` names the
     /// source in error messages (a file path, or e.g. `"<stdin>"`).
     pub fn from_toml_str(src: &str, origin: &str) -> Result<Geometry, GeometryError> {
-        let geometry = read::read(src, origin)?;
-        validate::validate(&geometry, src, origin)?;
+        let source = spanned::Source::new(src, origin);
+        let (geometry, places) = read::read(src, &source)?;
+        validate::at_home(&geometry, &places, &source)?;
         Ok(geometry)
     }
 

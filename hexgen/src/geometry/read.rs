@@ -1,209 +1,327 @@
-//! From TOML text to a [`Geometry`]: serde over the file's layout, then the
-//! `[leg.*]` defaults merged key by key under each `[[legs]]` entry.
+//! From TOML text to a [`Geometry`]: the file's layout walked table by table,
+//! then the `[leg.*]` defaults merged key by key under each `[[legs]]` entry.
+//!
+//! Every value is read through [`Table`], which refuses unknown keys (before
+//! missing ones, since a misspelt key is the likelier mistake), wrong types
+//! and non-finite numbers, and keeps each value's key and line for later
+//! refusals. An inline `inertia = { .. }` is one value: given in a leg, it
+//! replaces the default tensor whole.
 
-use serde::Deserialize;
+use toml::de::DeTable;
 
+use super::spanned::{At, Place, Source, Table};
+use super::validate;
+use super::vector::{cross, dot, normalize};
 use super::{Actuator, Body, Geometry, GeometryError, Home, Leg, Workspace};
 
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct FileRaw {
-    name: String,
-    gravity: Option<[f64; 3]>,
-    platform: BodyRaw,
-    #[serde(default)]
-    leg: LegTablesRaw,
-    legs: Vec<LegRaw>,
-    home: HomeRaw,
-    workspace: WorkspaceRaw,
+/// Where the values that [`validate::at_home`] judges were written.
+pub(super) struct Places {
+    /// The `[home]` table.
+    pub home: Place,
+    pub legs: [LegPlaces; 6],
 }
 
-#[derive(Deserialize, Default, Clone)]
-#[serde(deny_unknown_fields)]
+pub(super) struct LegPlaces {
+    pub base: Place,
+    pub platform: Place,
+    /// The given `u_axis`, or the leg's own line when it is the default.
+    pub u_axis: Place,
+    pub u_axis_given: bool,
+    /// The stroke in effect: the leg's own, or the `[leg.actuator]` default.
+    pub stroke: Place,
+}
+
+const TOP_LEVEL: [&str; 7] = [
+    "name",
+    "gravity",
+    "platform",
+    "leg",
+    "legs",
+    "home",
+    "workspace",
+];
+const LEG_TABLES: [&str; 4] = ["cylinder", "rod", "actuator", "u_joint"];
+const DEFAULT_GRAVITY: [f64; 3] = [0.0, 0.0, -9.81];
+
+/// A body as one table gives it; a missing key may come from a default.
+#[derive(Default)]
 struct BodyRaw {
-    mass: Option<f64>,
-    com: Option<[f64; 3]>,
-    inertia: Option<InertiaRaw>,
+    mass: Option<At<f64>>,
+    com: Option<At<[f64; 3]>>,
+    inertia: Option<At<[[f64; 3]; 3]>>,
 }
 
-#[derive(Deserialize, Clone, Copy)]
-#[serde(deny_unknown_fields)]
-struct InertiaRaw {
-    xx: f64,
-    yy: f64,
-    zz: f64,
-    #[serde(default)]
-    xy: f64,
-    #[serde(default)]
-    xz: f64,
-    #[serde(default)]
-    yz: f64,
-}
-
-#[derive(Deserialize, Default, Clone)]
-#[serde(deny_unknown_fields)]
+#[derive(Default)]
 struct ActuatorRaw {
-    inertia: Option<f64>,
-    viscous: Option<f64>,
-    coulomb: Option<f64>,
-    stroke: Option<[f64; 2]>,
+    inertia: Option<At<f64>>,
+    viscous: Option<At<f64>>,
+    coulomb: Option<At<f64>>,
+    stroke: Option<At<[f64; 2]>>,
 }
 
-#[derive(Deserialize, Default, Clone)]
-#[serde(deny_unknown_fields)]
-struct UJointRaw {
-    viscous: Option<[f64; 2]>,
-}
-
-#[derive(Deserialize, Default)]
-#[serde(deny_unknown_fields)]
-struct LegTablesRaw {
-    #[serde(default)]
+/// The tables a leg may have: `[leg.*]` defaults or one leg's overrides.
+#[derive(Default)]
+struct LegTables {
     cylinder: BodyRaw,
-    #[serde(default)]
     rod: BodyRaw,
-    #[serde(default)]
     actuator: ActuatorRaw,
-    #[serde(default)]
-    u_joint: UJointRaw,
+    u_joint_viscous: Option<At<[f64; 2]>>,
 }
 
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct LegRaw {
-    base: [f64; 3],
-    platform: [f64; 3],
-    u_axis: Option<[f64; 3]>,
-    #[serde(default)]
-    cylinder: BodyRaw,
-    #[serde(default)]
-    rod: BodyRaw,
-    #[serde(default)]
-    actuator: ActuatorRaw,
-    #[serde(default)]
-    u_joint: UJointRaw,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct HomeRaw {
-    position: [f64; 3],
-    rpy_deg: [f64; 3],
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct WorkspaceRaw {
-    translation: [f64; 3],
-    rotation_deg: [f64; 3],
-}
-
-pub(super) fn read(src: &str, origin: &str) -> Result<Geometry, GeometryError> {
-    let raw: FileRaw = toml::from_str(src).map_err(|e| {
-        let line = e
-            .span()
-            .map(|span| src[..span.start.min(src.len())].lines().count().max(1));
-        GeometryError::new(origin, None, line, e.message().to_string())
+pub(super) fn read(src: &str, source: &Source) -> Result<(Geometry, Places), GeometryError> {
+    let document = DeTable::parse(src).map_err(|e| {
+        let line = e.span().map(|span| source.line(span.start));
+        let message = e.message().lines().next().unwrap_or("invalid TOML");
+        source.refuse_file(line, format!("not valid TOML: {message}"))
     })?;
-    if raw.legs.len() != 6 {
-        return Err(GeometryError::new(
-            origin,
-            Some("legs".into()),
+    let root = Table::root(source, document.get_ref());
+    if root.is_empty() {
+        return Err(source.refuse_file(
             None,
+            "the file is empty: a geometry needs `name`, `[platform]`, `[[legs]]`, `[home]` and `[workspace]`",
+        ));
+    }
+    root.allow(&TOP_LEVEL)?;
+
+    let name = root.required("name", source.check(root.string("name")?, validate::name)?)?;
+    let gravity = root
+        .vector::<3>("gravity")?
+        .map_or(DEFAULT_GRAVITY, |g| g.value);
+    let platform_table = root.required("platform", root.table("platform")?)?;
+    let platform = body(&platform_table)?;
+    let platform = Body {
+        mass: platform_table.required("mass", platform.mass)?.value,
+        com: platform_table.required("com", platform.com)?.value,
+        inertia: platform_table.required("inertia", platform.inertia)?.value,
+    };
+    let defaults = match root.table("leg")? {
+        Some(table) => {
+            table.allow(&LEG_TABLES)?;
+            leg_tables(&table)?
+        }
+        None => LegTables::default(),
+    };
+
+    let entries = root.required("legs", root.tables("legs")?)?;
+    if entries.len() != 6 {
+        let place = match entries.get(6) {
+            Some(seventh) => Place {
+                key: "legs".into(),
+                line: seventh.place().line,
+            },
+            None => root.place_of("legs"),
+        };
+        return Err(source.refuse(
+            &place,
             format!(
-                "a hexapod has exactly six [[legs]] entries, this file has {}",
-                raw.legs.len()
+                "a hexapod has exactly six `[[legs]]` entries, this file has {}",
+                entries.len()
             ),
         ));
     }
-    let missing = |key: String| GeometryError::new(origin, Some(key), None, "missing key");
-    let body = |own: &BodyRaw, default: &BodyRaw, key: &str| -> Result<Body, GeometryError> {
-        let mass = own
-            .mass
-            .or(default.mass)
-            .ok_or_else(|| missing(format!("{key}.mass")))?;
-        let com = own
-            .com
-            .or(default.com)
-            .ok_or_else(|| missing(format!("{key}.com")))?;
-        let i = own
-            .inertia
-            .or(default.inertia)
-            .ok_or_else(|| missing(format!("{key}.inertia")))?;
-        Ok(Body {
-            mass,
-            com,
-            inertia: [[i.xx, i.xy, i.xz], [i.xy, i.yy, i.yz], [i.xz, i.yz, i.zz]],
+    let mut legs = Vec::with_capacity(6);
+    let mut leg_places = Vec::with_capacity(6);
+    for entry in &entries {
+        let (leg, place) = leg(entry, &defaults)?;
+        legs.push(leg);
+        leg_places.push(place);
+    }
+
+    let home_table = root.required("home", root.table("home")?)?;
+    home_table.allow(&["position", "rpy_deg"])?;
+    let home = Home {
+        position: home_table
+            .required("position", home_table.vector("position")?)?
+            .value,
+        rpy_deg: home_table
+            .required("rpy_deg", home_table.vector("rpy_deg")?)?
+            .value,
+    };
+    let workspace_table = root.required("workspace", root.table("workspace")?)?;
+    workspace_table.allow(&["translation", "rotation_deg"])?;
+    let half_width = |key: &str, what| {
+        let value = source.check(
+            workspace_table.vector::<3>(key)?,
+            validate::each_non_negative(what),
+        )?;
+        workspace_table.required(key, value).map(|at| at.value)
+    };
+    let workspace = Workspace {
+        translation: half_width("translation", "workspace half-width")?,
+        rotation_deg: half_width("rotation_deg", "workspace half-width")?,
+    };
+
+    // Six entries were counted above, so these conversions cannot fail.
+    let six = || source.refuse(&root.place_of("legs"), "a hexapod has exactly six legs");
+    let geometry = Geometry {
+        name: name.value,
+        gravity,
+        platform,
+        legs: legs.try_into().map_err(|_| six())?,
+        home,
+        workspace,
+    };
+    let places = Places {
+        home: home_table.place(),
+        legs: leg_places.try_into().map_err(|_| six())?,
+    };
+    Ok((geometry, places))
+}
+
+/// One `[[legs]]` entry with the defaults merged in.
+fn leg(entry: &Table, defaults: &LegTables) -> Result<(Leg, LegPlaces), GeometryError> {
+    let source = entry.source();
+    let mut known = vec!["base", "platform", "u_axis"];
+    known.extend(LEG_TABLES);
+    entry.allow(&known)?;
+    let base = entry.required("base", entry.vector::<3>("base")?)?;
+    let platform = entry.required("platform", entry.vector::<3>("platform")?)?;
+    let (u_axis, u_axis_place, u_axis_given) = match entry.vector::<3>("u_axis")? {
+        Some(given) => {
+            let axis =
+                validate::unit_axis(given.value).map_err(|m| source.refuse(&given.place, m))?;
+            (axis, given.place, true)
+        }
+        None => {
+            let place = entry.place_of("u_axis");
+            let axis =
+                validate::default_u_axis(base.value).map_err(|m| source.refuse(&place, m))?;
+            (axis, place, false)
+        }
+    };
+    let own = leg_tables(entry)?;
+
+    // A key missing from both the leg and the defaults is reported at the leg.
+    let missing = |table: &str, key: &str| {
+        source.refuse(
+            &entry.place_of(&format!("{table}.{key}")),
+            format!(
+                "missing key `{key}`: neither `{}.{table}` nor the default `leg.{table}` gives it",
+                entry.place().key
+            ),
+        )
+    };
+    let merged_body = |table: &str, own: &BodyRaw, default: &BodyRaw| {
+        Ok::<_, GeometryError>(Body {
+            mass: merge(&own.mass, &default.mass).ok_or_else(|| missing(table, "mass"))?,
+            com: merge(&own.com, &default.com).ok_or_else(|| missing(table, "com"))?,
+            inertia: merge(&own.inertia, &default.inertia)
+                .ok_or_else(|| missing(table, "inertia"))?,
         })
     };
-    let platform = body(&raw.platform, &BodyRaw::default(), "platform")?;
-    let mut legs = Vec::with_capacity(6);
-    for (n, leg) in raw.legs.iter().enumerate() {
-        let key = |table: &str| format!("legs[{}].{table}", n + 1);
-        let cylinder = body(&leg.cylinder, &raw.leg.cylinder, &key("cylinder"))?;
-        let rod = body(&leg.rod, &raw.leg.rod, &key("rod"))?;
-        let (own, default) = (&leg.actuator, &raw.leg.actuator);
-        let actuator = Actuator {
-            inertia: own.inertia.or(default.inertia).unwrap_or(0.0),
-            viscous: own.viscous.or(default.viscous).unwrap_or(0.0),
-            coulomb: own.coulomb.or(default.coulomb).unwrap_or(0.0),
-            stroke: own
-                .stroke
-                .or(default.stroke)
-                .ok_or_else(|| missing(key("actuator.stroke")))?,
-        };
-        let u_joint_viscous = leg
-            .u_joint
-            .viscous
-            .or(raw.leg.u_joint.viscous)
-            .unwrap_or([0.0; 2]);
-        let u_axis = match leg.u_axis {
-            Some(axis) => normalize(axis),
-            None => normalize(cross([0.0, 0.0, 1.0], leg.base)),
+    let cylinder = merged_body("cylinder", &own.cylinder, &defaults.cylinder)?;
+    let rod = merged_body("rod", &own.rod, &defaults.rod)?;
+    let (mine, theirs) = (&own.actuator, &defaults.actuator);
+    let or_zero = |a, b| merge(a, b).unwrap_or(0.0);
+    let stroke = mine
+        .stroke
+        .as_ref()
+        .or(theirs.stroke.as_ref())
+        .ok_or_else(|| missing("actuator", "stroke"))?;
+    let actuator = Actuator {
+        inertia: or_zero(&mine.inertia, &theirs.inertia),
+        viscous: or_zero(&mine.viscous, &theirs.viscous),
+        coulomb: or_zero(&mine.coulomb, &theirs.coulomb),
+        stroke: stroke.value,
+    };
+    let u_joint_viscous =
+        merge(&own.u_joint_viscous, &defaults.u_joint_viscous).unwrap_or([0.0; 2]);
+
+    let leg = Leg {
+        base: base.value,
+        platform: platform.value,
+        u_axis,
+        zero_direction: zero_direction(u_axis),
+        cylinder,
+        rod,
+        actuator,
+        u_joint_viscous,
+    };
+    let places = LegPlaces {
+        base: base.place,
+        platform: platform.place,
+        u_axis: u_axis_place,
+        u_axis_given,
+        stroke: stroke.place.clone(),
+    };
+    Ok((leg, places))
+}
+
+/// One key merged: the leg's own value, else the default.
+fn merge<T: Copy>(own: &Option<At<T>>, default: &Option<At<T>>) -> Option<T> {
+    own.as_ref().or(default.as_ref()).map(|at| at.value)
+}
+
+/// The `cylinder`, `rod`, `actuator` and `u_joint` tables under `table`.
+fn leg_tables(table: &Table) -> Result<LegTables, GeometryError> {
+    let source = table.source();
+    let body_at = |key| -> Result<BodyRaw, GeometryError> {
+        match table.table(key)? {
+            Some(t) => body(&t),
+            None => Ok(BodyRaw::default()),
         }
-        .ok_or_else(|| {
-            GeometryError::new(
-                origin,
-                Some(key("u_axis")),
-                None,
-                "the U-joint axis has zero length (a base anchor on the z axis must give `u_axis`)",
-            )
-        })?;
-        legs.push(Leg {
-            base: leg.base,
-            platform: leg.platform,
-            u_axis,
-            zero_direction: zero_direction(u_axis),
-            cylinder,
-            rod,
-            actuator,
-            u_joint_viscous,
-        });
+    };
+    let mut tables = LegTables {
+        cylinder: body_at("cylinder")?,
+        rod: body_at("rod")?,
+        ..LegTables::default()
+    };
+    if let Some(t) = table.table("actuator")? {
+        t.allow(&["inertia", "viscous", "coulomb", "stroke"])?;
+        let number = |key, what| source.check(t.number(key)?, validate::non_negative(what));
+        tables.actuator = ActuatorRaw {
+            inertia: number("inertia", "actuator inertia")?,
+            viscous: number("viscous", "viscous friction")?,
+            coulomb: number("coulomb", "Coulomb friction")?,
+            stroke: source.check(t.vector("stroke")?, validate::stroke)?,
+        };
     }
-    let legs: [Leg; 6] = legs.try_into().map_err(|_| missing("legs".into()))?;
-    Ok(Geometry {
-        name: raw.name,
-        gravity: raw.gravity.unwrap_or([0.0, 0.0, -9.81]),
-        platform,
-        legs,
-        home: Home {
-            position: raw.home.position,
-            rpy_deg: raw.home.rpy_deg,
-        },
-        workspace: Workspace {
-            translation: raw.workspace.translation,
-            rotation_deg: raw.workspace.rotation_deg,
-        },
+    if let Some(t) = table.table("u_joint")? {
+        t.allow(&["viscous"])?;
+        tables.u_joint_viscous = source.check(
+            t.vector("viscous")?,
+            validate::each_non_negative("viscous friction"),
+        )?;
+    }
+    Ok(tables)
+}
+
+/// One body table; each value checked where it is written.
+fn body(table: &Table) -> Result<BodyRaw, GeometryError> {
+    let source = table.source();
+    table.allow(&["mass", "com", "inertia"])?;
+    let inertia = match table.table("inertia")? {
+        Some(t) => Some(inertia(&t)?),
+        None => None,
+    };
+    Ok(BodyRaw {
+        mass: source.check(table.number("mass")?, validate::mass)?,
+        com: table.vector("com")?,
+        inertia: source.check(inertia, validate::inertia)?,
+    })
+}
+
+/// An `inertia = { xx, yy, zz, xy, xz, yz }` table as the full tensor.
+fn inertia(table: &Table) -> Result<At<[[f64; 3]; 3]>, GeometryError> {
+    table.allow(&["xx", "yy", "zz", "xy", "xz", "yz"])?;
+    let moment = |key| table.required(key, table.number(key)?).map(|at| at.value);
+    let product = |key| table.number(key).map(|at| at.map_or(0.0, |at| at.value));
+    let (xx, yy, zz) = (moment("xx")?, moment("yy")?, moment("zz")?);
+    let (xy, xz, yz) = (product("xy")?, product("xz")?, product("yz")?);
+    Ok(At {
+        value: [[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]],
+        place: table.place(),
     })
 }
 
 /// `u0`: the unit vector of `ez − (ez·s) s`, or of `ex − (ex·s) s` where `s`
-/// is within 1e-6 of ±ez (geometry.md).
+/// is within 1e-6 of ±ez (`|s × ez| < 1e-6`, geometry.md).
 pub(super) fn zero_direction(s: [f64; 3]) -> [f64; 3] {
-    let up = if norm(cross(s, [0.0, 0.0, 1.0])) < 1e-6 {
+    let ez = [0.0, 0.0, 1.0];
+    let up = if normalize(cross(s, ez), 1e-6).is_none() {
         [1.0, 0.0, 0.0]
     } else {
-        [0.0, 0.0, 1.0]
+        ez
     };
     let along = dot(up, s);
     let v = [
@@ -211,27 +329,6 @@ pub(super) fn zero_direction(s: [f64; 3]) -> [f64; 3] {
         up[1] - along * s[1],
         up[2] - along * s[2],
     ];
-    normalize(v).unwrap_or(up)
-}
-
-pub(super) fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
-pub(super) fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-pub(super) fn norm(a: [f64; 3]) -> f64 {
-    dot(a, a).sqrt()
-}
-
-/// `a / |a|`, or `None` when `a` is too short to give a direction.
-pub(super) fn normalize(a: [f64; 3]) -> Option<[f64; 3]> {
-    let n = norm(a);
-    (n > 1e-12 && n.is_finite()).then(|| a.map(|x| x / n))
+    // |v| = |s × up| ≥ 1e-6 on either branch, so this never falls back.
+    normalize(v, 0.0).unwrap_or(up)
 }
