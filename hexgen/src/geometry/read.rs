@@ -83,7 +83,10 @@ pub(super) fn read(src: &str, source: &Source) -> Result<(Geometry, Places), Geo
     }
     root.allow(&TOP_LEVEL)?;
 
-    let name = root.required("name", source.check(root.string("name")?, validate::name)?)?;
+    let name = root.required(
+        "name",
+        source.check(root.string("name")?, |n| validate::name(n))?,
+    )?;
     let gravity = root
         .vector::<3>("gravity")?
         .map_or(DEFAULT_GRAVITY, |g| g.value);

@@ -16,8 +16,9 @@
 //!   `xz`, `yz` once). Its principal moments λ1 ≤ λ2 ≤ λ3 (nalgebra
 //!   `SymmetricEigen` of the tensor scaled to unit size) must satisfy
 //!   λ1 ≥ −ε and λ3 ≤ λ1 + λ2 + ε, with ε = [`INERTIA_TOLERANCE`] · λ3: a
-//!   plane lamina sits exactly on the bound, and a file printed with six
-//!   significant digits may miss it by a few parts in 10⁷.
+//!   plane lamina sits exactly on the bound, and a file that prints its
+//!   moments with six significant digits (each off by up to 5e-6 of itself)
+//!   may miss it by up to 1.5e-5 λ3. Inertias are never known that well.
 //! - Zero mass is allowed (mass ≥ 0), with any possible inertia.
 //! - Actuator `inertia`, `viscous`, `coulomb`, `[leg.u_joint] viscous` and
 //!   the workspace half-widths (`translation`, `rotation_deg`) must be ≥ 0:
@@ -48,7 +49,7 @@ use crate::limits::{PLATFORM_MIN_RCOND, U_JOINT_MIN_SINE, platform_rcond};
 use crate::state::rpy_to_rotation;
 
 /// Relative slack on the inertia's positivity and triangle inequality.
-pub(super) const INERTIA_TOLERANCE: f64 = 1e-6;
+pub(super) const INERTIA_TOLERANCE: f64 = 2e-5;
 
 /// Two anchors closer than this (m) are one point.
 pub(super) const ANCHOR_TOLERANCE: f64 = 1e-9;
@@ -57,7 +58,7 @@ pub(super) const ANCHOR_TOLERANCE: f64 = 1e-9;
 /// distance of `A` from the z axis, m).
 pub(super) const AXIS_MIN_NORM: f64 = 1e-9;
 
-pub(super) fn name(name: &String) -> Result<(), String> {
+pub(super) fn name(name: &str) -> Result<(), String> {
     if name.trim().is_empty() {
         Err("the name must not be empty".into())
     } else {
@@ -93,14 +94,14 @@ pub(super) fn inertia(tensor: &[[f64; 3]; 3]) -> Result<(), String> {
         return impossible("its principal moments cannot be computed".into());
     };
     let slack = INERTIA_TOLERANCE * large.abs();
-    if !(small >= -slack) {
+    if below(small, -slack) {
         return impossible(format!(
-            "not positive semi-definite (principal moments {small:e}, {middle:e}, {large:e} kg m^2)"
+            "not positive semi-definite (principal moments {small:.3e}, {middle:.3e}, {large:.3e} kg m^2)"
         ));
     }
-    if !(large <= small + middle + slack) {
+    if below(small + middle + slack, large) {
         return impossible(format!(
-            "principal moment {large:e} exceeds the sum of the other two {small:e} + {middle:e} kg m^2 \
+            "principal moment {large:.3e} exceeds the sum of the other two {small:.3e} + {middle:.3e} kg m^2 \
              (each principal moment must be at most the sum of the other two)"
         ));
     }
@@ -146,7 +147,7 @@ pub(super) fn stroke(&[min, max]: &[f64; 2]) -> Result<(), String> {
 pub(super) fn unit_axis(axis: [f64; 3]) -> Result<[f64; 3], String> {
     normalize(axis, AXIS_MIN_NORM).ok_or_else(|| {
         format!(
-            "zero-length axis {axis:?}: cannot be normalized (|u_axis| = {:e} < {AXIS_MIN_NORM:e})",
+            "zero-length axis {axis:?}: cannot be normalized (|u_axis| = {:.3e} < {AXIS_MIN_NORM:e})",
             norm(axis)
         )
     })
@@ -181,7 +182,7 @@ pub(super) fn at_home(
                     return Err(source.refuse(
                         at,
                         format!(
-                            "coincident anchors: `legs[{}].{what}` is {distance:e} m from `legs[{}].{what}` \
+                            "coincident anchors: `legs[{}].{what}` is {distance:.3e} m from `legs[{}].{what}` \
                              (within {ANCHOR_TOLERANCE:e} m); two legs cannot share a joint",
                             i + 1,
                             j + 1
@@ -207,11 +208,11 @@ pub(super) fn at_home(
         );
         let length = norm(l);
         let [min, max] = leg.actuator.stroke;
-        if !(min <= length && length <= max) {
+        if below(length, min) || below(max, length) {
             return Err(source.refuse(
                 &place.stroke,
                 format!(
-                    "home pose outside the stroke: leg {} is {length} m long at home, \
+                    "home pose outside the stroke: leg {} is {length:.6} m long at home, \
                      outside its stroke [{min}, {max}] m",
                     i + 1
                 ),
@@ -219,7 +220,7 @@ pub(super) fn at_home(
         }
         let u = l.map(|x| x / length);
         let sine = norm(cross(leg.u_axis, u));
-        if !(sine >= U_JOINT_MIN_SINE) {
+        if below(sine, U_JOINT_MIN_SINE) {
             let default = if place.u_axis_given {
                 ""
             } else {
@@ -228,7 +229,7 @@ pub(super) fn at_home(
             return Err(source.refuse(
                 &place.u_axis,
                 format!(
-                    "u_axis{default} is parallel to leg {} at home: |s x u| = {sine:e} < {U_JOINT_MIN_SINE:e}, \
+                    "u_axis{default} is parallel to leg {} at home: |s x u| = {sine:.3e} < {U_JOINT_MIN_SINE:e}, \
                      the U joint is singular",
                     i + 1
                 ),
@@ -238,7 +239,7 @@ pub(super) fn at_home(
         *column = [u[0], u[1], u[2], moment[0], moment[1], moment[2]];
     }
     let rcond = platform_rcond(&columns);
-    if !(rcond >= PLATFORM_MIN_RCOND) {
+    if below(rcond, PLATFORM_MIN_RCOND) {
         return Err(source.refuse(
             &places.home,
             format!(
@@ -248,4 +249,9 @@ pub(super) fn at_home(
         ));
     }
     Ok(())
+}
+
+/// `x < limit`, and true for NaN: a number that cannot be compared fails.
+fn below(x: f64, limit: f64) -> bool {
+    x.is_nan() || limit.is_nan() || x < limit
 }
