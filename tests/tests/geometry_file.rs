@@ -396,6 +396,14 @@ fn errors_display_origin_line_key_and_message() {
 }
 
 #[test]
+fn lines_are_counted_in_crlf_files_too() {
+    let (text, line) = set(&sample(), "leg.rod", "mass", "-1.0");
+    let crlf = text.replace('\n', "\r\n");
+    assert_refusal(&crlf, Some("leg.rod.mass"), Some(line), &["negative mass"]);
+    Geometry::from_toml_str(&sample().replace('\n', "\r\n"), ORIGIN).expect("valid");
+}
+
+#[test]
 fn no_prefix_of_a_valid_file_panics() {
     for name in ["sample", "asymmetric"] {
         let text = text(name);
@@ -405,6 +413,45 @@ fn no_prefix_of_a_valid_file_panics() {
         }
         assert!(Geometry::from_toml_str(&text, ORIGIN).is_ok());
     }
+}
+
+#[test]
+fn no_random_edit_of_a_valid_file_panics() {
+    use rand::{RngExt, SeedableRng};
+    // Tokens that stress the reader: non-finite and extreme numbers, zeros,
+    // signs, and TOML structure.
+    const TOKENS: [&str; 16] = [
+        "-", "0", "0.0", "nan", "inf", "1e308", "-1e308", "5e-324", "1e-320", "[", "]", "=", "\n",
+        "\"", "#", "{",
+    ];
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+    let mut refused = 0;
+    for name in ["sample", "asymmetric"] {
+        let text = text(name);
+        for _ in 0..1500 {
+            let mut edited = text.clone();
+            for _ in 0..rng.random_range(1..4) {
+                let at = rng.random_range(0..edited.len());
+                if !edited.is_char_boundary(at) {
+                    continue;
+                }
+                let end = (at + rng.random_range(0..4)).min(edited.len());
+                if !edited.is_char_boundary(end) {
+                    continue;
+                }
+                let token = TOKENS[rng.random_range(0..TOKENS.len())];
+                edited.replace_range(at..end, token);
+            }
+            if let Err(e) = Geometry::from_toml_str(&edited, ORIGIN) {
+                assert!(!e.message.is_empty());
+                refused += 1;
+            }
+        }
+    }
+    assert!(
+        refused > 1000,
+        "most random edits break the file ({refused})"
+    );
 }
 
 // ---------------------------------------------------------------- refusals

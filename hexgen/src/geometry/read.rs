@@ -90,13 +90,7 @@ pub(super) fn read(src: &str, source: &Source) -> Result<(Geometry, Places), Geo
     let gravity = root
         .vector::<3>("gravity")?
         .map_or(DEFAULT_GRAVITY, |g| g.value);
-    let platform_table = root.required("platform", root.table("platform")?)?;
-    let platform = body(&platform_table)?;
-    let platform = Body {
-        mass: platform_table.required("mass", platform.mass)?.value,
-        com: platform_table.required("com", platform.com)?.value,
-        inertia: platform_table.required("inertia", platform.inertia)?.value,
-    };
+    let platform = platform(&root)?;
     let defaults = match root.table("leg")? {
         Some(table) => {
             table.allow(&LEG_TABLES)?;
@@ -104,71 +98,93 @@ pub(super) fn read(src: &str, source: &Source) -> Result<(Geometry, Places), Geo
         }
         None => LegTables::default(),
     };
+    let (legs, leg_places) = legs(&root, &defaults)?;
+    let (home, home_place) = home(&root)?;
+    let workspace = workspace(&root)?;
 
+    let geometry = Geometry {
+        name: name.value,
+        gravity,
+        platform,
+        legs,
+        home,
+        workspace,
+    };
+    let places = Places {
+        home: home_place,
+        legs: leg_places,
+    };
+    Ok((geometry, places))
+}
+
+fn platform(root: &Table) -> Result<Body, GeometryError> {
+    let table = root.required("platform", root.table("platform")?)?;
+    let raw = body(&table)?;
+    Ok(Body {
+        mass: table.required("mass", raw.mass)?.value,
+        com: table.required("com", raw.com)?.value,
+        inertia: table.required("inertia", raw.inertia)?.value,
+    })
+}
+
+/// Exactly six `[[legs]]` entries, merged with the defaults, in file order.
+fn legs(root: &Table, defaults: &LegTables) -> Result<([Leg; 6], [LegPlaces; 6]), GeometryError> {
     let entries = root.required("legs", root.tables("legs")?)?;
-    if entries.len() != 6 {
-        let place = match entries.get(6) {
-            Some(seventh) => Place {
-                key: "legs".into(),
-                line: seventh.place().line,
-            },
-            None => root.place_of("legs"),
+    let entries: [Table; 6] = entries.try_into().map_err(|entries: Vec<Table>| {
+        // Too many: point at the seventh entry; too few: at the first.
+        let line = match entries.get(6) {
+            Some(seventh) => seventh.place().line,
+            None => root.place_of("legs").line,
         };
-        return Err(source.refuse(
+        let place = Place {
+            key: "legs".into(),
+            line,
+        };
+        root.source().refuse(
             &place,
             format!(
                 "a hexapod has exactly six `[[legs]]` entries, this file has {}",
                 entries.len()
             ),
-        ));
-    }
-    let mut legs = Vec::with_capacity(6);
-    let mut leg_places = Vec::with_capacity(6);
-    for entry in &entries {
-        let (leg, place) = leg(entry, &defaults)?;
-        legs.push(leg);
-        leg_places.push(place);
-    }
+        )
+    })?;
+    let [e1, e2, e3, e4, e5, e6] = &entries;
+    let merged = [
+        leg(e1, defaults)?,
+        leg(e2, defaults)?,
+        leg(e3, defaults)?,
+        leg(e4, defaults)?,
+        leg(e5, defaults)?,
+        leg(e6, defaults)?,
+    ];
+    let legs = merged.each_ref().map(|(leg, _)| *leg);
+    Ok((legs, merged.map(|(_, place)| place)))
+}
 
-    let home_table = root.required("home", root.table("home")?)?;
-    home_table.allow(&["position", "rpy_deg"])?;
+fn home(root: &Table) -> Result<(Home, Place), GeometryError> {
+    let table = root.required("home", root.table("home")?)?;
+    table.allow(&["position", "rpy_deg"])?;
     let home = Home {
-        position: home_table
-            .required("position", home_table.vector("position")?)?
-            .value,
-        rpy_deg: home_table
-            .required("rpy_deg", home_table.vector("rpy_deg")?)?
-            .value,
+        position: table.required("position", table.vector("position")?)?.value,
+        rpy_deg: table.required("rpy_deg", table.vector("rpy_deg")?)?.value,
     };
-    let workspace_table = root.required("workspace", root.table("workspace")?)?;
-    workspace_table.allow(&["translation", "rotation_deg"])?;
-    let half_width = |key: &str, what| {
-        let value = source.check(
-            workspace_table.vector::<3>(key)?,
-            validate::each_non_negative(what),
-        )?;
-        workspace_table.required(key, value).map(|at| at.value)
-    };
-    let workspace = Workspace {
-        translation: half_width("translation", "workspace half-width")?,
-        rotation_deg: half_width("rotation_deg", "workspace half-width")?,
-    };
+    Ok((home, table.place()))
+}
 
-    // Six entries were counted above, so these conversions cannot fail.
-    let six = || source.refuse(&root.place_of("legs"), "a hexapod has exactly six legs");
-    let geometry = Geometry {
-        name: name.value,
-        gravity,
-        platform,
-        legs: legs.try_into().map_err(|_| six())?,
-        home,
-        workspace,
+fn workspace(root: &Table) -> Result<Workspace, GeometryError> {
+    let table = root.required("workspace", root.table("workspace")?)?;
+    table.allow(&["translation", "rotation_deg"])?;
+    let half_width = |key: &str| {
+        let value = table.source().check(
+            table.vector::<3>(key)?,
+            validate::each_non_negative("workspace half-width"),
+        )?;
+        table.required(key, value).map(|at| at.value)
     };
-    let places = Places {
-        home: home_table.place(),
-        legs: leg_places.try_into().map_err(|_| six())?,
-    };
-    Ok((geometry, places))
+    Ok(Workspace {
+        translation: half_width("translation")?,
+        rotation_deg: half_width("rotation_deg")?,
+    })
 }
 
 /// One `[[legs]]` entry with the defaults merged in.
