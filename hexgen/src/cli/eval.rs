@@ -4,7 +4,9 @@
 //! as soon as it is read, and the output is flushed whenever no more input
 //! is waiting, so the command also works as an interactive filter. A bad
 //! line (see [`input::LineError`]) gets `{"error": "…"}`; the singular
-//! thresholds are those of [`hexgen::limits`]. Exit status: 0 when every
+//! thresholds are those of [`hexgen::limits`]. Numbers are exact both ways:
+//! read correctly rounded (serde_json's `float_roundtrip`), written in the
+//! shortest form that reads back to the same f64. Exit status: 0 when every
 //! line was answered, 1 when any line was an error (or the output or input
 //! failed; a closed output pipe ends the command quietly), 2 when the
 //! geometry file is refused or the engine is not available (message on

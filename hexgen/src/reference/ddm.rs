@@ -32,11 +32,12 @@ pub(super) fn ddm(
     let platform = PlacedPlatform::new(&geometry.platform, &pose.rotation);
     let mut mass = platform.mass_matrix();
     let mut rhs = -platform.wrench(&omega, &zero, &zero, &gravity);
-    let mut rates = Vec::with_capacity(6);
+    let rates: [LegRates; 6] =
+        std::array::from_fn(|i| LegRates::new(&pose.legs[i], &velocity, &omega));
     for (i, (leg, leg_pose)) in geometry.legs.iter().zip(&pose.legs).enumerate() {
-        let leg_rates = LegRates::new(leg_pose, &velocity, &omega);
-        let qdd0 = leg::joint_accelerations(leg_pose, &leg_rates, &omega, &zero, &zero);
-        let h = leg::joint_forces(leg, leg_pose, &leg_rates, &zero, &gravity);
+        let leg_rates = &rates[i];
+        let qdd0 = leg::joint_accelerations(leg_pose, leg_rates, &omega, &zero, &zero);
+        let h = leg::joint_forces(leg, leg_pose, leg_rates, &zero, &gravity);
         let a = leg::mass_matrix(leg, leg_pose);
         let k = leg_pose.inverse_jacobian() * leg_pose.platform_jacobian();
         mass += k.transpose() * a * k;
@@ -44,7 +45,6 @@ pub(super) fn ddm(
         let moment = r.cross(u);
         let axial = Vector6::new(u.x, u.y, u.z, moment.x, moment.y, moment.z);
         rhs += input.forces[i] * axial - k.transpose() * (a * qdd0 + h);
-        rates.push(leg_rates);
     }
 
     let accel = solve(mass, &rhs)?;

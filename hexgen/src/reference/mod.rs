@@ -64,9 +64,9 @@ impl Reference {
         limits::check_rotation(&state.rotation)?;
         let position = Vector3::from(state.position);
         let rotation = Matrix3::from_fn(|i, j| state.rotation[i][j]);
-        let mut legs = Vec::with_capacity(6);
-        for (index, leg) in self.geometry.legs.iter().enumerate() {
-            let pose = LegPose::new(leg, &position, &rotation);
+        let legs: [LegPose; 6] =
+            std::array::from_fn(|i| LegPose::new(&self.geometry.legs[i], &position, &rotation));
+        for (index, (leg, pose)) in self.geometry.legs.iter().zip(&legs).enumerate() {
             let stroke = leg.actuator.stroke;
             if !(stroke[0]..=stroke[1]).contains(&pose.length) {
                 return Err(ModelError::OutOfStroke {
@@ -82,9 +82,7 @@ impl Reference {
                     sine: pose.sine,
                 });
             }
-            legs.push(pose);
         }
-        let legs = legs.try_into().expect("a geometry has six legs");
         Ok(Pose { rotation, legs })
     }
 }
