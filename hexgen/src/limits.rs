@@ -20,8 +20,8 @@ pub const U_JOINT_MIN_SINE: f64 = 1e-6;
 pub const PLATFORM_MIN_RCOND: f64 = 1e-9;
 
 /// The direct model's 6x6 platform inertia matrix `A_R` is treated as not
-/// positive definite when a Cholesky pivot falls below this times its largest
-/// diagonal entry (massless platform and legs, or a degenerate mass model).
+/// positive definite when a pivot `d_k` of its `LDLᵀ` factorization (`L_kk²`
+/// of its Cholesky factor) falls below this times its largest diagonal entry (massless platform and legs, or a degenerate mass model).
 pub const DDM_MIN_PIVOT: f64 = 1e-12;
 
 /// A rotation is refused when `max |RᵀR − I| >` this, or when `det R < 0`

@@ -89,7 +89,8 @@ impl Checks<f64> {
         for (leg, spec) in geometry.legs.iter().enumerate() {
             let length = self.leg_lengths[leg];
             let [min, max] = spec.actuator.stroke;
-            if !(min <= length && length <= max) {
+            let in_stroke = min <= length && length <= max; // false for a NaN too
+            if !in_stroke {
                 return Err(ModelError::OutOfStroke {
                     leg,
                     length,
@@ -97,20 +98,22 @@ impl Checks<f64> {
                 });
             }
             let sine = self.u_joint_sines[leg];
-            if !(sine >= limits::U_JOINT_MIN_SINE) {
+            let regular = sine >= limits::U_JOINT_MIN_SINE;
+            if !regular {
                 return Err(ModelError::UJointSingular { leg, sine });
             }
         }
+        let limit = match kind {
+            Kind::Idm => limits::PLATFORM_MIN_RCOND,
+            Kind::Ddm => limits::DDM_MIN_PIVOT,
+        };
+        let conditioned = self.conditioning >= limit;
         match kind {
-            Kind::Idm if !(self.conditioning >= limits::PLATFORM_MIN_RCOND) => {
-                Err(ModelError::PlatformSingular {
-                    rcond: self.conditioning,
-                })
-            }
-            Kind::Ddm if !(self.conditioning >= limits::DDM_MIN_PIVOT) => {
-                Err(ModelError::MassMatrixSingular)
-            }
-            _ => Ok(()),
+            _ if conditioned => Ok(()),
+            Kind::Idm => Err(ModelError::PlatformSingular {
+                rcond: self.conditioning,
+            }),
+            Kind::Ddm => Err(ModelError::MassMatrixSingular),
         }
     }
 }
