@@ -1,1 +1,44 @@
 //! The expression graph: hash-consed nodes, simplification as they are built.
+//!
+//! The model, written over [`Scalar`](crate::model::Scalar), is run with
+//! [`Expr`] handles into a [`Graph`]: the geometry's numbers enter as free
+//! constants and fold, structurally equal nodes are shared, and the enabled
+//! [`Rules`] simplify each node as it is built (`x·0 → 0`, `x + (−y) →
+//! x − y`, …). Declared outputs then select a [`Dag`]: the reachable nodes
+//! in a deterministic topological order, which is emitted as Rust,
+//! interpreted by a [`Program`], and counted by [`OpCounts`].
+//!
+//! ```
+//! use hexgen::model::Scalar;
+//! use hexgen::symbolic::{Expr, Graph, Program};
+//!
+//! let graph = Graph::new();
+//! let x = graph.input("x");
+//! let y = graph.input("y");
+//! let zero = Expr::constant(0.0);
+//! graph.output("r", (x * x + y * y + zero * x).sqrt());
+//! let dag = graph.dag();
+//! assert_eq!(dag.op_counts().multiplications, 2);
+//! assert_eq!(Program::new(&dag).eval(&[3.0, 4.0]), [5.0]);
+//! ```
+
+mod ablation;
+mod dag;
+mod expr;
+mod graph;
+mod interpret;
+mod node;
+mod ops;
+mod rules;
+mod simplify;
+#[cfg(test)]
+mod testing;
+
+pub use ablation::{Ablation, RuleEffect, ablation};
+pub use dag::Dag;
+pub use expr::Expr;
+pub use graph::Graph;
+pub use interpret::Program;
+pub use node::{Constant, Node, NodeId};
+pub use ops::OpCounts;
+pub use rules::{Rule, RuleHits, Rules};
