@@ -86,3 +86,33 @@ impl fmt::Display for Ablation {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::symbolic::testing::{LEG_INPUTS, legs};
+
+    fn leg_model(g: &Graph) {
+        let x: Vec<_> = (0..LEG_INPUTS).map(|i| g.input(&format!("x{i}"))).collect();
+        for (i, out) in legs(&x).into_iter().enumerate() {
+            g.output(&format!("y{i}"), out);
+        }
+    }
+
+    #[test]
+    fn rules_pay_on_a_folded_leg_model() {
+        let report = ablation(leg_model);
+        eprintln!("{report}");
+        assert!(report.all.operations() < report.none.operations());
+        for effect in &report.rules {
+            // A rule that never fired cannot have changed the graph.
+            if effect.hits == 0 {
+                assert_eq!(effect.without, report.all, "{}", effect.rule);
+            }
+        }
+        // The zero rules are what customised symbolic is about: without
+        // `x·0 → 0` the folded zeros of the geometry stay in the graph.
+        let mul_zero = &report.rules[Rule::MulZero as usize];
+        assert!(mul_zero.saves(&report.all) > 0);
+    }
+}

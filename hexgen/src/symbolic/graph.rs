@@ -338,3 +338,44 @@ mod tests {
         let _ = g.input("x") + h.input("x");
     }
 }
+
+#[cfg(test)]
+mod determinism {
+    use super::*;
+    use crate::symbolic::testing::{LEG_INPUTS, legs, random_model};
+
+    type Model = for<'g> fn(&[Expr<'g>]) -> Vec<Expr<'g>>;
+
+    fn build(g: &Graph, model: Model) {
+        let x: Vec<_> = (0..LEG_INPUTS).map(|i| g.input(&format!("x{i}"))).collect();
+        for (i, out) in model(&x).into_iter().enumerate() {
+            g.output(&format!("y{i}"), out);
+        }
+    }
+
+    #[test]
+    fn the_same_model_gives_the_same_dag() {
+        let models: [Model; 2] = [|x| legs(x), |x| random_model(x, 3000, 5)];
+        for model in models {
+            let (g, h) = (Graph::new(), Graph::new());
+            build(&g, model);
+            build(&h, model);
+            assert_eq!(g.built(), h.built());
+            assert_eq!(g.dag(), h.dag());
+            assert_eq!(g.rule_hits(), h.rule_hits());
+        }
+    }
+
+    #[test]
+    fn building_a_model_again_adds_no_node() {
+        let g = Graph::new();
+        let x: Vec<_> = (0..LEG_INPUTS).map(|i| g.input(&format!("x{i}"))).collect();
+        let first = legs(&x);
+        let built = g.built();
+        let again = legs(&x);
+        assert_eq!(g.built(), built);
+        for (a, b) in first.into_iter().zip(again) {
+            assert_eq!(g.id_of(a), g.id_of(b));
+        }
+    }
+}

@@ -63,19 +63,17 @@ impl Builder {
             }
         }
         if let (Some(c), Some((inner, d, y))) = (self.konst(a), self.const_first(b)) {
-            match inner {
-                // c + (d + y) → (c + d) + y,  c + (d − y) → (c + d) − y
-                Node::Add(..) | Node::Sub(..) if (c + d).is_finite() => {
-                    if self.fire(Rule::ConstAssoc) {
-                        let s = self.constant(c + d);
-                        return if matches!(inner, Node::Add(..)) {
-                            self.add(s, y)
-                        } else {
-                            self.sub(s, y)
-                        };
-                    }
-                }
-                _ => {}
+            // c + (d + y) → (c + d) + y,  c + (d − y) → (c + d) − y
+            if matches!(inner, Node::Add(..) | Node::Sub(..))
+                && (c + d).is_finite()
+                && self.fire(Rule::ConstAssoc)
+            {
+                let s = self.constant(c + d);
+                return if matches!(inner, Node::Add(..)) {
+                    self.add(s, y)
+                } else {
+                    self.sub(s, y)
+                };
             }
         }
         if let (Some((c, x)), Some((d, y))) = (self.scaled(a), self.scaled(b)) {
@@ -117,19 +115,17 @@ impl Builder {
             }
         }
         if let (Some(c), Some((inner, d, y))) = (self.konst(a), self.const_first(b)) {
-            match inner {
-                // c − (d + y) → (c − d) − y,  c − (d − y) → (c − d) + y
-                Node::Add(..) | Node::Sub(..) if (c - d).is_finite() => {
-                    if self.fire(Rule::ConstAssoc) {
-                        let s = self.constant(c - d);
-                        return if matches!(inner, Node::Add(..)) {
-                            self.sub(s, y)
-                        } else {
-                            self.add(s, y)
-                        };
-                    }
-                }
-                _ => {}
+            // c − (d + y) → (c − d) − y,  c − (d − y) → (c − d) + y
+            if matches!(inner, Node::Add(..) | Node::Sub(..))
+                && (c - d).is_finite()
+                && self.fire(Rule::ConstAssoc)
+            {
+                let s = self.constant(c - d);
+                return if matches!(inner, Node::Add(..)) {
+                    self.sub(s, y)
+                } else {
+                    self.add(s, y)
+                };
             }
         }
         if let (Some((c, x)), Some((d, y))) = (self.scaled(a), self.scaled(b)) {
