@@ -377,7 +377,8 @@ mod tests {
     /// The case `$body` over `[x, y, z]` (`k` makes a constant), written once
     /// for both `Expr` and `f64`.
     macro_rules! case {
-        ($rule:expr, $base:expr, |$k:ident, $x:ident, $y:ident, $z:ident| $body:expr, $with:expr, $without:expr) => {{
+        ($rule:expr, $base:expr, |$k:ident, $x:ident, $y:ident, $z:ident| $body:expr
+            => $with:expr, $without:expr) => {{
             #[allow(unused_variables)]
             fn model<S: Scalar>([$x, $y, $z]: [S; 3]) -> S {
                 let $k = S::constant;
@@ -389,132 +390,62 @@ mod tests {
 
     #[test]
     fn mul_zero() {
-        case!(
-            Rule::MulZero,
-            Rules::all(),
-            |k, x, y, z| x * k(0.0),
-            "0",
-            "(* 0 x)"
-        );
+        case! { Rule::MulZero, Rules::all(), |k, x, y, z| x * k(0.0) => "0", "(* 0 x)" }
     }
 
     #[test]
     fn mul_one() {
-        case!(
-            Rule::MulOne,
-            Rules::all(),
-            |k, x, y, z| k(1.0) * x,
-            "x",
-            "(* 1 x)"
-        );
+        case! { Rule::MulOne, Rules::all(), |k, x, y, z| k(1.0) * x => "x", "(* 1 x)" }
     }
 
     #[test]
     fn mul_minus_one() {
-        case!(
-            Rule::MulMinusOne,
-            Rules::all(),
-            |k, x, y, z| x * k(-1.0),
-            "(neg x)",
-            "(* -1 x)"
-        );
+        case! { Rule::MulMinusOne, Rules::all(), |k, x, y, z| x * k(-1.0) => "(neg x)", "(* -1 x)" }
     }
 
     #[test]
     fn add_zero() {
-        case!(
-            Rule::AddZero,
-            Rules::all(),
-            |k, x, y, z| x + k(0.0),
-            "x",
-            "(+ 0 x)"
-        );
-        case!(
-            Rule::AddZero,
-            Rules::all(),
-            |k, x, y, z| k(0.0) - x,
-            "(neg x)",
-            "(- 0 x)"
-        );
+        case! { Rule::AddZero, Rules::all(), |k, x, y, z| x + k(0.0) => "x", "(+ 0 x)" }
+        case! { Rule::AddZero, Rules::all(), |k, x, y, z| k(0.0) - x => "(neg x)", "(- 0 x)" }
         let base = Rules::all().without(Rule::SubConst);
-        case!(Rule::AddZero, base, |k, x, y, z| x - k(0.0), "x", "(- x 0)");
+        case! { Rule::AddZero, base, |k, x, y, z| x - k(0.0) => "x", "(- x 0)" }
     }
 
     #[test]
     fn neg_neg() {
-        case!(
-            Rule::NegNeg,
-            Rules::all(),
-            |k, x, y, z| -(-x),
-            "x",
-            "(neg (neg x))"
-        );
+        case! { Rule::NegNeg, Rules::all(), |k, x, y, z| -(-x) => "x", "(neg (neg x))" }
     }
 
     #[test]
     fn sub_self() {
-        case!(
-            Rule::SubSelf,
-            Rules::all(),
-            |k, x, y, z| x * y - y * x,
-            "0",
-            "(- (* x y) (* x y))"
-        );
+        case! { Rule::SubSelf, Rules::all(), |k, x, y, z| x * y - y * x
+        => "0", "(- (* x y) (* x y))" }
         // x + (−x) reaches it through AddNeg.
-        case!(
-            Rule::SubSelf,
-            Rules::all(),
-            |k, x, y, z| z + -z,
-            "0",
-            "(- z z)"
-        );
+        case! { Rule::SubSelf, Rules::all(), |k, x, y, z| z + -z => "0", "(- z z)" }
     }
 
     #[test]
     fn div_one() {
         // DivConst would also turn x/1 into 1·x → x.
         let base = Rules::all().without(Rule::DivConst);
-        case!(Rule::DivOne, base, |k, x, y, z| x / k(1.0), "x", "(/ x 1)");
-        case!(
-            Rule::DivOne,
-            base,
-            |k, x, y, z| x / k(-1.0),
-            "(neg x)",
-            "(/ x -1)"
-        );
+        case! { Rule::DivOne, base, |k, x, y, z| x / k(1.0) => "x", "(/ x 1)" }
+        case! { Rule::DivOne, base, |k, x, y, z| x / k(-1.0) => "(neg x)", "(/ x -1)" }
     }
 
     #[test]
     fn div_self() {
-        case!(
-            Rule::DivSelf,
-            Rules::all(),
-            |k, x, y, z| (x + y) / (y + x),
-            "1",
-            "(/ (+ x y) (+ x y))"
-        );
+        case! { Rule::DivSelf, Rules::all(), |k, x, y, z| (x + y) / (y + x)
+        => "1", "(/ (+ x y) (+ x y))" }
     }
 
     #[test]
     fn zero_div() {
-        case!(
-            Rule::ZeroDiv,
-            Rules::all(),
-            |k, x, y, z| k(0.0) / x,
-            "0",
-            "(/ 0 x)"
-        );
+        case! { Rule::ZeroDiv, Rules::all(), |k, x, y, z| k(0.0) / x => "0", "(/ 0 x)" }
     }
 
     #[test]
     fn div_const() {
-        case!(
-            Rule::DivConst,
-            Rules::all(),
-            |k, x, y, z| x / k(4.0),
-            "(* 0.25 x)",
-            "(/ x 4)"
-        );
+        case! { Rule::DivConst, Rules::all(), |k, x, y, z| x / k(4.0) => "(* 0.25 x)", "(/ x 4)" }
         // Not when the reciprocal is not a finite non-zero number.
         let g = Graph::new();
         g.output("o", g.input("x") / k(1e-320));
@@ -524,285 +455,113 @@ mod tests {
     #[test]
     fn const_assoc() {
         let all = Rules::all();
-        case!(
-            Rule::ConstAssoc,
-            all,
-            |k, x, y, z| k(2.0) * (k(3.0) * x),
-            "(* 6 x)",
-            "(* 2 (* 3 x))"
-        );
-        case!(
-            Rule::ConstAssoc,
-            all,
-            |k, x, y, z| k(2.0) * (k(3.0) / x),
-            "(/ 6 x)",
-            "(* 2 (/ 3 x))"
-        );
-        case!(
-            Rule::ConstAssoc,
-            all,
-            |k, x, y, z| (x + k(1.0)) + k(2.0),
-            "(+ 3 x)",
-            "(+ 2 (+ 1 x))"
-        );
-        case!(
-            Rule::ConstAssoc,
-            all,
-            |k, x, y, z| k(2.0) + (k(1.0) - x),
-            "(- 3 x)",
-            "(+ 2 (- 1 x))"
-        );
-        case!(
-            Rule::ConstAssoc,
-            all,
-            |k, x, y, z| k(5.0) - (x + k(1.0)),
-            "(- 4 x)",
-            "(- 5 (+ 1 x))"
-        );
-        case!(
-            Rule::ConstAssoc,
-            all,
-            |k, x, y, z| k(5.0) - (k(1.0) - x),
-            "(+ 4 x)",
-            "(- 5 (- 1 x))"
-        );
+        case! { Rule::ConstAssoc, all, |k, x, y, z| k(2.0) * (k(3.0) * x)
+        => "(* 6 x)", "(* 2 (* 3 x))" }
+        case! { Rule::ConstAssoc, all, |k, x, y, z| k(2.0) * (k(3.0) / x)
+        => "(/ 6 x)", "(* 2 (/ 3 x))" }
+        case! { Rule::ConstAssoc, all, |k, x, y, z| (x + k(1.0)) + k(2.0)
+        => "(+ 3 x)", "(+ 2 (+ 1 x))" }
+        case! { Rule::ConstAssoc, all, |k, x, y, z| k(2.0) + (k(1.0) - x)
+        => "(- 3 x)", "(+ 2 (- 1 x))" }
+        case! { Rule::ConstAssoc, all, |k, x, y, z| k(5.0) - (x + k(1.0))
+        => "(- 4 x)", "(- 5 (+ 1 x))" }
+        case! { Rule::ConstAssoc, all, |k, x, y, z| k(5.0) - (k(1.0) - x)
+        => "(+ 4 x)", "(- 5 (- 1 x))" }
     }
 
     #[test]
     fn neg_product() {
         // NegOut would also cancel the two negations, one at a time.
         let base = Rules::all().without(Rule::NegOut);
-        case!(
-            Rule::NegProduct,
-            base,
-            |k, x, y, z| (-x) * (-y),
-            "(* x y)",
-            "(* (neg x) (neg y))"
-        );
-        case!(
-            Rule::NegProduct,
-            base,
-            |k, x, y, z| (-x) / (-y),
-            "(/ x y)",
-            "(/ (neg x) (neg y))"
-        );
+        case! { Rule::NegProduct, base, |k, x, y, z| (-x) * (-y)
+        => "(* x y)", "(* (neg x) (neg y))" }
+        case! { Rule::NegProduct, base, |k, x, y, z| (-x) / (-y)
+        => "(/ x y)", "(/ (neg x) (neg y))" }
     }
 
     #[test]
     fn neg_out() {
         let all = Rules::all();
-        case!(
-            Rule::NegOut,
-            all,
-            |k, x, y, z| z + (-x) * y,
-            "(- z (* x y))",
-            "(+ z (* y (neg x)))"
-        );
-        case!(
-            Rule::NegOut,
-            all,
-            |k, x, y, z| z + (-x) / y,
-            "(- z (/ x y))",
-            "(+ z (/ (neg x) y))"
-        );
-        case!(
-            Rule::NegOut,
-            all,
-            |k, x, y, z| z + x / (-y),
-            "(- z (/ x y))",
-            "(+ z (/ x (neg y)))"
-        );
+        case! { Rule::NegOut, all, |k, x, y, z| z + (-x) * y
+        => "(- z (* x y))", "(+ z (* y (neg x)))" }
+        case! { Rule::NegOut, all, |k, x, y, z| z + (-x) / y
+        => "(- z (/ x y))", "(+ z (/ (neg x) y))" }
+        case! { Rule::NegOut, all, |k, x, y, z| z + x / (-y)
+        => "(- z (/ x y))", "(+ z (/ x (neg y)))" }
     }
 
     #[test]
     fn neg_const() {
         let all = Rules::all();
-        case!(
-            Rule::NegConst,
-            all,
-            |k, x, y, z| k(2.0) * (-x),
-            "(* -2 x)",
-            "(* 2 (neg x))"
-        );
-        case!(
-            Rule::NegConst,
-            all,
-            |k, x, y, z| -(k(3.0) * x),
-            "(* -3 x)",
-            "(neg (* 3 x))"
-        );
-        case!(
-            Rule::NegConst,
-            all,
-            |k, x, y, z| k(2.0) / (-x),
-            "(/ -2 x)",
-            "(/ 2 (neg x))"
-        );
-        case!(
-            Rule::NegConst,
-            all,
-            |k, x, y, z| -(k(2.0) / x),
-            "(/ -2 x)",
-            "(neg (/ 2 x))"
-        );
+        case! { Rule::NegConst, all, |k, x, y, z| k(2.0) * (-x) => "(* -2 x)", "(* 2 (neg x))" }
+        case! { Rule::NegConst, all, |k, x, y, z| -(k(3.0) * x) => "(* -3 x)", "(neg (* 3 x))" }
+        case! { Rule::NegConst, all, |k, x, y, z| k(2.0) / (-x) => "(/ -2 x)", "(/ 2 (neg x))" }
+        case! { Rule::NegConst, all, |k, x, y, z| -(k(2.0) / x) => "(/ -2 x)", "(neg (/ 2 x))" }
     }
 
     #[test]
     fn add_neg() {
-        case!(
-            Rule::AddNeg,
-            Rules::all(),
-            |k, x, y, z| x + (-y),
-            "(- x y)",
-            "(+ x (neg y))"
-        );
-        case!(
-            Rule::AddNeg,
-            Rules::all(),
-            |k, x, y, z| (-x) + y,
-            "(- y x)",
-            "(+ y (neg x))"
-        );
+        case! { Rule::AddNeg, Rules::all(), |k, x, y, z| x + (-y) => "(- x y)", "(+ x (neg y))" }
+        case! { Rule::AddNeg, Rules::all(), |k, x, y, z| (-x) + y => "(- y x)", "(+ y (neg x))" }
     }
 
     #[test]
     fn sub_neg() {
-        case!(
-            Rule::SubNeg,
-            Rules::all(),
-            |k, x, y, z| x - (-y),
-            "(+ x y)",
-            "(- x (neg y))"
-        );
+        case! { Rule::SubNeg, Rules::all(), |k, x, y, z| x - (-y) => "(+ x y)", "(- x (neg y))" }
     }
 
     #[test]
     fn neg_sub() {
-        case!(
-            Rule::NegSub,
-            Rules::all(),
-            |k, x, y, z| -(x - y),
-            "(- y x)",
-            "(neg (- x y))"
-        );
+        case! { Rule::NegSub, Rules::all(), |k, x, y, z| -(x - y) => "(- y x)", "(neg (- x y))" }
     }
 
     #[test]
     fn sub_const() {
-        case!(
-            Rule::SubConst,
-            Rules::all(),
-            |k, x, y, z| x - k(2.0),
-            "(+ -2 x)",
-            "(- x 2)"
-        );
+        case! { Rule::SubConst, Rules::all(), |k, x, y, z| x - k(2.0) => "(+ -2 x)", "(- x 2)" }
     }
 
     #[test]
     fn factor() {
         let all = Rules::all();
-        case!(
-            Rule::Factor,
-            all,
-            |k, x, y, z| k(2.0) * x + k(2.0) * y,
-            "(* 2 (+ x y))",
-            "(+ (* 2 x) (* 2 y))"
-        );
-        case!(
-            Rule::Factor,
-            all,
-            |k, x, y, z| k(2.0) * x + k(-2.0) * y,
-            "(* 2 (- x y))",
-            "(+ (* 2 x) (* -2 y))"
-        );
-        case!(
-            Rule::Factor,
-            all,
-            |k, x, y, z| k(2.0) * x - k(2.0) * y,
-            "(* 2 (- x y))",
-            "(- (* 2 x) (* 2 y))"
-        );
-        case!(
-            Rule::Factor,
-            all,
-            |k, x, y, z| k(2.0) * x - k(-2.0) * y,
-            "(* 2 (+ x y))",
-            "(- (* 2 x) (* -2 y))"
-        );
+        case! { Rule::Factor, all, |k, x, y, z| k(2.0) * x + k(2.0) * y
+        => "(* 2 (+ x y))", "(+ (* 2 x) (* 2 y))" }
+        case! { Rule::Factor, all, |k, x, y, z| k(2.0) * x + k(-2.0) * y
+        => "(* 2 (- x y))", "(+ (* 2 x) (* -2 y))" }
+        case! { Rule::Factor, all, |k, x, y, z| k(2.0) * x - k(2.0) * y
+        => "(* 2 (- x y))", "(- (* 2 x) (* 2 y))" }
+        case! { Rule::Factor, all, |k, x, y, z| k(2.0) * x - k(-2.0) * y
+        => "(* 2 (+ x y))", "(- (* 2 x) (* -2 y))" }
     }
 
     #[test]
     fn sqrt_square() {
-        case!(
-            Rule::SqrtSquare,
-            Rules::all(),
-            |k, x, y, z| (y * y).sqrt(),
-            "(abs y)",
-            "(sqrt (* y y))"
-        );
+        case! { Rule::SqrtSquare, Rules::all(), |k, x, y, z| (y * y).sqrt()
+        => "(abs y)", "(sqrt (* y y))" }
     }
 
     #[test]
     fn square_sqrt() {
-        case!(
-            Rule::SquareSqrt,
-            Rules::all(),
-            |k, x, y, z| x.sqrt() * x.sqrt(),
-            "x",
-            "(* (sqrt x) (sqrt x))"
-        );
+        case! { Rule::SquareSqrt, Rules::all(), |k, x, y, z| x.sqrt() * x.sqrt()
+        => "x", "(* (sqrt x) (sqrt x))" }
     }
 
     #[test]
     fn abs_redundant() {
         let all = Rules::all();
-        case!(
-            Rule::AbsRedundant,
-            all,
-            |k, x, y, z| (-y).abs(),
-            "(abs y)",
-            "(abs (neg y))"
-        );
-        case!(
-            Rule::AbsRedundant,
-            all,
-            |k, x, y, z| y.abs().abs(),
-            "(abs y)",
-            "(abs (abs y))"
-        );
-        case!(
-            Rule::AbsRedundant,
-            all,
-            |k, x, y, z| x.sqrt().abs(),
-            "(sqrt x)",
-            "(abs (sqrt x))"
-        );
-        case!(
-            Rule::AbsRedundant,
-            all,
-            |k, x, y, z| (y * y).abs(),
-            "(* y y)",
-            "(abs (* y y))"
-        );
+        case! { Rule::AbsRedundant, all, |k, x, y, z| (-y).abs() => "(abs y)", "(abs (neg y))" }
+        case! { Rule::AbsRedundant, all, |k, x, y, z| y.abs().abs() => "(abs y)", "(abs (abs y))" }
+        case! { Rule::AbsRedundant, all, |k, x, y, z| x.sqrt().abs()
+        => "(sqrt x)", "(abs (sqrt x))" }
+        case! { Rule::AbsRedundant, all, |k, x, y, z| (y * y).abs() => "(* y y)", "(abs (* y y))" }
     }
 
     #[test]
     fn min_max_self() {
         let all = Rules::all();
-        case!(
-            Rule::MinMaxSelf,
-            all,
-            |k, x, y, z| (x * y).min(y * x),
-            "(* x y)",
-            "(min (* x y) (* x y))"
-        );
-        case!(
-            Rule::MinMaxSelf,
-            all,
-            |k, x, y, z| (x * y).max(y * x),
-            "(* x y)",
-            "(max (* x y) (* x y))"
-        );
+        case! { Rule::MinMaxSelf, all, |k, x, y, z| (x * y).min(y * x)
+        => "(* x y)", "(min (* x y) (* x y))" }
+        case! { Rule::MinMaxSelf, all, |k, x, y, z| (x * y).max(y * x)
+        => "(* x y)", "(max (* x y) (* x y))" }
     }
 
     #[test]
@@ -832,7 +591,7 @@ mod tests {
         // in a `case!` above.
         let source = include_str!("simplify.rs");
         for rule in Rule::ALL {
-            let needle = format!("case!(Rule::{rule:?},");
+            let needle = format!("case! {{ Rule::{rule:?},");
             assert!(source.contains(&needle), "no test case for {rule:?}");
         }
     }
