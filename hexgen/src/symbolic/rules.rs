@@ -37,6 +37,9 @@ pub enum Rule {
     /// `c1·(c2·x) → (c1c2)·x`, `c1·(c2/x) → (c1c2)/x`, and the same for
     /// sums: `c1 ± (c2 ± x)` with the constants added.
     ConstAssoc,
+    /// `(c·x)·y → c·(x·y)`, `(c·x)/y → c·(x/y)`, `x/(c·y) → (1/c)·(x/y)`:
+    /// constants move out of products, where they meet and fold.
+    ConstOut,
     /// `(−x)·(−y) → x·y`, `(−x)/(−y) → x/y`.
     NegProduct,
     /// `(−x)·y → −(x·y)`, `(−x)/y`, `x/(−y) → −(x/y)`: negations move out,
@@ -65,7 +68,7 @@ pub enum Rule {
 }
 
 impl Rule {
-    pub const COUNT: usize = 23;
+    pub const COUNT: usize = 24;
 
     /// Every rule, in declaration order.
     pub const ALL: [Rule; Rule::COUNT] = [
@@ -80,6 +83,7 @@ impl Rule {
         Rule::ZeroDiv,
         Rule::DivConst,
         Rule::ConstAssoc,
+        Rule::ConstOut,
         Rule::NegProduct,
         Rule::NegOut,
         Rule::NegConst,
@@ -99,7 +103,12 @@ impl Rule {
     pub fn keeps_rounding(self) -> bool {
         !matches!(
             self,
-            Rule::DivConst | Rule::ConstAssoc | Rule::Factor | Rule::SqrtSquare | Rule::SquareSqrt
+            Rule::DivConst
+                | Rule::ConstAssoc
+                | Rule::ConstOut
+                | Rule::Factor
+                | Rule::SqrtSquare
+                | Rule::SquareSqrt
         )
     }
 

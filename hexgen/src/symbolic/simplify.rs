@@ -195,6 +195,19 @@ impl Builder {
                     return x;
                 }
             }
+            // (c·x)·y → c·(x·y)
+            let scaled = match (self.scaled(a), self.scaled(b)) {
+                (Some(cx), _) => Some((cx, b)),
+                (None, Some(cy)) => Some((cy, a)),
+                (None, None) => None,
+            };
+            if let Some(((c, x), y)) = scaled {
+                if self.fire(Rule::ConstOut) {
+                    let p = self.mul(x, y);
+                    let c = self.constant(c);
+                    return self.mul(c, p);
+                }
+            }
         }
         self.intern(Node::Mul(a, b))
     }
@@ -221,6 +234,21 @@ impl Builder {
         }
         if a == b && self.fire(Rule::DivSelf) {
             return self.constant(1.0);
+        }
+        if self.konst(a).is_none() {
+            // (c·x)/y → c·(x/y),  x/(c·y) → (1/c)·(x/y)
+            let scaled = match (self.scaled(a), self.scaled(b)) {
+                (Some((c, x)), _) => Some((c, x, b)),
+                (None, Some((c, y))) if (1.0 / c).is_finite() => Some((1.0 / c, a, y)),
+                _ => None,
+            };
+            if let Some((c, x, y)) = scaled {
+                if self.fire(Rule::ConstOut) {
+                    let q = self.div(x, y);
+                    let c = self.constant(c);
+                    return self.mul(c, q);
+                }
+            }
         }
         match (self.konst(a), self.neg_of(a), self.neg_of(b)) {
             (Some(c), _, Some(y)) if self.fire(Rule::NegConst) => {
@@ -467,6 +495,19 @@ mod tests {
         => "(- 4 x)", "(- 5 (+ 1 x))" }
         case! { Rule::ConstAssoc, all, |k, x, y, z| k(5.0) - (k(1.0) - x)
         => "(+ 4 x)", "(- 5 (- 1 x))" }
+    }
+
+    #[test]
+    fn const_out() {
+        let all = Rules::all();
+        case! { Rule::ConstOut, all, |k, x, y, z| (k(2.0) * x) * y
+        => "(* 2 (* x y))", "(* y (* 2 x))" }
+        case! { Rule::ConstOut, all, |k, x, y, z| (k(2.0) * x) * (k(3.0) * y)
+        => "(* 6 (* x y))", "(* (* 2 x) (* 3 y))" }
+        case! { Rule::ConstOut, all, |k, x, y, z| (k(2.0) * x) / y
+        => "(* 2 (/ x y))", "(/ (* 2 x) y)" }
+        case! { Rule::ConstOut, all, |k, x, y, z| x / (k(4.0) * y)
+        => "(* 0.25 (/ x y))", "(/ x (* 4 y))" }
     }
 
     #[test]
