@@ -8,6 +8,23 @@
 //! in a deterministic topological order, which is emitted as Rust,
 //! interpreted by a [`Program`], and counted by [`OpCounts`].
 //!
+//! Choices:
+//! - Subtraction is a node (`Sub`), not `Add` + `Neg`: it is one operation
+//!   and reads as written when emitted. `x − c` is written `(−c) + x`, so a
+//!   constant offset has one form.
+//! - Constants are finite and stored by their bits, with `-0.0` as `0.0`
+//!   (see [`Constant`]). A fold whose value would be NaN or infinite is not
+//!   done: the operation stays and computes it at run time, as `f64` would.
+//! - Commutative operands (`+`, `×`, `min`, `max`) are ordered: a constant
+//!   first, else the older node first; so `a + b` and `b + a` are one node.
+//! - The rules assume finite operands and non-zero divisors (`x/x → 1`,
+//!   `0/x → 0`, `x·0 → 0`, `x − x → 0`), which the models guarantee at a
+//!   valid state; the checks reject the others. With [`Rules::exact`] the
+//!   interpreter gives the model over `f64`'s results bit for bit (up to
+//!   the sign of a zero); the other rules change last bits only.
+//! - Node ids follow creation order and a [`Dag`] keeps it, so the same
+//!   model always gives the same `Dag`: no hash-map order reaches it.
+//!
 //! ```
 //! use hexgen::model::Scalar;
 //! use hexgen::symbolic::{Expr, Graph, Program};

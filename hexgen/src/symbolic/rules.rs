@@ -55,6 +55,9 @@ pub enum Rule {
     NegSub,
     /// `x − c → (−c) + x`: one form for a constant offset.
     SubConst,
+    /// Like terms: `c·x ± d·x → (c ± d)·x`, with `x` as `1·x` (so `x + x →
+    /// 2·x`, `c·x − x → (c − 1)·x`).
+    Collect,
     /// `c·x ± c·y → c·(x ± y)`, `c·x ± (−c)·y → c·(x ∓ y)`.
     Factor,
     /// `√(x·x) → |x|`.
@@ -68,7 +71,7 @@ pub enum Rule {
 }
 
 impl Rule {
-    pub const COUNT: usize = 24;
+    pub const COUNT: usize = 25;
 
     /// Every rule, in declaration order.
     pub const ALL: [Rule; Rule::COUNT] = [
@@ -91,6 +94,7 @@ impl Rule {
         Rule::SubNeg,
         Rule::NegSub,
         Rule::SubConst,
+        Rule::Collect,
         Rule::Factor,
         Rule::SqrtSquare,
         Rule::SquareSqrt,
@@ -106,6 +110,7 @@ impl Rule {
             Rule::DivConst
                 | Rule::ConstAssoc
                 | Rule::ConstOut
+                | Rule::Collect
                 | Rule::Factor
                 | Rule::SqrtSquare
                 | Rule::SquareSqrt

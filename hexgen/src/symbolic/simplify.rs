@@ -32,6 +32,25 @@ impl Builder {
         }
     }
 
+    /// `id` as a term `c·x` of a sum: `(c, x)` if it is scaled, else `(1, id)`.
+    fn term(&self, id: NodeId) -> (f64, NodeId) {
+        self.scaled(id).unwrap_or((1.0, id))
+    }
+
+    /// `(c ± d)·x` if `a = c·x` and `b = d·x` are like terms.
+    fn collect(&mut self, a: NodeId, b: NodeId, plus: bool) -> Option<NodeId> {
+        if self.konst(a).is_some() || self.konst(b).is_some() {
+            return None;
+        }
+        let ((c, x), (d, y)) = (self.term(a), self.term(b));
+        let sum = if plus { c + d } else { c - d };
+        if x != y || !sum.is_finite() || !self.fire(Rule::Collect) {
+            return None;
+        }
+        let sum = self.constant(sum);
+        Some(self.mul(sum, x))
+    }
+
     /// `c ∘ x` for `Add`, `Sub`, `Mul`, `Div` nodes whose first operand is a
     /// constant.
     fn const_first(&self, id: NodeId) -> Option<(Node, f64, NodeId)> {
@@ -75,6 +94,9 @@ impl Builder {
                     self.sub(s, y)
                 };
             }
+        }
+        if let Some(like) = self.collect(a, b, true) {
+            return like;
         }
         if let (Some((c, x)), Some((d, y))) = (self.scaled(a), self.scaled(b)) {
             if (c == d || c == -d) && self.fire(Rule::Factor) {
@@ -127,6 +149,9 @@ impl Builder {
                     self.add(s, y)
                 };
             }
+        }
+        if let Some(like) = self.collect(a, b, false) {
+            return like;
         }
         if let (Some((c, x)), Some((d, y))) = (self.scaled(a), self.scaled(b)) {
             if (c == d || c == -d) && self.fire(Rule::Factor) {
@@ -446,10 +471,11 @@ mod tests {
 
     #[test]
     fn sub_self() {
-        case! { Rule::SubSelf, Rules::all(), |k, x, y, z| x * y - y * x
-        => "0", "(- (* x y) (* x y))" }
+        // Collect would also find it, as (1 − 1)·x.
+        let base = Rules::all().without(Rule::Collect);
+        case! { Rule::SubSelf, base, |k, x, y, z| x * y - y * x => "0", "(- (* x y) (* x y))" }
         // x + (−x) reaches it through AddNeg.
-        case! { Rule::SubSelf, Rules::all(), |k, x, y, z| z + -z => "0", "(- z z)" }
+        case! { Rule::SubSelf, base, |k, x, y, z| z + -z => "0", "(- z z)" }
     }
 
     #[test]
@@ -559,6 +585,21 @@ mod tests {
     #[test]
     fn sub_const() {
         case! { Rule::SubConst, Rules::all(), |k, x, y, z| x - k(2.0) => "(+ -2 x)", "(- x 2)" }
+    }
+
+    #[test]
+    fn collect() {
+        let all = Rules::all();
+        case! { Rule::Collect, all, |k, x, y, z| y + y => "(* 2 y)", "(+ y y)" }
+        case! { Rule::Collect, all, |k, x, y, z| k(3.0) * y + y => "(* 4 y)", "(+ y (* 3 y))" }
+        case! { Rule::Collect, all, |k, x, y, z| k(3.0) * y - y => "(* 2 y)", "(- (* 3 y) y)" }
+        case! { Rule::Collect, all, |k, x, y, z| y - k(3.0) * y => "(* -2 y)", "(- y (* 3 y))" }
+        case! { Rule::Collect, all, |k, x, y, z| k(3.0) * y + k(0.5) * y
+        => "(* 3.5 y)", "(+ (* 3 y) (* 0.5 y))" }
+        // Terms that cancel leave nothing (Factor would also find it, by y − y).
+        let base = all.without(Rule::Factor);
+        case! { Rule::Collect, base, |k, x, y, z| k(3.0) * y + k(-3.0) * y
+        => "0", "(+ (* 3 y) (* -3 y))" }
     }
 
     #[test]
