@@ -5,8 +5,17 @@
 //! emits. The geometry's numbers enter as constants, so every term that is
 //! zero for this robot vanishes as the graph is built.
 
+mod ddm;
+mod idm;
+mod leg;
+mod platform;
+mod robot;
 mod scalar;
+mod solve;
+mod vector;
 
+pub use ddm::ddm;
+pub use idm::idm;
 pub use scalar::Scalar;
 
 use crate::geometry::Geometry;
