@@ -24,7 +24,7 @@ pub fn ddm<S: Scalar>(geometry: &Geometry, input: &DdmIn<S>) -> DdmOut<S> {
     let bias = robot.platform.wrench(motion, moment, None);
     let mut rhs = bias.map(|x| -x);
 
-    let legs: [(LegPose<S>, LegRates<S>); 6] = std::array::from_fn(|i| {
+    let legs: [(LegPose<S>, LegAccel<S>); 6] = std::array::from_fn(|i| {
         let leg = &robot.legs[i];
         let pose = LegPose::new(leg, motion.position, &motion.rotation);
         let rates = LegRates::new(&pose, motion.velocity, motion.angular_velocity);
@@ -45,7 +45,7 @@ pub fn ddm<S: Scalar>(geometry: &Geometry, input: &DdmIn<S>) -> DdmOut<S> {
             pose.r,
             &to_base(&pose, &inertia_at_joint(leg, &pose)),
         );
-        (pose, rates)
+        (pose, accel)
     });
 
     let (x, conditioning) = ldlt_solve(&mass, rhs);
@@ -54,10 +54,10 @@ pub fn ddm<S: Scalar>(geometry: &Geometry, input: &DdmIn<S>) -> DdmOut<S> {
     DdmOut {
         acceleration: a,
         angular_acceleration: alpha,
-        joint_accelerations: legs.each_ref().map(|(pose, rates)| {
-            let a_b = add(add(a, cross(alpha, pose.r)), rates.centripetal);
-            LegAccel::new(pose, rates, a_b).qdd
-        }),
+        // a_B = ω×(ω×r) + (a + α×r): shift the zero-acceleration leg motion.
+        joint_accelerations: legs
+            .each_ref()
+            .map(|(pose, accel)| accel.shifted(pose, add(a, cross(alpha, pose.r)))),
         checks: Checks {
             leg_lengths: legs.each_ref().map(|(pose, _)| pose.length),
             u_joint_sines: legs.each_ref().map(|(pose, _)| pose.sine),

@@ -8,7 +8,8 @@
 
 use super::Scalar;
 use super::vector::{
-    Vec3, add, affine, combo, cross, cross_k, dot, dot_k, mat_k, rotate_k, scale, scale_k, sub,
+    Vec3, add, affine, combo, cross, cross_k, dot, dot_k, k_cross, mat_k, rotate_k, scale, scale_k,
+    sub,
 };
 use crate::geometry::Leg;
 
@@ -101,8 +102,7 @@ impl<S: Scalar> LegPose<S> {
         let length = dot(l, l).sqrt();
         let inv_length = S::constant(1.0) / length;
         let u = scale(inv_length, l);
-        // n = s × u, with s constant.
-        let n = cross_k(u, leg.u_axis).map(|x| -x);
+        let n = k_cross(leg.u_axis, u);
         let sine = dot(n, n).sqrt();
         let inv_sine = S::constant(1.0) / sine;
         let sigma = dot_k(leg.u_axis, u);
@@ -157,13 +157,13 @@ impl<S: Scalar> LegRates<S> {
         let qd2 = -(vy * pose.inv_length);
         let qd = [rho * pose.inv_sine, qd2, vu];
         let spin = pose.kappa * rho;
-        let l = pose.length;
+        let l_spin = pose.length * spin;
         // J̇ q̇ = ℓ q̇1 q̇2 (s×w)×u + ℓ ω_c×(ω_c×u) + 2 q̇3 ω_c×u, with
         // (s×w)×u = σ w and ω_c×u = u̇ = (ρ, −q̇2, 0).
         let coriolis = [
-            S::constant(2.0) * (l * spin * qd2 + vu * rho),
-            l * spin * rho - S::constant(2.0) * vu * qd2,
-            -(l * (rho * rho + qd2 * qd2)),
+            S::constant(2.0) * (l_spin * qd2 + vu * rho),
+            l_spin * rho - S::constant(2.0) * vu * qd2,
+            -(pose.length * (rho * rho + qd2 * qd2)),
         ];
         LegRates {
             qd,
@@ -180,6 +180,8 @@ impl<S: Scalar> LegRates<S> {
 pub struct LegAccel<S> {
     /// `a_B`, leg frame.
     a_b: Vec3<S>,
+    /// `J q̈ = a_B − J̇ q̇`, leg frame.
+    x: Vec3<S>,
     /// `[q̈1, q̈2, q̈3] = J⁻¹ (a_B − J̇ q̇)`.
     pub qdd: [S; 3],
     /// `ω̇_c = q̈1 s + q̈2 w + q̇1 q̇2 s×w`, leg frame.
@@ -190,21 +192,33 @@ impl<S: Scalar> LegAccel<S> {
     pub fn new(pose: &LegPose<S>, rates: &LegRates<S>, a_b: Vec3<S>) -> Self {
         let a_b = pose.to_leg(a_b);
         let x = sub(a_b, rates.coriolis);
-        let along_w = x[0] * pose.inv_length; // |n| q̈1
-        let qdd2 = -(x[1] * pose.inv_length);
+        let (qdd, along_w) = joint_accelerations(pose, x);
         let qd2 = rates.qd[1];
         // s×w = σ y − |n| u.
         let omega_dot = [
-            qdd2,
+            qdd[1],
             along_w + rates.omega[2] * qd2,
             pose.kappa * along_w - rates.rho * qd2,
         ];
         LegAccel {
             a_b,
-            qdd: [along_w * pose.inv_sine, qdd2, x[2]],
+            x,
+            qdd,
             omega_dot,
         }
     }
+
+    /// `q̈` when `a_B` is larger by `delta` (F0): `J q̈` grows by `Qᵀ delta`.
+    pub fn shifted(&self, pose: &LegPose<S>, delta: Vec3<S>) -> [S; 3] {
+        joint_accelerations(pose, add(self.x, pose.to_leg(delta))).0
+    }
+}
+
+/// `q̈ = J⁻¹` of `x = J q̈` (leg frame), and `|n| q̈1`.
+fn joint_accelerations<S: Scalar>(pose: &LegPose<S>, x: Vec3<S>) -> ([S; 3], S) {
+    let along_w = x[0] * pose.inv_length;
+    let qdd = [along_w * pose.inv_sine, -(x[1] * pose.inv_length), x[2]];
+    (qdd, along_w)
 }
 
 /// What the leg's own motion asks of its joints, seen from the platform.

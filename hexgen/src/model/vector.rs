@@ -92,6 +92,15 @@ pub fn cross_k<S: Scalar>(v: Vec3<S>, k: [f64; 3]) -> Vec3<S> {
     ]
 }
 
+/// `k × v` for a constant `k`.
+pub fn k_cross<S: Scalar>(k: [f64; 3], v: Vec3<S>) -> Vec3<S> {
+    [
+        combo([(k[1], v[2]), (-k[2], v[1])]),
+        combo([(k[2], v[0]), (-k[0], v[2])]),
+        combo([(k[0], v[1]), (-k[1], v[0])]),
+    ]
+}
+
 /// `m v` for a constant matrix `m`.
 pub fn mat_k<S: Scalar>(m: &[[f64; 3]; 3], v: Vec3<S>) -> Vec3<S> {
     m.map(|row| dot_k(row, v))
