@@ -267,8 +267,35 @@ thread_local! {
     static OPS: RefCell<Ops> = RefCell::new(Ops::default());
 }
 
-fn count(f: impl FnOnce(&mut Ops)) -> Counted {
-    OPS.with(|ops| f(&mut ops.borrow_mut()));
+/// The kinds of operation [`Ops`] tallies.
+#[derive(Clone, Copy)]
+enum Op {
+    Add,
+    Mul,
+    Div,
+    Neg,
+    Sqrt,
+    Sign,
+    Trig,
+    Other,
+}
+
+/// Tallies one operation; its result is unknown work.
+fn count(op: Op) -> Counted {
+    OPS.with(|ops| {
+        let mut ops = ops.borrow_mut();
+        let field = match op {
+            Op::Add => &mut ops.add,
+            Op::Mul => &mut ops.mul,
+            Op::Div => &mut ops.div,
+            Op::Neg => &mut ops.neg,
+            Op::Sqrt => &mut ops.sqrt,
+            Op::Sign => &mut ops.sign,
+            Op::Trig => &mut ops.trig,
+            Op::Other => &mut ops.other,
+        };
+        *field += 1;
+    });
     Counted::Var
 }
 
@@ -286,8 +313,8 @@ impl Add for Counted {
     fn add(self, other: Counted) -> Counted {
         match (self, other) {
             (Const(a), Const(b)) => Const(a + b),
-            (Const(z), x) | (x, Const(z)) if z == 0.0 => x,
-            _ => count(|o| o.add += 1),
+            (Const(0.0), x) | (x, Const(0.0)) => x,
+            _ => count(Op::Add),
         }
     }
 }
@@ -297,9 +324,9 @@ impl Sub for Counted {
     fn sub(self, other: Counted) -> Counted {
         match (self, other) {
             (Const(a), Const(b)) => Const(a - b),
-            (x, Const(z)) if z == 0.0 => x,
-            (Const(z), x) if z == 0.0 => -x,
-            _ => count(|o| o.add += 1),
+            (x, Const(0.0)) => x,
+            (Const(0.0), x) => -x,
+            _ => count(Op::Add),
         }
     }
 }
@@ -309,10 +336,10 @@ impl Mul for Counted {
     fn mul(self, other: Counted) -> Counted {
         match (self, other) {
             (Const(a), Const(b)) => Const(a * b),
-            (Const(z), _) | (_, Const(z)) if z == 0.0 => Const(0.0),
-            (Const(one), x) | (x, Const(one)) if one == 1.0 => x,
-            (Const(m), x) | (x, Const(m)) if m == -1.0 => -x,
-            _ => count(|o| o.mul += 1),
+            (Const(0.0), _) | (_, Const(0.0)) => Const(0.0),
+            (Const(1.0), x) | (x, Const(1.0)) => x,
+            (Const(-1.0), x) | (x, Const(-1.0)) => -x,
+            _ => count(Op::Mul),
         }
     }
 }
@@ -322,9 +349,9 @@ impl Div for Counted {
     fn div(self, other: Counted) -> Counted {
         match (self, other) {
             (Const(a), Const(b)) => Const(a / b),
-            (x, Const(one)) if one == 1.0 => x,
-            (Const(z), _) if z == 0.0 => Const(0.0),
-            _ => count(|o| o.div += 1),
+            (x, Const(1.0)) => x,
+            (Const(0.0), _) => Const(0.0),
+            _ => count(Op::Div),
         }
     }
 }
@@ -334,23 +361,23 @@ impl Neg for Counted {
     fn neg(self) -> Counted {
         match self {
             Const(a) => Const(-a),
-            Var => count(|o| o.neg += 1),
+            Var => count(Op::Neg),
         }
     }
 }
 
 impl Counted {
-    fn unary(self, f: fn(f64) -> f64, tally: fn(&mut Ops)) -> Counted {
+    fn unary(self, f: fn(f64) -> f64, op: Op) -> Counted {
         match self {
             Const(a) => Const(f(a)),
-            Var => count(tally),
+            Var => count(op),
         }
     }
 
     fn binary(self, other: Counted, f: fn(f64, f64) -> f64) -> Counted {
         match (self, other) {
             (Const(a), Const(b)) => Const(f(a, b)),
-            _ => count(|o| o.other += 1),
+            _ => count(Op::Other),
         }
     }
 }
@@ -360,13 +387,13 @@ impl Scalar for Counted {
         Const(value)
     }
     fn sqrt(self) -> Self {
-        self.unary(f64::sqrt, |o| o.sqrt += 1)
+        self.unary(f64::sqrt, Op::Sqrt)
     }
     fn sign(self) -> Self {
-        self.unary(|x| Scalar::sign(x), |o| o.sign += 1)
+        self.unary(Scalar::sign, Op::Sign)
     }
     fn abs(self) -> Self {
-        self.unary(f64::abs, |o| o.other += 1)
+        self.unary(f64::abs, Op::Other)
     }
     fn min(self, other: Self) -> Self {
         self.binary(other, f64::min)
@@ -377,11 +404,11 @@ impl Scalar for Counted {
     fn atan2(self, x: Self) -> Self {
         match (self, x) {
             (Const(a), Const(b)) => Const(a.atan2(b)),
-            _ => count(|o| o.trig += 1),
+            _ => count(Op::Trig),
         }
     }
     fn asin(self) -> Self {
-        self.unary(f64::asin, |o| o.trig += 1)
+        self.unary(f64::asin, Op::Trig)
     }
 }
 

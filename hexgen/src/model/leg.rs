@@ -122,7 +122,7 @@ impl<S: Scalar> LegPose<S> {
     }
 
     /// A vector of F0 in the leg frame.
-    pub fn to_leg(&self, v: Vec3<S>) -> Vec3<S> {
+    pub fn in_leg(&self, v: Vec3<S>) -> Vec3<S> {
         [dot(self.w, v), dot(self.y, v), dot(self.u, v)]
     }
 
@@ -151,7 +151,7 @@ pub struct LegRates<S> {
 impl<S: Scalar> LegRates<S> {
     pub fn new(pose: &LegPose<S>, velocity: Vec3<S>, angular_velocity: Vec3<S>) -> Self {
         let omega_r = cross(angular_velocity, pose.r);
-        let [vw, vy, vu] = pose.to_leg(add(velocity, omega_r));
+        let [vw, vy, vu] = pose.in_leg(add(velocity, omega_r));
         // q̇ = J⁻¹ v_B.
         let rho = vw * pose.inv_length;
         let qd2 = -(vy * pose.inv_length);
@@ -190,7 +190,7 @@ pub struct LegAccel<S> {
 
 impl<S: Scalar> LegAccel<S> {
     pub fn new(pose: &LegPose<S>, rates: &LegRates<S>, a_b: Vec3<S>) -> Self {
-        let a_b = pose.to_leg(a_b);
+        let a_b = pose.in_leg(a_b);
         let x = sub(a_b, rates.coriolis);
         let (qdd, along_w) = joint_accelerations(pose, x);
         let qd2 = rates.qd[1];
@@ -210,7 +210,7 @@ impl<S: Scalar> LegAccel<S> {
 
     /// `q̈` when `a_B` is larger by `delta` (F0): `J q̈` grows by `Qᵀ delta`.
     pub fn shifted(&self, pose: &LegPose<S>, delta: Vec3<S>) -> [S; 3] {
-        joint_accelerations(pose, add(self.x, pose.to_leg(delta))).0
+        joint_accelerations(pose, add(self.x, pose.in_leg(delta))).0
     }
 }
 
@@ -370,7 +370,7 @@ mod tests {
             let (h0, h1) = (load(a0), load(a1));
             let lambda = to_base(&pose, &inertia_at_joint(&leg, &pose));
             let da = sub(a1, a0);
-            let predicted = pose.to_leg(std::array::from_fn(|i| dot(lambda[i], da)));
+            let predicted = pose.in_leg(std::array::from_fn(|i| dot(lambda[i], da)));
             for k in 0..3 {
                 let dh = h1[k] - h0[k];
                 assert!(

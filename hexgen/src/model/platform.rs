@@ -83,9 +83,7 @@ impl PlatformConstants {
         let zero = S::constant(0.0);
         let mut a = [[zero; 6]; 6];
         let m = S::constant(self.mass);
-        for k in 0..3 {
-            a[k][k] = m;
-        }
+        (a[0][0], a[1][1], a[2][2]) = (m, m, m);
         let [cx, cy, cz] = moment;
         a[0][4] = cz;
         a[0][5] = -cy;
