@@ -78,8 +78,9 @@ pub struct Checks<S> {
     pub u_joint_sines: [S; 6],
     /// IDM: `min |R_kk| / max |R_kk|` of the 6x6 leg matrix, to compare
     /// with [`limits::PLATFORM_MIN_RCOND`]. DDM: the smallest Cholesky
-    /// pivot of `A_R` over its largest diagonal entry, to compare with
-    /// [`limits::DDM_MIN_PIVOT`].
+    /// pivot of `A_R` (the `d_k` of `A_R = L D Lᵀ`, i.e. the value under
+    /// the Cholesky square root) over its largest diagonal entry, to compare
+    /// with [`limits::DDM_MIN_PIVOT`].
     pub conditioning: S,
 }
 
