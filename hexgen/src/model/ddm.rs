@@ -80,11 +80,12 @@ fn add_leg_inertia<S: Scalar>(a: &mut [[S; 6]; 6], r: Vec3<S>, lambda: &[[S; 3];
         }
     }
     // −r̂ Λ r̂ = (r̂ Λ) r̂ᵀ: row j of r̂ Λ, crossed with r from the left.
+    // Only the components k ≥ j of each cross product are needed.
     for j in 0..3 {
         let row = [c[0][j], c[1][j], c[2][j]];
-        let rr = cross(r, row);
         for k in j..3 {
-            a[3 + j][3 + k] = a[3 + j][3 + k] + rr[k];
+            let (k1, k2) = ((k + 1) % 3, (k + 2) % 3);
+            a[3 + j][3 + k] = a[3 + j][3 + k] + (r[k1] * row[k2] - r[k2] * row[k1]);
         }
     }
 }
