@@ -21,8 +21,7 @@ pub fn ddm<S: Scalar>(geometry: &Geometry, input: &DdmIn<S>) -> DdmOut<S> {
 
     let moment = robot.platform.moment(motion);
     let mut mass = robot.platform.mass_matrix(motion, moment);
-    let bias = robot.platform.wrench(motion, moment, None);
-    let mut rhs = bias.map(|x| -x);
+    let mut rhs = [S::constant(0.0); 6];
 
     let legs: [(LegPose<S>, LegAccel<S>); 6] = std::array::from_fn(|i| {
         let leg = &robot.legs[i];
@@ -48,6 +47,8 @@ pub fn ddm<S: Scalar>(geometry: &Geometry, input: &DdmIn<S>) -> DdmOut<S> {
         (pose, accel)
     });
 
+    let bias = robot.platform.wrench(motion, moment, None);
+    let rhs = std::array::from_fn(|k| rhs[k] - bias[k]);
     let (x, conditioning) = ldlt_solve(&mass, rhs);
     let a = [x[0], x[1], x[2]];
     let alpha = [x[3], x[4], x[5]];
