@@ -4,6 +4,11 @@
 //! `S = symbolic::Expr` they build the expression graph that the generator
 //! emits. The geometry's numbers enter as constants, so every term that is
 //! zero for this robot vanishes as the graph is built.
+//!
+//! [`idm`] and [`ddm`] are built from `leg` (each leg in its own frame:
+//! kinematics, Newton-Euler, inertia at the S joint), `platform` (its wrench
+//! and mass matrix about `p`) and `solve` (straight-line 6x6 MGS QR and LDLᵀ),
+//! over the tiny fixed-size helpers of `vector`.
 
 mod ddm;
 mod idm;
