@@ -4,9 +4,23 @@
 //! `S = symbolic::Expr` they build the expression graph that the generator
 //! emits. The geometry's numbers enter as constants, so every term that is
 //! zero for this robot vanishes as the graph is built.
+//!
+//! [`idm`] and [`ddm`] are built from `leg` (each leg in its own frame:
+//! kinematics, Newton-Euler, inertia at the S joint), `platform` (its wrench
+//! and mass matrix about `p`) and `solve` (straight-line 6x6 MGS QR and LDLᵀ),
+//! over the tiny fixed-size helpers of `vector`.
 
+mod ddm;
+mod idm;
+mod leg;
+mod platform;
+mod robot;
 mod scalar;
+mod solve;
+mod vector;
 
+pub use ddm::ddm;
+pub use idm::idm;
 pub use scalar::Scalar;
 
 use crate::geometry::Geometry;
@@ -69,8 +83,9 @@ pub struct Checks<S> {
     pub u_joint_sines: [S; 6],
     /// IDM: `min |R_kk| / max |R_kk|` of the 6x6 leg matrix, to compare
     /// with [`limits::PLATFORM_MIN_RCOND`]. DDM: the smallest Cholesky
-    /// pivot of `A_R` over its largest diagonal entry, to compare with
-    /// [`limits::DDM_MIN_PIVOT`].
+    /// pivot of `A_R` (the `d_k` of `A_R = L D Lᵀ`, i.e. the value under
+    /// the Cholesky square root) over its largest diagonal entry, to compare
+    /// with [`limits::DDM_MIN_PIVOT`].
     pub conditioning: S,
 }
 
@@ -85,6 +100,8 @@ pub enum Kind {
 impl Checks<f64> {
     /// The first failed check, in the order every engine uses: for each leg
     /// its stroke then its U joint, then the conditioning. A NaN fails.
+    // The comparisons are negated on purpose: a NaN compares false, so fails.
+    #[allow(clippy::neg_cmp_op_on_partial_ord)]
     pub fn verdict(&self, geometry: &Geometry, kind: Kind) -> Result<(), ModelError> {
         for (leg, spec) in geometry.legs.iter().enumerate() {
             let length = self.leg_lengths[leg];
