@@ -12,6 +12,7 @@
 //! and the [`limits`] where a configuration stops being computable.
 
 pub mod engine;
+pub mod expand;
 pub mod geometry;
 pub mod limits;
 pub mod model;

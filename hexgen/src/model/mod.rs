@@ -13,6 +13,7 @@
 mod ddm;
 mod idm;
 mod leg;
+mod numbers;
 mod platform;
 mod robot;
 mod scalar;
@@ -21,6 +22,7 @@ mod vector;
 
 pub use ddm::ddm;
 pub use idm::idm;
+pub use numbers::{Numbers, layout};
 pub use scalar::Scalar;
 
 use crate::geometry::Geometry;
@@ -100,8 +102,6 @@ pub enum Kind {
 impl Checks<f64> {
     /// The first failed check, in the order every engine uses: for each leg
     /// its stroke then its U joint, then the conditioning. A NaN fails.
-    // The comparisons are negated on purpose: a NaN compares false, so fails.
-    #[allow(clippy::neg_cmp_op_on_partial_ord)]
     pub fn verdict(&self, geometry: &Geometry, kind: Kind) -> Result<(), ModelError> {
         for (leg, spec) in geometry.legs.iter().enumerate() {
             let length = self.leg_lengths[leg];
