@@ -6,6 +6,7 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 use crate::geometry::Geometry;
+use crate::limits::ModelError;
 
 /// Pose and twist of the platform: what both models take.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -148,5 +149,88 @@ impl WorkspaceSampler {
             state: self.state(),
             accel: self.acceleration(),
         }
+    }
+}
+
+/// `NonFinite` naming the first key (in `eval.md`'s order) that holds a NaN
+/// or an infinity.
+fn first_non_finite(keys: &[(&'static str, &[f64])]) -> Result<(), ModelError> {
+    match keys
+        .iter()
+        .find(|(_, numbers)| numbers.iter().any(|x| !x.is_finite()))
+    {
+        Some(&(what, _)) => Err(ModelError::NonFinite { what }),
+        None => Ok(()),
+    }
+}
+
+/// `NonFiniteResult` unless every number is finite.
+fn all_finite(numbers: &[&[f64]]) -> Result<(), ModelError> {
+    if numbers
+        .iter()
+        .all(|part| part.iter().all(|x| x.is_finite()))
+    {
+        Ok(())
+    } else {
+        Err(ModelError::NonFiniteResult)
+    }
+}
+
+impl PlatformState {
+    fn keys(&self) -> [(&'static str, &[f64]); 4] {
+        [
+            ("position", &self.position),
+            ("rotation", self.rotation.as_flattened()),
+            ("velocity", &self.velocity),
+            ("angular_velocity", &self.angular_velocity),
+        ]
+    }
+}
+
+impl IdmInput {
+    /// The first check of every engine: each input number is finite.
+    pub fn check_finite(&self) -> Result<(), ModelError> {
+        let [p, r, v, w] = self.state.keys();
+        let accel = &self.accel;
+        first_non_finite(&[
+            p,
+            r,
+            v,
+            w,
+            ("acceleration", &accel.acceleration),
+            ("angular_acceleration", &accel.angular_acceleration),
+        ])
+    }
+}
+
+impl DdmInput {
+    /// The first check of every engine: each input number is finite.
+    pub fn check_finite(&self) -> Result<(), ModelError> {
+        let [p, r, v, w] = self.state.keys();
+        first_non_finite(&[p, r, v, w, ("forces", &self.forces)])
+    }
+}
+
+impl IdmOutput {
+    /// The last check of every engine: each output number is finite.
+    pub fn check_finite(&self) -> Result<(), ModelError> {
+        all_finite(&[
+            &self.forces,
+            self.joint_positions.as_flattened(),
+            self.joint_velocities.as_flattened(),
+            self.joint_accelerations.as_flattened(),
+            self.spherical_forces.as_flattened(),
+        ])
+    }
+}
+
+impl DdmOutput {
+    /// The last check of every engine: each output number is finite.
+    pub fn check_finite(&self) -> Result<(), ModelError> {
+        all_finite(&[
+            &self.accel.acceleration,
+            &self.accel.angular_acceleration,
+            self.joint_accelerations.as_flattened(),
+        ])
     }
 }

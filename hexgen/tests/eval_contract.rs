@@ -123,7 +123,12 @@ fn error_of(value: &Value) -> &str {
 
 #[test]
 fn golden_inputs_reproduce_the_golden_outputs() {
-    for name in ["sample", "asymmetric"] {
+    for (name, engine) in [
+        ("sample", "reference"),
+        ("asymmetric", "reference"),
+        ("sample", "symbolic"),
+        ("asymmetric", "symbolic"),
+    ] {
         for (model, keys) in [
             (
                 "idm",
@@ -144,8 +149,14 @@ fn golden_inputs_reproduce_the_golden_outputs() {
                 ][..],
             ),
         ] {
-            let result = eval(model, &geometry(name), &golden(name, model, "in"));
-            assert_eq!(result.code, 0, "{name}.{model}: {}", result.stderr);
+            let path = geometry(name);
+            let args = ["eval", model, path.to_str().unwrap(), "--engine", engine];
+            let result = run(&args, &golden(name, model, "in"));
+            assert_eq!(
+                result.code, 0,
+                "{name}.{model} ({engine}): {}",
+                result.stderr
+            );
             let expected: Vec<Value> = golden(name, model, "out")
                 .lines()
                 .map(|line| serde_json::from_str(line).unwrap())
@@ -486,22 +497,28 @@ fn exit_status_is_0_1_or_2_as_eval_md_says() {
             assert!(result.stderr.starts_with("error: "), "{}", result.stderr);
         }
     }
-    let result = run(
-        &[
-            "eval",
-            "idm",
-            geometry("sample").to_str().unwrap(),
-            "--engine",
-            "symbolic",
-        ],
-        &format!("{good}\n"),
-    );
-    assert_eq!(result.code, 2);
-    assert!(result.stdout.is_empty());
-    assert!(
-        result
-            .stderr
-            .contains("the symbolic engine is not available yet")
+    // Both engines answer a mix of good and bad lines identically, errors included.
+    let far = good.to_string().replace("0.58", "0.98");
+    let mixed = format!("{good}\n\n{far}\nnot json\n{good}\n");
+    let path = geometry("sample");
+    let by_engine = ["reference", "symbolic"].map(|engine| {
+        run(
+            &["eval", "idm", path.to_str().unwrap(), "--engine", engine],
+            &mixed,
+        )
+    });
+    assert_eq!(by_engine[0].code, 1);
+    assert_eq!(by_engine[1].code, 1);
+    let errors = |run: &Run| {
+        run.lines()
+            .iter()
+            .map(|line| line.get("error").cloned())
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(errors(&by_engine[0]), errors(&by_engine[1]));
+    assert_eq!(
+        errors(&by_engine[0]).iter().filter(|e| e.is_some()).count(),
+        3
     );
 }
 

@@ -1,5 +1,6 @@
 //! Every engine available to the physics checks, built for one geometry.
 
+use hexgen::expand::Interpreted;
 use hexgen::reference::Reference;
 use hexgen::{Engine, Geometry};
 
@@ -13,5 +14,6 @@ pub fn all(geometry: &Geometry) -> Vec<(&'static str, Box<dyn Engine>)> {
             Box::new(SecondFormulation::new(geometry.clone())),
         ),
         ("reference", Box::new(Reference::new(geometry.clone()))),
+        ("symbolic", Box::new(Interpreted::new(geometry.clone()))),
     ]
 }

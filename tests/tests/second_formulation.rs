@@ -1,10 +1,10 @@
-//! The second formulation: against the golden files (Pinocchio's answers),
-//! and its kinematics against geometry.md's definitions of the joint angles.
+//! The second formulation's kinematics against geometry.md's definitions of
+//! the joint angles (its golden-file agreement is in `golden.rs`).
 
 use hexgen::Engine;
 use hexgen::state::WorkspaceSampler;
 use hexgen_tests::dual::Dual;
-use hexgen_tests::physics::{Worst, agreement, golden};
+use hexgen_tests::physics::{Worst, agreement};
 use hexgen_tests::second_formulation::{
     Pose, SecondFormulation, Twist, along_curve, partials, placement, velocities,
 };
@@ -13,22 +13,6 @@ use hexgen_tests::{EXAMPLES, engines, example, flat};
 
 /// The name of the second formulation in [`engines::all`].
 const ORACLE: &str = "second formulation";
-
-#[test]
-fn idm_matches_golden() {
-    for name in EXAMPLES {
-        let worst = golden::idm(&SecondFormulation::new(example(name)), name, 1e-9);
-        eprintln!("second formulation, {name} idm vs golden: worst {worst}");
-    }
-}
-
-#[test]
-fn ddm_matches_golden() {
-    for name in EXAMPLES {
-        let worst = golden::ddm(&SecondFormulation::new(example(name)), name, 1e-9);
-        eprintln!("second formulation, {name} ddm vs golden: worst {worst}");
-    }
-}
 
 fn pose_twist(state: &hexgen::state::PlatformState) -> (Pose<f64>, Twist<f64>) {
     (

@@ -18,6 +18,7 @@ use std::io::{self, BufRead, BufReader, BufWriter, Read, Write};
 use std::path::Path;
 use std::process::ExitCode;
 
+use hexgen::expand::Interpreted;
 use hexgen::reference::Reference;
 use hexgen::{Engine, Geometry};
 use serde::Serialize;
@@ -57,7 +58,7 @@ pub fn run(model: Model, path: &Path, engine: EngineName) -> ExitCode {
 fn choose(name: EngineName, geometry: Geometry) -> Result<Box<dyn Engine>, &'static str> {
     match name {
         EngineName::Reference => Ok(Box::new(Reference::new(geometry))),
-        EngineName::Symbolic => Err("the symbolic engine is not available yet"),
+        EngineName::Symbolic => Ok(Box::new(Interpreted::new(geometry))),
     }
 }
 

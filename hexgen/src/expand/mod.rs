@@ -8,6 +8,10 @@
 //! which index holds which number, so the emitter and the interpreter read
 //! the graph back into the same structs.
 
+mod interpreted;
+
+pub use interpreted::Interpreted;
+
 use crate::geometry::Geometry;
 use crate::model::{self, DdmIn, DdmOut, IdmIn, IdmOut, Kind, Numbers, layout};
 use crate::symbolic::{Dag, Expr, Graph, Rules};

@@ -93,77 +93,20 @@ struct Pose {
     legs: [LegPose; 6],
 }
 
-/// `NonFinite` naming the first key (in `eval.md`'s order) holding a NaN or
-/// an infinity.
-fn check_finite(keys: &[(&'static str, &[f64])]) -> Result<(), ModelError> {
-    match keys
-        .iter()
-        .find(|(_, numbers)| numbers.iter().any(|x| !x.is_finite()))
-    {
-        Some(&(what, _)) => Err(ModelError::NonFinite { what }),
-        None => Ok(()),
-    }
-}
-
-fn check_state_finite(
-    state: &PlatformState,
-    rest: &[(&'static str, &[f64])],
-) -> Result<(), ModelError> {
-    let mut keys: Vec<(&'static str, &[f64])> = vec![
-        ("position", &state.position),
-        ("rotation", state.rotation.as_flattened()),
-        ("velocity", &state.velocity),
-        ("angular_velocity", &state.angular_velocity),
-    ];
-    keys.extend_from_slice(rest);
-    check_finite(&keys)
-}
-
-/// `NonFiniteResult` unless every output number is finite.
-fn check_result(numbers: &[f64]) -> Result<(), ModelError> {
-    if numbers.iter().all(|x| x.is_finite()) {
-        Ok(())
-    } else {
-        Err(ModelError::NonFiniteResult)
-    }
-}
-
 impl Engine for Reference {
     fn idm(&self, input: &IdmInput) -> Result<IdmOutput, ModelError> {
-        check_state_finite(
-            &input.state,
-            &[
-                ("acceleration", &input.accel.acceleration),
-                ("angular_acceleration", &input.accel.angular_acceleration),
-            ],
-        )?;
+        input.check_finite()?;
         let pose = self.legs(&input.state)?;
         let output = idm::idm(&self.geometry, &pose, input)?;
-        check_result(
-            &[
-                &output.forces[..],
-                output.joint_positions.as_flattened(),
-                output.joint_velocities.as_flattened(),
-                output.joint_accelerations.as_flattened(),
-                output.spherical_forces.as_flattened(),
-            ]
-            .concat(),
-        )?;
+        output.check_finite()?;
         Ok(output)
     }
 
     fn ddm(&self, input: &DdmInput) -> Result<DdmOutput, ModelError> {
-        check_state_finite(&input.state, &[("forces", &input.forces)])?;
+        input.check_finite()?;
         let pose = self.legs(&input.state)?;
         let output = ddm::ddm(&self.geometry, &pose, input)?;
-        check_result(
-            &[
-                &output.accel.acceleration[..],
-                &output.accel.angular_acceleration,
-                output.joint_accelerations.as_flattened(),
-            ]
-            .concat(),
-        )?;
+        output.check_finite()?;
         Ok(output)
     }
 }
