@@ -16,6 +16,7 @@ pub mod geometry;
 pub mod limits;
 pub mod model;
 pub mod reference;
+pub mod simulate;
 pub mod state;
 pub mod symbolic;
 

@@ -2,6 +2,7 @@
 
 mod check;
 mod eval;
+mod simulate;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -36,6 +37,26 @@ enum Command {
         #[arg(long, value_enum, default_value_t = EngineName::Reference)]
         engine: EngineName,
     },
+    /// Track a manoeuvre by computed torque; write a CSV and SVG plots.
+    Simulate {
+        /// The controller's model (TOML); also the plant unless --plant.
+        geometry: PathBuf,
+        /// The simulated robot, when it differs from the model (e.g. a payload).
+        #[arg(long)]
+        plant: Option<PathBuf>,
+        /// Length of the manoeuvre (s).
+        #[arg(long, default_value_t = hexgen::simulate::Config::DEFAULT.duration)]
+        duration: f64,
+        /// Plant integration step and controller sample period (s).
+        #[arg(long, default_value_t = hexgen::simulate::Config::DEFAULT.dt)]
+        dt: f64,
+        /// Where simulation.csv and the SVG plots go.
+        #[arg(long, default_value = "simulation")]
+        out: PathBuf,
+        /// Which implementation computes the controller's and the plant's models.
+        #[arg(long, value_enum, default_value_t = EngineName::Reference)]
+        engine: EngineName,
+    },
 }
 
 /// The two dynamic models.
@@ -65,5 +86,20 @@ pub fn run() -> ExitCode {
             geometry,
             engine,
         } => eval::run(model, &geometry, engine),
+        Command::Simulate {
+            geometry,
+            plant,
+            duration,
+            dt,
+            out,
+            engine,
+        } => simulate::run(&simulate::Options {
+            geometry,
+            plant,
+            duration,
+            dt,
+            out,
+            engine,
+        }),
     }
 }

@@ -1,0 +1,264 @@
+//! Closed-loop simulation: computed-torque tracking of a manoeuvre, the
+//! plant integrated on its DDM (`hexgen simulate`).
+//!
+//! ```text
+//!  Manoeuvre ──target(t)──▶ ComputedTorque (controller's IDM) ──τ──▶ Plant (plant's DDM, RKMK4)
+//!      ▲                                 ▲                                  │
+//!      └── t                             └──────────── state (p, R, v, ω) ◀─┘
+//! ```
+//!
+//! Everything runs over `&dyn Engine`, so any implementation of the models
+//! (the reference, the symbolic interpreter, the generated code) can be the
+//! controller's model or the plant. The controller samples at the plant's
+//! step: at each `t_k = k · dt` it computes `τ_k` from the state and the
+//! target, and the plant integrates one step under `τ_k` held constant
+//! (zero-order hold, [`Control::ZeroOrderHold`], what `hexgen simulate`
+//! does). [`Control::Continuous`] instead asks the controller at every RK4
+//! stage, so that the closed loop is one smooth ODE: with a perfect model its
+//! exact solution tracks exactly, and what error remains is the integrator's.
+
+mod controller;
+mod plant;
+mod plot;
+mod record;
+mod rotation;
+mod summary;
+mod trajectory;
+
+pub use controller::{ComputedTorque, Gains, pose_error};
+pub use plant::{ForceLaw, Plant};
+pub use plot::{PLOTS, write_plots};
+pub use record::{CSV_HEADER, write_csv};
+pub use summary::{Report, Summary};
+pub use trajectory::{Manoeuvre, Target, WORKSPACE_FRACTION};
+
+use std::fmt;
+
+use nalgebra::Vector3;
+
+use crate::engine::Engine;
+use crate::geometry::Geometry;
+use crate::limits::ModelError;
+use crate::state::PlatformState;
+
+/// The most steps one run may take (about a day of CPU with the reference
+/// in debug; a guard against a mistyped `--dt`).
+pub const MAX_STEPS: usize = 10_000_000;
+
+/// When the controller updates the forces.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Control {
+    /// Once per plant step, held over the step (a sampled controller).
+    ZeroOrderHold,
+    /// At every RK4 stage (a continuous-time controller).
+    Continuous,
+}
+
+/// How long, how finely, and how stiffly.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Config {
+    /// The manoeuvre's duration `T` (s).
+    pub duration: f64,
+    /// The plant's fixed step and the controller's sample period (s).
+    pub dt: f64,
+    pub gains: Gains,
+    pub control: Control,
+}
+
+impl Config {
+    /// `T = 4 s`, `dt = 1 ms`, [`Gains::DEFAULT`], zero-order hold.
+    pub const DEFAULT: Config = Config {
+        duration: 4.0,
+        dt: 1e-3,
+        gains: Gains::DEFAULT,
+        control: Control::ZeroOrderHold,
+    };
+
+    /// The number of steps, `T / dt`, which must be a whole number from 1
+    /// to [`MAX_STEPS`].
+    pub fn steps(&self) -> Result<usize, String> {
+        let (duration, dt) = (self.duration, self.dt);
+        if !(duration.is_finite() && duration > 0.0) {
+            return Err(format!(
+                "the duration must be a positive number of seconds, not {duration}"
+            ));
+        }
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(format!(
+                "the time step must be a positive number of seconds, not {dt}"
+            ));
+        }
+        let ratio = duration / dt;
+        if ratio > MAX_STEPS as f64 {
+            return Err(format!(
+                "{duration} s at a step of {dt} s is more than {MAX_STEPS} steps"
+            ));
+        }
+        let steps = ratio.round();
+        if steps < 1.0 || (steps - ratio).abs() > 1e-9 * ratio {
+            return Err(format!(
+                "the duration ({duration} s) must be a whole number of time steps ({dt} s)"
+            ));
+        }
+        Ok(steps as usize)
+    }
+}
+
+impl Default for Config {
+    fn default() -> Self {
+        Config::DEFAULT
+    }
+}
+
+/// One robot in the loop: the engine that computes its models and the
+/// geometry it was built from.
+#[derive(Clone, Copy)]
+pub struct Robot<'a> {
+    pub engine: &'a dyn Engine,
+    pub geometry: &'a Geometry,
+}
+
+/// Which side of the loop a model error came from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Part {
+    /// The controller's IDM.
+    Controller,
+    /// The plant's DDM.
+    Plant,
+}
+
+/// A model that refused a state during the run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Failure {
+    /// The (stage) time at which it refused (s).
+    pub time: f64,
+    pub part: Part,
+    pub error: ModelError,
+}
+
+impl fmt::Display for Failure {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let who = match self.part {
+            Part::Controller => "the controller's IDM",
+            Part::Plant => "the plant's DDM",
+        };
+        write!(
+            f,
+            "at t = {:.6} s, {who} refused: {}",
+            self.time, self.error
+        )
+    }
+}
+
+/// Why a run did not finish.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SimulationError {
+    /// The configuration is not usable.
+    Config(String),
+    /// A model refused a state.
+    Model(Failure),
+}
+
+impl fmt::Display for SimulationError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            SimulationError::Config(message) => write!(f, "{message}"),
+            SimulationError::Model(failure) => write!(f, "simulation stopped {failure}"),
+        }
+    }
+}
+
+impl std::error::Error for SimulationError {}
+
+impl From<Failure> for SimulationError {
+    fn from(failure: Failure) -> Self {
+        SimulationError::Model(failure)
+    }
+}
+
+/// The recorded state at one sample time `t_k`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sample {
+    /// `t_k` (s).
+    pub time: f64,
+    /// The plant's state.
+    pub state: PlatformState,
+    /// Tracking error [`pose_error`]: `p − p_ref` (m), `log(R R_refᵀ)` (rad).
+    pub error: [f64; 6],
+    /// The forces the controller commands at `t_k` (N).
+    pub forces: [f64; 6],
+    /// The plant's six leg lengths `|p + R b − A|` (m).
+    pub leg_lengths: [f64; 6],
+}
+
+/// A finished run: one [`Sample`] per `t_k`, `k = 0..=T/dt`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Run {
+    pub config: Config,
+    pub samples: Vec<Sample>,
+    /// The plant's stroke limits `[min, max]` per leg (m).
+    pub strokes: [[f64; 2]; 6],
+}
+
+/// The six leg lengths `|p + R b − A|` of `geometry` at `state`'s pose.
+pub fn leg_lengths(geometry: &Geometry, state: &PlatformState) -> [f64; 6] {
+    let p = Vector3::from(state.position);
+    let r = rotation::matrix(&state.rotation);
+    std::array::from_fn(|i| {
+        let leg = &geometry.legs[i];
+        (p + r * Vector3::from(leg.platform) - Vector3::from(leg.base)).norm()
+    })
+}
+
+/// Tracks [`Manoeuvre::new`]`(controller.geometry, T)` with a
+/// [`ComputedTorque`] over `controller.engine`'s IDM, the plant starting at
+/// rest at the manoeuvre's start (the controller's home) and moving by
+/// `plant.engine`'s DDM.
+pub fn simulate(
+    controller: Robot<'_>,
+    plant: Robot<'_>,
+    config: &Config,
+) -> Result<Run, SimulationError> {
+    let steps = config.steps().map_err(SimulationError::Config)?;
+    let manoeuvre = Manoeuvre::new(controller.geometry, config.duration);
+    let law = ComputedTorque::new(controller.engine, config.gains);
+    let robot = Plant::new(plant.engine);
+    let forces_at = |time: f64, state: &PlatformState| {
+        law.forces(state, &manoeuvre.at(time))
+            .map_err(|error| Failure {
+                time,
+                part: Part::Controller,
+                error,
+            })
+    };
+    let mut state = manoeuvre.at(0.0).state;
+    let mut samples = Vec::with_capacity(steps + 1);
+    for k in 0..=steps {
+        // k·dt rather than a running sum: no drift of the sample times.
+        let time = k as f64 * config.dt;
+        let forces = forces_at(time, &state)?;
+        samples.push(Sample {
+            time,
+            state,
+            error: pose_error(&state, &manoeuvre.at(time).state),
+            forces,
+            leg_lengths: leg_lengths(plant.geometry, &state),
+        });
+        if k == steps {
+            break;
+        }
+        state = match config.control {
+            Control::ZeroOrderHold => {
+                robot.step(time, &state, config.dt, &mut |_, _| Ok(forces))?
+            }
+            Control::Continuous => {
+                robot.step(time, &state, config.dt, &mut |t, s| forces_at(t, s))?
+            }
+        };
+    }
+    Ok(Run {
+        config: *config,
+        samples,
+        strokes: std::array::from_fn(|i| plant.geometry.legs[i].actuator.stroke),
+    })
+}

@@ -1,0 +1,252 @@
+//! The run as SVG plots (plotters): forces, tracking error, leg lengths.
+//!
+//! Each series is drawn from at most [`MAX_POINTS`] samples (every k-th one
+//! and the last), which keeps a 1 kHz run's files small; the curves are
+//! smooth at that scale. Colours are fixed, so the files are deterministic.
+
+use std::io;
+use std::ops::Range;
+use std::path::Path;
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use super::Run;
+
+/// The files [`write_plots`] writes, in its order.
+pub const PLOTS: [&str; 3] = ["forces.svg", "tracking_error.svg", "leg_lengths.svg"];
+
+/// The most points drawn per series.
+pub const MAX_POINTS: usize = 1500;
+
+const SIZE: (u32, u32) = (960, 600);
+
+/// Six distinguishable colours (one per leg, or per axis).
+const COLOURS: [RGBColor; 6] = [
+    RGBColor(31, 119, 180),
+    RGBColor(255, 127, 14),
+    RGBColor(44, 160, 44),
+    RGBColor(214, 39, 40),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+];
+
+/// Writes the three plots of [`PLOTS`] into `dir` (which must exist).
+pub fn write_plots(run: &Run, dir: &Path) -> io::Result<()> {
+    let fail = |e: &dyn std::fmt::Display| io::Error::other(e.to_string());
+    forces(run, &dir.join(PLOTS[0])).map_err(|e| fail(&e))?;
+    tracking_error(run, &dir.join(PLOTS[1])).map_err(|e| fail(&e))?;
+    leg_lengths(run, &dir.join(PLOTS[2])).map_err(|e| fail(&e))?;
+    Ok(())
+}
+
+type Result = std::result::Result<(), Box<dyn std::error::Error>>;
+
+/// One curve: its label and a value per sample.
+struct Curve {
+    label: String,
+    colour: RGBColor,
+    values: Vec<f64>,
+}
+
+/// `(t, value)` of every k-th sample and the last.
+fn thinned(times: &[f64], values: &[f64]) -> Vec<(f64, f64)> {
+    let stride = times.len().div_ceil(MAX_POINTS).max(1);
+    let mut points: Vec<_> = times
+        .iter()
+        .zip(values)
+        .step_by(stride)
+        .map(|(&t, &v)| (t, v))
+        .collect();
+    if (times.len() - 1) % stride != 0 {
+        points.push((times[times.len() - 1], values[values.len() - 1]));
+    }
+    points
+}
+
+/// `[lo, hi]` padded by 5 % (and opened up when flat).
+fn padded(lo: f64, hi: f64) -> Range<f64> {
+    let span = hi - lo;
+    let pad = if span > 0.0 {
+        0.05 * span
+    } else {
+        (1e-3 * lo.abs()).max(1e-9)
+    };
+    (lo - pad)..(hi + pad)
+}
+
+/// Tick labels with as many decimals as the axis needs, or in scientific
+/// notation for a very small range (the errors of a perfect model).
+fn label_format(range: &Range<f64>) -> impl Fn(&f64) -> String + use<> {
+    let step = (range.end - range.start) / 10.0;
+    let decimals = (-step.log10().floor()).max(0.0) as usize;
+    move |v: &f64| {
+        if decimals > 4 {
+            format!("{v:.1e}")
+        } else {
+            format!("{v:.decimals$}")
+        }
+    }
+}
+
+/// One chart of `curves` over time on `area`, with the extra (dashed)
+/// horizontal `lines` (label, value) and a legend.
+fn chart(
+    area: &DrawingArea<SVGBackend<'_>, Shift>,
+    times: &[f64],
+    title: &str,
+    y_label: &str,
+    curves: &[Curve],
+    lines: &[(String, f64)],
+) -> Result {
+    let values = curves
+        .iter()
+        .flat_map(|c| c.values.iter().copied())
+        .chain(lines.iter().map(|&(_, v)| v));
+    let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+        (lo.min(v), hi.max(v))
+    });
+    let y_range = padded(lo, hi);
+    let format = label_format(&y_range);
+    let t_end = times.last().copied().unwrap_or(1.0);
+    let mut chart = ChartBuilder::on(area)
+        .caption(title, ("sans-serif", 22))
+        .margin(14)
+        .x_label_area_size(44)
+        .y_label_area_size(80)
+        .build_cartesian_2d(0.0..t_end, y_range)?;
+    chart
+        .configure_mesh()
+        .x_desc("time (s)")
+        .y_desc(y_label)
+        .y_label_formatter(&format)
+        .label_style(("sans-serif", 14))
+        .axis_desc_style(("sans-serif", 16))
+        .draw()?;
+    for curve in curves {
+        let colour = curve.colour;
+        chart
+            .draw_series(LineSeries::new(
+                thinned(times, &curve.values),
+                colour.stroke_width(2),
+            ))?
+            .label(&curve.label)
+            .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], colour.stroke_width(2)));
+    }
+    for (label, value) in lines {
+        let style = BLACK.stroke_width(1);
+        chart
+            .draw_series(DashedLineSeries::new(
+                [(0.0, *value), (t_end, *value)],
+                8,
+                5,
+                style,
+            ))?
+            .label(label)
+            .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], style));
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 14))
+        .draw()?;
+    Ok(())
+}
+
+fn times(run: &Run) -> Vec<f64> {
+    run.samples.iter().map(|s| s.time).collect()
+}
+
+/// One curve per leg of `value(sample)[leg] · scale`.
+fn per_leg(run: &Run, value: impl Fn(&super::Sample) -> [f64; 6]) -> Vec<Curve> {
+    (0..6)
+        .map(|leg| Curve {
+            label: format!("leg {}", leg + 1),
+            colour: COLOURS[leg],
+            values: run.samples.iter().map(|s| value(s)[leg]).collect(),
+        })
+        .collect()
+}
+
+fn forces(run: &Run, path: &Path) -> Result {
+    let root = SVGBackend::new(path, SIZE).into_drawing_area();
+    root.fill(&WHITE)?;
+    let curves = per_leg(run, |s| s.forces);
+    chart(
+        &root,
+        &times(run),
+        "Actuator forces",
+        "force (N)",
+        &curves,
+        &[],
+    )?;
+    root.present()?;
+    Ok(())
+}
+
+fn tracking_error(run: &Run, path: &Path) -> Result {
+    let root = SVGBackend::new(path, (SIZE.0, SIZE.1 * 3 / 2)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let panels = root.split_evenly((2, 1));
+    let axes = ["x", "y", "z"];
+    let curves = |offset: usize, prefix: &str| -> Vec<Curve> {
+        (0..3)
+            .map(|k| Curve {
+                label: format!("{prefix}{}", axes[k]),
+                colour: COLOURS[k],
+                values: run
+                    .samples
+                    .iter()
+                    .map(|s| s.error[offset + k] * 1e3)
+                    .collect(),
+            })
+            .collect()
+    };
+    let t = times(run);
+    chart(
+        &panels[0],
+        &t,
+        "Tracking error: position p - p_ref",
+        "position error (mm)",
+        &curves(0, ""),
+        &[],
+    )?;
+    chart(
+        &panels[1],
+        &t,
+        "Tracking error: orientation log(R R_ref^T)",
+        "orientation error (mrad)",
+        &curves(3, "about "),
+        &[],
+    )?;
+    root.present()?;
+    Ok(())
+}
+
+fn leg_lengths(run: &Run, path: &Path) -> Result {
+    let root = SVGBackend::new(path, SIZE).into_drawing_area();
+    root.fill(&WHITE)?;
+    let curves = per_leg(run, |s| s.leg_lengths);
+    // One dashed line per distinct stroke end (one pair when the legs agree).
+    let mut ends: Vec<(String, f64)> = Vec::new();
+    for (which, k) in [("stroke min", 0), ("stroke max", 1)] {
+        let mut values: Vec<f64> = run.strokes.iter().map(|s| s[k]).collect();
+        values.sort_by(f64::total_cmp);
+        values.dedup();
+        for v in values {
+            ends.push((format!("{which} {v} m"), v));
+        }
+    }
+    chart(
+        &root,
+        &times(run),
+        "Leg lengths against their strokes",
+        "leg length (m)",
+        &curves,
+        &ends,
+    )?;
+    root.present()?;
+    Ok(())
+}

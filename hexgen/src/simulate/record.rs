@@ -1,0 +1,39 @@
+//! The run as CSV: one row per sample, a fixed header, fixed number formats.
+//!
+//! Time is written with nine decimals (`{:.9}`), every other number with ten
+//! significant digits (`{:.9e}`): the same run always gives the same bytes,
+//! and an error of 1e-12 is as readable as a force of 1e2.
+
+use std::io::{self, Write};
+
+use super::{Run, rotation};
+
+/// The columns: time; the plant's pose (position, roll-pitch-yaw of
+/// `R = Rz Ry Rx`); the tracking error (`p − p_ref`, `log(R R_refᵀ)`); the
+/// six commanded forces; the six leg lengths.
+pub const CSV_HEADER: &str = "time_s,x_m,y_m,z_m,roll_rad,pitch_rad,yaw_rad,\
+error_x_m,error_y_m,error_z_m,error_rx_rad,error_ry_rad,error_rz_rad,\
+force_1_N,force_2_N,force_3_N,force_4_N,force_5_N,force_6_N,\
+length_1_m,length_2_m,length_3_m,length_4_m,length_5_m,length_6_m";
+
+/// Writes [`CSV_HEADER`] and one line per sample.
+pub fn write_csv(run: &Run, mut out: impl Write) -> io::Result<()> {
+    writeln!(out, "{CSV_HEADER}")?;
+    for sample in &run.samples {
+        let rpy = rotation::rpy(&rotation::matrix(&sample.state.rotation));
+        write!(out, "{:.9}", sample.time)?;
+        let numbers = sample
+            .state
+            .position
+            .iter()
+            .chain(&rpy)
+            .chain(&sample.error)
+            .chain(&sample.forces)
+            .chain(&sample.leg_lengths);
+        for x in numbers {
+            write!(out, ",{x:.9e}")?;
+        }
+        writeln!(out)?;
+    }
+    out.flush()
+}

@@ -1,0 +1,129 @@
+//! The few numbers that say how a run went: worst tracking error, largest
+//! force, the legs' range against their strokes.
+
+use std::fmt;
+
+use super::{Control, Run};
+
+/// The extremes of a [`Run`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct Summary {
+    /// `max_k |p − p_ref|` (m) and the time it happens (s).
+    pub max_position_error: (f64, f64),
+    /// `max_k |log(R R_refᵀ)|` (rad) and its time.
+    pub max_orientation_error: (f64, f64),
+    /// The mean error over the samples, per component (m, m, m, rad, rad, rad).
+    pub mean_error: [f64; 6],
+    /// `max |τ|` (N), its leg (0-based) and time.
+    pub max_force: (f64, usize, f64),
+    /// The shortest leg length (m) and its leg.
+    pub min_length: (f64, usize),
+    /// The longest leg length (m) and its leg.
+    pub max_length: (f64, usize),
+    /// The least distance of any leg to its stroke's lower and upper end
+    /// (m; negative when outside, which the models refuse, so never).
+    pub stroke_margins: [f64; 2],
+}
+
+impl Summary {
+    pub fn of(run: &Run) -> Summary {
+        let mut summary = Summary {
+            max_position_error: (0.0, 0.0),
+            max_orientation_error: (0.0, 0.0),
+            mean_error: [0.0; 6],
+            max_force: (0.0, 0, 0.0),
+            min_length: (f64::INFINITY, 0),
+            max_length: (f64::NEG_INFINITY, 0),
+            stroke_margins: [f64::INFINITY; 2],
+        };
+        for sample in &run.samples {
+            let e = &sample.error;
+            let position = (e[0] * e[0] + e[1] * e[1] + e[2] * e[2]).sqrt();
+            let orientation = (e[3] * e[3] + e[4] * e[4] + e[5] * e[5]).sqrt();
+            if position > summary.max_position_error.0 {
+                summary.max_position_error = (position, sample.time);
+            }
+            if orientation > summary.max_orientation_error.0 {
+                summary.max_orientation_error = (orientation, sample.time);
+            }
+            for (mean, x) in summary.mean_error.iter_mut().zip(e) {
+                *mean += x / run.samples.len() as f64;
+            }
+            for leg in 0..6 {
+                let force = sample.forces[leg].abs();
+                if force > summary.max_force.0 {
+                    summary.max_force = (force, leg, sample.time);
+                }
+                let length = sample.leg_lengths[leg];
+                if length < summary.min_length.0 {
+                    summary.min_length = (length, leg);
+                }
+                if length > summary.max_length.0 {
+                    summary.max_length = (length, leg);
+                }
+                let [low, high] = run.strokes[leg];
+                let margins = &mut summary.stroke_margins;
+                margins[0] = margins[0].min(length - low);
+                margins[1] = margins[1].min(high - length);
+            }
+        }
+        summary
+    }
+}
+
+/// Shown by `hexgen simulate`: mm and mrad for the errors.
+pub struct Report<'a> {
+    pub run: &'a Run,
+    pub summary: &'a Summary,
+}
+
+impl fmt::Display for Report<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let (run, s) = (self.run, self.summary);
+        let c = &run.config;
+        let control = match c.control {
+            Control::ZeroOrderHold => "zero-order hold",
+            Control::Continuous => "continuous control",
+        };
+        writeln!(
+            f,
+            "simulated {} s at dt = {} s ({} samples, {control}), gains wn = {:.2} rad/s, zeta = {}",
+            c.duration,
+            c.dt,
+            run.samples.len(),
+            c.gains.natural_frequency,
+            c.gains.damping
+        )?;
+        writeln!(
+            f,
+            "max tracking error: {:.3e} mm (t = {:.3} s), {:.3e} mrad (t = {:.3} s)",
+            s.max_position_error.0 * 1e3,
+            s.max_position_error.1,
+            s.max_orientation_error.0 * 1e3,
+            s.max_orientation_error.1
+        )?;
+        let m = s.mean_error.map(|x| x * 1e3);
+        writeln!(
+            f,
+            "mean tracking error: [{:.3e}, {:.3e}, {:.3e}] mm, [{:.3e}, {:.3e}, {:.3e}] mrad",
+            m[0], m[1], m[2], m[3], m[4], m[5]
+        )?;
+        writeln!(
+            f,
+            "max |force|: {:.2} N (leg {}, t = {:.3} s)",
+            s.max_force.0,
+            s.max_force.1 + 1,
+            s.max_force.2
+        )?;
+        write!(
+            f,
+            "leg lengths: {:.4} m (leg {}) to {:.4} m (leg {}); nearest stroke ends: {:.4} m above min, {:.4} m below max",
+            s.min_length.0,
+            s.min_length.1 + 1,
+            s.max_length.0,
+            s.max_length.1 + 1,
+            s.stroke_margins[0],
+            s.stroke_margins[1]
+        )
+    }
+}
