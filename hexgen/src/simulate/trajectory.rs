@@ -240,11 +240,13 @@ mod tests {
             ]
             .concat();
             assert!(numbers.iter().all(|x| x.abs() < 1e-12), "{t}: {numbers:?}");
-            for k in 0..3 {
-                assert!((s.position[k] - geometry.home.position[k]).abs() < 1e-15);
-                for j in 0..3 {
-                    assert!((s.rotation[k][j] - home[k][j]).abs() < 1e-15);
-                }
+            let pose = s.position.iter().zip(&geometry.home.position);
+            let rotation = s.rotation.as_flattened().iter().zip(home.as_flattened());
+            for (actual, expected) in pose.chain(rotation) {
+                assert!(
+                    (actual - expected).abs() < 1e-15,
+                    "{t}: {actual} vs {expected}"
+                );
             }
         }
     }
