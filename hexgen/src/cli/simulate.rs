@@ -1,13 +1,14 @@
 //! `hexgen simulate`: computed-torque tracking of a manoeuvre, written as a
 //! CSV and three SVG plots, summarized on stdout.
 //!
-//! The controller's model is GEOMETRY; the plant is `--plant` (GEOMETRY by
-//! default). Both run on the `--engine` implementation, chosen in
-//! [`choose`]. Exit status: 0 when the run finished and its files are
-//! written; 1 when a model refused a state during the run, or a file could
-//! not be written; 2 when a geometry file is refused, the engine is not
-//! available, or the duration and step do not fit together (message on
-//! stderr, no file written).
+//! The controller's model is GEOMETRY, and the manoeuvre is planned in its
+//! `[home]` and `[workspace]`; the plant is `--plant` (GEOMETRY by default),
+//! starting at rest at that home. Both run on the `--engine` implementation,
+//! chosen in [`choose`]. Exit status: 0 when the run finished and its files
+//! are written; 1 when a model refused a state during the run (no file is
+//! left behind) or a file could not be written; 2 when a geometry file is
+//! refused, the engine is not available, or the duration and step do not fit
+//! together (message on stderr, no file written).
 
 use std::fs::{self, File};
 use std::io::BufWriter;
@@ -66,6 +67,12 @@ fn simulate(options: &Options) -> Result<(), (u8, String)> {
     config.steps().map_err(|e| (2, e))?;
     let controller_engine = choose(options.engine, &model).map_err(|e| (2, e))?;
     let plant_engine = choose(options.engine, &plant).map_err(|e| (2, e))?;
+    // The output directory and file first: a run can take a while.
+    let out = &options.out;
+    let failed = |what: &Path, e: std::io::Error| (1, format!("{}: {e}", what.display()));
+    fs::create_dir_all(out).map_err(|e| failed(out, e))?;
+    let csv = out.join("simulation.csv");
+    let file = File::create(&csv).map_err(|e| failed(&csv, e))?;
     let run = simulate::simulate(
         Robot {
             engine: controller_engine.as_ref(),
@@ -77,13 +84,11 @@ fn simulate(options: &Options) -> Result<(), (u8, String)> {
         },
         &config,
     )
-    .map_err(|e| (1, e.to_string()))?;
+    .map_err(|e| {
+        drop(fs::remove_file(&csv)); // still empty: leave nothing half-written
+        (1, e.to_string())
+    })?;
 
-    let out = &options.out;
-    let failed = |what: &Path, e: std::io::Error| (1, format!("{}: {e}", what.display()));
-    fs::create_dir_all(out).map_err(|e| failed(out, e))?;
-    let csv = out.join("simulation.csv");
-    let file = File::create(&csv).map_err(|e| failed(&csv, e))?;
     simulate::write_csv(&run, BufWriter::new(file)).map_err(|e| failed(&csv, e))?;
     simulate::write_plots(&run, out).map_err(|e| failed(out, e))?;
 
