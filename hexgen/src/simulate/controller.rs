@@ -37,9 +37,10 @@ pub struct Gains {
 }
 
 impl Gains {
-    /// `ωn = 2π · 4 Hz`, `ζ = 1`: a bandwidth well above the manoeuvre's
-    /// content (≲ 1.5 Hz over 4 s) and far below the sample rate (1 kHz:
-    /// `ωn · dt = 0.025`, so sampling barely shifts the closed-loop poles).
+    /// `ωn = 2π · 4 Hz`, `ζ = 1`: a bandwidth above the manoeuvre's content
+    /// (at most 5 cycles over its duration: 1.25 Hz over 4 s) and far below
+    /// the sample rate (1 kHz: `ωn · dt = 0.025`, so sampling barely shifts
+    /// the closed-loop poles).
     pub const DEFAULT: Gains = Gains {
         natural_frequency: 2.0 * std::f64::consts::PI * 4.0,
         damping: 1.0,

@@ -16,6 +16,14 @@
 //! does). [`Control::Continuous`] instead asks the controller at every RK4
 //! stage, so that the closed loop is one smooth ODE: with a perfect model its
 //! exact solution tracks exactly, and what error remains is the integrator's.
+//!
+//! What a perfect model leaves: under the hold, the plant's acceleration lags
+//! the commanded one by `M⁻¹ τ̇ (t − t_k)` within a step, an error of at most
+//! `max |M⁻¹ τ̇| dt / (2 Kp)`, first order in dt (4.8 µm and 0.016 mrad on
+//! the sample's default 4 s manoeuvre at 1 ms); under continuous control,
+//! the integrator's `O(dt⁴)` (0.2 nm at 1 ms on a 1 s manoeuvre). The tests
+//! (`tests/tests/simulate.rs`) hold both orders and the bias of a payload
+//! the model lacks.
 
 mod controller;
 mod plant;
