@@ -18,8 +18,6 @@ use std::io::{self, BufRead, BufReader, BufWriter, Read, Write};
 use std::path::Path;
 use std::process::ExitCode;
 
-use hexgen::expand::Interpreted;
-use hexgen::reference::Reference;
 use hexgen::{Engine, Geometry};
 use serde::Serialize;
 
@@ -34,13 +32,7 @@ pub fn run(model: Model, path: &Path, engine: EngineName) -> ExitCode {
             return ExitCode::from(2);
         }
     };
-    let engine = match choose(engine, geometry) {
-        Ok(engine) => engine,
-        Err(message) => {
-            eprintln!("error: {message}");
-            return ExitCode::from(2);
-        }
-    };
+    let engine = engine.build(geometry);
     let input = BufReader::new(io::stdin().lock());
     let output = BufWriter::new(io::stdout().lock());
     match serve(model, engine.as_ref(), input, output) {
@@ -51,14 +43,6 @@ pub fn run(model: Model, path: &Path, engine: EngineName) -> ExitCode {
             eprintln!("error: {error}");
             ExitCode::from(1)
         }
-    }
-}
-
-/// The one place where an engine is chosen.
-fn choose(name: EngineName, geometry: Geometry) -> Result<Box<dyn Engine>, &'static str> {
-    match name {
-        EngineName::Reference => Ok(Box::new(Reference::new(geometry))),
-        EngineName::Symbolic => Ok(Box::new(Interpreted::new(geometry))),
     }
 }
 

@@ -8,6 +8,9 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand, ValueEnum};
+use hexgen::expand::Interpreted;
+use hexgen::reference::Reference;
+use hexgen::{Engine, Geometry};
 
 #[derive(Parser)]
 #[command(
@@ -75,6 +78,16 @@ pub enum EngineName {
     Reference,
     /// The interpreter over the expression graph that the generator emits.
     Symbolic,
+}
+
+impl EngineName {
+    /// The one place where an engine is chosen.
+    pub fn build(self, geometry: Geometry) -> Box<dyn Engine> {
+        match self {
+            EngineName::Reference => Box::new(Reference::new(geometry)),
+            EngineName::Symbolic => Box::new(Interpreted::new(geometry)),
+        }
+    }
 }
 
 pub fn run() -> ExitCode {

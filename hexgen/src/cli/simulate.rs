@@ -4,7 +4,7 @@
 //! The controller's model is GEOMETRY, and the manoeuvre is planned in its
 //! `[home]` and `[workspace]`; the plant is `--plant` (GEOMETRY by default),
 //! starting at rest at that home. Both run on the `--engine` implementation,
-//! chosen in [`choose`]. Exit status: 0 when the run finished and its files
+//! chosen by [`EngineName::build`]. Exit status: 0 when the run finished and its files
 //! are written; 1 when a model refused a state during the run (no file is
 //! left behind) or a file could not be written; 2 when a geometry file is
 //! refused, the engine is not available, or the duration and step do not fit
@@ -15,9 +15,8 @@ use std::io::BufWriter;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use hexgen::reference::Reference;
+use hexgen::Geometry;
 use hexgen::simulate::{self, Config, Report, Robot, Summary};
-use hexgen::{Engine, Geometry};
 
 use super::EngineName;
 
@@ -41,14 +40,6 @@ pub fn run(options: &Options) -> ExitCode {
     }
 }
 
-/// The one place where an engine is chosen.
-fn choose(name: EngineName, geometry: &Geometry) -> Result<Box<dyn Engine>, String> {
-    match name {
-        EngineName::Reference => Ok(Box::new(Reference::new(geometry.clone()))),
-        EngineName::Symbolic => Err("the symbolic engine is not available yet".into()),
-    }
-}
-
 fn read(path: &Path) -> Result<Geometry, (u8, String)> {
     Geometry::from_path(path).map_err(|e| (2, e.to_string()))
 }
@@ -65,8 +56,8 @@ fn simulate(options: &Options) -> Result<(), (u8, String)> {
         ..Config::DEFAULT
     };
     config.steps().map_err(|e| (2, e))?;
-    let controller_engine = choose(options.engine, &model).map_err(|e| (2, e))?;
-    let plant_engine = choose(options.engine, &plant).map_err(|e| (2, e))?;
+    let controller_engine = options.engine.build(model.clone());
+    let plant_engine = options.engine.build(plant.clone());
     // The output directory and file first: a run can take a while.
     let out = &options.out;
     let failed = |what: &Path, e: std::io::Error| (1, format!("{}: {e}", what.display()));
