@@ -11,15 +11,19 @@
 //! of the Khalil-Guegan method; they share only the geometry, the state types
 //! and the [`limits`] where a configuration stops being computable.
 
+pub mod builder;
+pub mod emit;
 pub mod engine;
 pub mod expand;
 pub mod geometry;
 pub mod limits;
+pub mod macro_support;
 pub mod model;
 pub mod reference;
 pub mod state;
 pub mod symbolic;
 
+pub use builder::Builder;
 pub use engine::Engine;
 pub use geometry::Geometry;
 pub use limits::ModelError;

@@ -2,6 +2,7 @@
 
 mod check;
 mod eval;
+mod generate;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -36,6 +37,26 @@ enum Command {
         #[arg(long, value_enum, default_value_t = EngineName::Reference)]
         engine: EngineName,
     },
+    /// Write the generated Rust module of a geometry's models.
+    Generate {
+        /// The geometry file (TOML).
+        geometry: PathBuf,
+        /// Write to this file instead of standard output.
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+        /// Where square roots, atan2 and asin come from.
+        #[arg(long, value_enum, default_value_t = MathName::Libm)]
+        math: MathName,
+    },
+}
+
+/// `hexgen::emit::Math` on the command line.
+#[derive(Clone, Copy, ValueEnum)]
+pub enum MathName {
+    /// The `libm` crate (no_std; the crate using the code depends on libm).
+    Libm,
+    /// std's float methods.
+    Std,
 }
 
 /// The two dynamic models.
@@ -65,5 +86,10 @@ pub fn run() -> ExitCode {
             geometry,
             engine,
         } => eval::run(model, &geometry, engine),
+        Command::Generate {
+            geometry,
+            output,
+            math,
+        } => generate::run(&geometry, output.as_deref(), math),
     }
 }

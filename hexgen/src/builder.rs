@@ -1,0 +1,177 @@
+//! `hexgen::Builder`: generate a geometry's module from a build script, in
+//! the style of prost-build.
+//!
+//! ```no_run
+//! // In build.rs's `main`:
+//! hexgen::Builder::new()
+//!     .geometry("geometries/sample.toml")
+//!     .compile()
+//!     .unwrap_or_else(|error| panic!("{error}"));
+//! ```
+//!
+//! writes `$OUT_DIR/sample.rs`, which the crate includes with
+//! `include!(concat!(env!("OUT_DIR"), "/sample.rs"));` to get `pub mod
+//! sample`. The crate depends on `libm` unless `.math(Math::Std)`.
+
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+use crate::emit::{self, Math, Options, Precision};
+use crate::geometry::{Geometry, GeometryError};
+
+/// Generates the modules of geometry files into a directory.
+#[derive(Clone, Debug, Default)]
+pub struct Builder {
+    geometries: Vec<PathBuf>,
+    out_dir: Option<PathBuf>,
+    math: Math,
+    precision: Precision,
+}
+
+/// Why [`Builder::compile`] failed.
+#[derive(Debug)]
+pub enum BuildError {
+    /// A geometry file was refused (its file, line and key are in the error).
+    Geometry(GeometryError),
+    /// Two geometry files would write the same module.
+    SameModule {
+        module: String,
+        first: PathBuf,
+        second: PathBuf,
+    },
+    /// Neither [`Builder::out_dir`] nor `OUT_DIR` (set by Cargo for build
+    /// scripts) says where to write.
+    NoOutDir,
+    /// Writing a module failed.
+    Write {
+        path: PathBuf,
+        error: std::io::Error,
+    },
+}
+
+impl fmt::Display for BuildError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            BuildError::Geometry(error) => write!(f, "{error}"),
+            BuildError::SameModule {
+                module,
+                first,
+                second,
+            } => write!(
+                f,
+                "{} and {} would both generate module `{module}`",
+                first.display(),
+                second.display()
+            ),
+            BuildError::NoOutDir => write!(
+                f,
+                "OUT_DIR is not set: call `.out_dir(…)` outside a build script"
+            ),
+            BuildError::Write { path, error } => {
+                write!(f, "cannot write {}: {error}", path.display())
+            }
+        }
+    }
+}
+
+impl std::error::Error for BuildError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            BuildError::Geometry(error) => Some(error),
+            BuildError::Write { error, .. } => Some(error),
+            _ => None,
+        }
+    }
+}
+
+impl From<GeometryError> for BuildError {
+    fn from(error: GeometryError) -> Self {
+        BuildError::Geometry(error)
+    }
+}
+
+impl Builder {
+    pub fn new() -> Self {
+        Builder::default()
+    }
+
+    /// Adds a geometry file; its module is named after its `name` key
+    /// ([`emit::module_name`]) and written to `<module>.rs`.
+    pub fn geometry(mut self, path: impl AsRef<Path>) -> Self {
+        self.geometries.push(path.as_ref().to_path_buf());
+        self
+    }
+
+    /// Where square roots, `atan2` and `asin` come from ([`Math::Libm`] by default).
+    pub fn math(mut self, math: Math) -> Self {
+        self.math = math;
+        self
+    }
+
+    /// Which float types to emit ([`Precision::Both`] by default).
+    pub fn precision(mut self, precision: Precision) -> Self {
+        self.precision = precision;
+        self
+    }
+
+    /// The directory to write to, instead of `$OUT_DIR`.
+    pub fn out_dir(mut self, dir: impl AsRef<Path>) -> Self {
+        self.out_dir = Some(dir.as_ref().to_path_buf());
+        self
+    }
+
+    /// Reads every geometry, then writes every module; prints
+    /// `cargo:rerun-if-changed` for each file so that Cargo reruns the
+    /// build script when one is edited. Nothing is written if a geometry is
+    /// refused.
+    pub fn compile(self) -> Result<(), BuildError> {
+        let out_dir = match self.out_dir.clone() {
+            Some(dir) => dir,
+            None => std::env::var_os("OUT_DIR")
+                .map(PathBuf::from)
+                .ok_or(BuildError::NoOutDir)?,
+        };
+        let mut modules: Vec<(String, &PathBuf, Geometry)> = Vec::new();
+        for path in &self.geometries {
+            println!("cargo:rerun-if-changed={}", path.display());
+            let geometry = Geometry::from_path(path)?;
+            let module = emit::module_name(&geometry.name);
+            if let Some((_, first, _)) = modules.iter().find(|(m, _, _)| *m == module) {
+                return Err(BuildError::SameModule {
+                    module,
+                    first: (*first).clone(),
+                    second: path.clone(),
+                });
+            }
+            modules.push((module, path, geometry));
+        }
+        for (module, path, geometry) in &modules {
+            let options = Options {
+                math: self.math,
+                precision: self.precision,
+                module_name: Some(module.clone()),
+                source: Some(shown(path)),
+                track: None,
+            };
+            let file = out_dir.join(format!("{module}.rs"));
+            std::fs::write(&file, emit::render(geometry, &options)).map_err(|error| {
+                BuildError::Write {
+                    path: file.clone(),
+                    error,
+                }
+            })?;
+        }
+        Ok(())
+    }
+}
+
+/// `path` as the generated doc names it: relative to the package being
+/// built when it lies under it, so the code does not depend on where the
+/// package sits on disk.
+fn shown(path: &Path) -> String {
+    let manifest = std::env::var_os("CARGO_MANIFEST_DIR").map(PathBuf::from);
+    let relative = manifest
+        .as_deref()
+        .and_then(|dir| path.strip_prefix(dir).ok());
+    relative.unwrap_or(path).display().to_string()
+}

@@ -1,0 +1,224 @@
+//! Rust code for one geometry: a module of flat, straight-line functions.
+//!
+//! [`models`] expands both models of a [`Geometry`] into graphs
+//! ([`crate::expand`], every rule on) and emits, in one module named after
+//! the geometry ([`module_name`]):
+//!
+//! - `pub fn idm(&IdmInput<f64>) -> Result<IdmOutput<f64>, Error>` and
+//!   `pub fn ddm(&DdmInput<f64>) -> Result<DdmOutput<f64>, Error>`, and
+//!   `idm_f32`/`ddm_f32` over `f32` (the same graph, its constants rounded
+//!   to `f32`), as [`Options::precision`] asks;
+//! - the plain structs they take and give, generic over the float type;
+//! - `Error`, and the thresholds of [`crate::limits`] as constants.
+//!
+//! A function body destructures its input into one variable per number,
+//! refuses a non-finite input, computes one `let` per graph node used more
+//! than once (every other node inlined into its user, constants as
+//! literals), runs the checks in the order of
+//! [`Checks::verdict`](crate::model::Checks::verdict), refuses a non-finite
+//! result and returns the output struct. Nothing in it can panic or
+//! allocate, and it needs only `core`; square roots, `atan2` and `asin` go
+//! through [`Math`]. The same geometry and options always give the same
+//! tokens: names follow the graph's order (`x0, x1, …`), no hash map is
+//! iterated.
+
+mod expr;
+mod float;
+mod items;
+mod lower;
+mod model;
+mod name;
+
+pub use name::module_name;
+
+use std::path::PathBuf;
+
+use proc_macro2::TokenStream;
+use quote::{format_ident, quote};
+
+use crate::expand;
+use crate::geometry::Geometry;
+use crate::symbolic::{Dag, Node, OpCounts, Rules};
+use float::Float;
+
+/// Where square roots, `atan2` and `asin` come from. `abs`, `min` and `max`
+/// are methods of `core` either way.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Math {
+    /// `::libm::sqrt`, `::libm::atan2`, `::libm::asin` (and `sqrtf`, …
+    /// for `f32`): the crate using the code depends on `libm`, a `no_std`
+    /// crate, so the code runs on firmware without `std`.
+    #[default]
+    Libm,
+    /// The inherent methods `x.sqrt()`, `y.atan2(x)`, `x.asin()`: no
+    /// dependency, but they need `std`.
+    Std,
+}
+
+/// Which float types the functions are emitted for.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Precision {
+    /// `idm`, `ddm` over `f64`.
+    F64,
+    /// `idm_f32`, `ddm_f32` over `f32`.
+    F32,
+    /// All four.
+    #[default]
+    Both,
+}
+
+impl Precision {
+    fn floats(self) -> &'static [Float] {
+        match self {
+            Precision::F64 => &[Float::F64],
+            Precision::F32 => &[Float::F32],
+            Precision::Both => &[Float::F64, Float::F32],
+        }
+    }
+}
+
+/// How to emit a geometry's module.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Options {
+    pub math: Math,
+    pub precision: Precision,
+    /// The module's name; by default [`module_name`] of the geometry's name.
+    pub module_name: Option<String>,
+    /// The geometry file as the module's doc names it (e.g. the path given
+    /// to the builder); not named when `None`.
+    pub source: Option<String>,
+    /// A file whose every edit must rebuild the code that includes the
+    /// module, emitted as `const _: &[u8] = include_bytes!("…");` (the
+    /// macro passes the geometry file's absolute path).
+    pub track: Option<PathBuf>,
+}
+
+/// The module of `geometry`'s models, as tokens: `pub mod NAME { … }`.
+pub fn models(geometry: &Geometry, options: &Options) -> TokenStream {
+    let idm = expand::idm(geometry, Rules::all());
+    let ddm = expand::ddm(geometry, Rules::all());
+    let name = options
+        .module_name
+        .clone()
+        .unwrap_or_else(|| module_name(&geometry.name));
+    let name = format_ident!("{name}");
+    let doc = module_doc(geometry, options, &idm.dag, &ddm.dag);
+    let track = options.track.as_ref().map(|path| {
+        let path = path.display().to_string();
+        quote!(
+            const _: &[u8] = include_bytes!(#path);
+        )
+    });
+    let thresholds = items::thresholds();
+    let structs = items::structs();
+    let error = items::error();
+    let mut functions = TokenStream::new();
+    for &float in options.precision.floats() {
+        functions.extend(model::idm(geometry, &idm, float, options.math));
+        functions.extend(model::ddm(geometry, &ddm, float, options.math));
+        if uses_sign(&idm.dag) || uses_sign(&ddm.dag) {
+            functions.extend(items::sign(float));
+        }
+    }
+    let doc = self::doc(&doc);
+    quote! {
+        #doc
+        pub mod #name {
+            #track
+            #thresholds
+            #structs
+            #error
+            #functions
+        }
+    }
+}
+
+/// [`models`] as formatted source: a `// @generated` line, then the module
+/// laid out by prettyplease.
+pub fn render(geometry: &Geometry, options: &Options) -> String {
+    let tokens = models(geometry, options);
+    let file: syn::File = syn::parse2(tokens)
+        .unwrap_or_else(|e| unreachable!("the emitted tokens are a Rust file: {e}"));
+    let from = match &options.source {
+        Some(source) => format!(" from {source}"),
+        None => String::new(),
+    };
+    format!(
+        "// @generated by hexgen {}{from}. Do not edit.\n\n{}",
+        env!("CARGO_PKG_VERSION"),
+        space_items(&prettyplease::unparse(&file))
+    )
+}
+
+/// A blank line between the module's items, which prettyplease packs
+/// together: before each line at item depth (four spaces) that follows the
+/// end of an item at that depth. Only whitespace between lines changes.
+fn space_items(code: &str) -> String {
+    let mut out = String::with_capacity(code.len() + code.len() / 50);
+    let mut previous_ends_item = false;
+    for line in code.lines() {
+        let at_item_depth = line.starts_with("    ") && !line.starts_with("     ");
+        if previous_ends_item && at_item_depth && line != "    }" {
+            out.push('\n');
+        }
+        previous_ends_item =
+            at_item_depth && (line == "    }" || line.ends_with(';') || line.ends_with("{}"));
+        out.push_str(line);
+        out.push('\n');
+    }
+    out
+}
+
+/// One `#[doc]` attribute per line, so that the formatted code shows `///`
+/// lines.
+fn doc(text: &str) -> TokenStream {
+    let lines = text.lines();
+    quote!(#(#[doc = #lines])*)
+}
+
+fn uses_sign(dag: &Dag) -> bool {
+    dag.nodes().iter().any(|n| matches!(n, Node::Sign(_)))
+}
+
+/// What the module is, where it came from, what it costs.
+fn module_doc(geometry: &Geometry, options: &Options, idm: &Dag, ddm: &Dag) -> String {
+    let source = match &options.source {
+        Some(source) => format!(" (geometry file `{source}`)"),
+        None => String::new(),
+    };
+    let math = match options.math {
+        Math::Libm => {
+            "Square roots, `atan2` and `asin` come from the `libm` crate: the code\n \
+             needs only `core` and `libm`."
+        }
+        Math::Std => "Square roots, `atan2` and `asin` are `std`'s methods.",
+    };
+    format!(
+        " The dynamic models of the hexapod `{name}`{source},\n \
+         generated by hexgen {version}. Do not edit: change the geometry file and\n \
+         generate again.\n\n \
+         Straight-line code with the geometry's numbers folded in (customized\n \
+         symbolic Khalil-Guegan models): no loop, no allocation, no panic.\n \
+         {math}\n\n \
+         - IDM: {idm_ops}.\n \
+         - DDM: {ddm_ops}.",
+        name = geometry.name,
+        version = env!("CARGO_PKG_VERSION"),
+        idm_ops = cost(&idm.op_counts()),
+        ddm_ops = cost(&ddm.op_counts()),
+    )
+}
+
+fn cost(c: &OpCounts) -> String {
+    format!(
+        "{} operations: {} multiplications, {} additions, {} divisions,\n   \
+         {} negations, {} square roots, {} other calls",
+        c.operations(),
+        c.multiplications,
+        c.additions,
+        c.divisions,
+        c.negations,
+        c.square_roots,
+        c.calls
+    )
+}

@@ -1,0 +1,154 @@
+//! The work of `hexgen_macros::hexapod!`, on `proc_macro2` tokens so that it
+//! is tested outside a macro.
+//!
+//! `hexapod!("path/to/geometry.toml")` or `hexapod!("…", math = std)`: the
+//! path is relative to the calling crate's `CARGO_MANIFEST_DIR`. The
+//! expansion is the module of [`emit::models`] (named after the geometry),
+//! with `const _: &[u8] = include_bytes!("<absolute path>");` inside so that
+//! editing the file rebuilds the crate. A refused geometry is a
+//! `compile_error!` at the path, quoting the refusal (file, line, key).
+
+use std::path::Path;
+
+use proc_macro2::TokenStream;
+use syn::parse::{ParseStream, Parser};
+use syn::{Ident, LitStr, Token};
+
+use crate::emit::{self, Math, Options};
+use crate::geometry::{Geometry, GeometryError};
+
+/// The macro's arguments.
+struct Arguments {
+    path: LitStr,
+    math: Math,
+}
+
+fn arguments(input: ParseStream<'_>) -> syn::Result<Arguments> {
+    let path: LitStr = input.parse()?;
+    let mut math = Math::default();
+    while !input.is_empty() {
+        input.parse::<Token![,]>()?;
+        if input.is_empty() {
+            break;
+        }
+        let key: Ident = input.parse()?;
+        input.parse::<Token![=]>()?;
+        let value: Ident = input.parse()?;
+        if key != "math" {
+            return Err(syn::Error::new(
+                key.span(),
+                "expected `math = libm` or `math = std`",
+            ));
+        }
+        math = match value.to_string().as_str() {
+            "libm" => Math::Libm,
+            "std" => Math::Std,
+            _ => return Err(syn::Error::new(value.span(), "expected `libm` or `std`")),
+        };
+    }
+    Ok(Arguments { path, math })
+}
+
+/// Expands `hexapod!(input)` for a crate whose manifest directory is
+/// `manifest_dir` (`None` when Cargo did not say).
+pub fn hexapod(input: TokenStream, manifest_dir: Option<&Path>) -> TokenStream {
+    match expand(input, manifest_dir) {
+        Ok(tokens) => tokens,
+        Err(error) => error.to_compile_error(),
+    }
+}
+
+fn expand(input: TokenStream, manifest_dir: Option<&Path>) -> syn::Result<TokenStream> {
+    let Arguments { path, math } = arguments.parse2(input)?;
+    let Some(manifest_dir) = manifest_dir else {
+        return Err(syn::Error::new(
+            path.span(),
+            "CARGO_MANIFEST_DIR is not set: hexapod! resolves its path against it",
+        ));
+    };
+    let written = path.value();
+    let file = manifest_dir.join(&written);
+    let geometry = std::fs::read_to_string(&file)
+        .map_err(|e| GeometryError::io(&written, &e))
+        .and_then(|src| Geometry::from_toml_str(&src, &written))
+        .map_err(|e| syn::Error::new(path.span(), e.to_string()))?;
+    let options = Options {
+        math,
+        source: Some(written),
+        track: Some(file),
+        ..Options::default()
+    };
+    Ok(emit::models(&geometry, &options))
+}
+
+#[cfg(test)]
+mod tests {
+    use std::path::PathBuf;
+
+    use quote::quote;
+
+    use super::*;
+
+    fn root() -> PathBuf {
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+    }
+
+    #[test]
+    fn a_geometry_expands_to_its_module() {
+        let tokens = hexapod(quote!("geometries/sample.toml"), Some(&root()));
+        let file: syn::File = syn::parse2(tokens).expect("a module");
+        let [syn::Item::Mod(module)] = &file.items[..] else {
+            panic!("one module, got {:?}", file.items.len());
+        };
+        assert_eq!(module.ident, "sample");
+        let code = quote!(#module).to_string();
+        assert!(code.contains("include_bytes"), "tracks the geometry file");
+        assert!(code.contains("geometries/sample.toml"));
+        assert!(code.contains(":: libm :: sqrt"), "libm by default");
+    }
+
+    #[test]
+    fn math_std_uses_the_methods() {
+        let tokens = hexapod(quote!("geometries/sample.toml", math = std,), Some(&root()));
+        let code = tokens.to_string();
+        assert!(!code.contains("libm"), "no libm with math = std");
+        assert!(code.contains(". sqrt ()"));
+    }
+
+    #[test]
+    fn a_refused_geometry_is_a_compile_error_naming_file_line_and_key() {
+        let dir = std::env::temp_dir().join(format!("hexgen-macro-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let good = std::fs::read_to_string(root().join("geometries/sample.toml")).unwrap();
+        let bad = good.replacen("mass = 15.0", "mass = -15.0", 1);
+        std::fs::write(dir.join("bad.toml"), &bad).unwrap();
+        let code = hexapod(quote!("bad.toml"), Some(&dir)).to_string();
+        std::fs::remove_dir_all(&dir).unwrap();
+        let line = bad.lines().position(|l| l == "mass = -15.0").unwrap() + 1;
+        assert!(code.starts_with(":: core :: compile_error !"), "{code}");
+        assert!(
+            code.contains(&format!("bad.toml:{line}: `platform.mass`")),
+            "{code}"
+        );
+    }
+
+    #[test]
+    fn a_missing_file_and_bad_arguments_are_compile_errors() {
+        let missing = hexapod(quote!("no/such.toml"), Some(&root())).to_string();
+        assert!(
+            missing.contains("no/such.toml: cannot read the geometry file"),
+            "{missing}"
+        );
+        for input in [
+            quote!(),
+            quote!(sample),
+            quote!("g.toml", math = fast),
+            quote!("g.toml", speed = std),
+        ] {
+            let code = hexapod(input.clone(), Some(&root())).to_string();
+            assert!(code.contains("compile_error"), "{input}: {code}");
+        }
+        let unset = hexapod(quote!("geometries/sample.toml"), None).to_string();
+        assert!(unset.contains("CARGO_MANIFEST_DIR"), "{unset}");
+    }
+}
