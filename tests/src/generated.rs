@@ -27,10 +27,33 @@ pub enum Refusal {
     NonFiniteResult,
 }
 
-/// Declares a `Refusal` conversion and an [`Engine`] over one generated module.
+/// A generated module's four functions over the state types: inputs
+/// converted (rounded to `f32` for the `f32` pair), outputs widened back to
+/// `f64`, no check added (the rotation is trusted, as the functions do).
+pub trait Generated: Engine {
+    /// This as an [`Engine`] (without trait upcasting, for Rust 1.85).
+    fn as_engine(&self) -> &dyn Engine;
+    fn idm_f64(&self, input: &IdmInput) -> Result<IdmOutput, Refusal>;
+    fn ddm_f64(&self, input: &DdmInput) -> Result<DdmOutput, Refusal>;
+    fn idm_f32(&self, input: &IdmInput) -> Result<IdmOutput, Refusal>;
+    fn ddm_f32(&self, input: &DdmInput) -> Result<DdmOutput, Refusal>;
+}
+
+fn narrow<const N: usize>(x: [f64; N]) -> [f32; N] {
+    // Rounding to the nearest f32 is the point.
+    #[allow(clippy::cast_possible_truncation)]
+    x.map(|v| v as f32)
+}
+
+fn widen<const N: usize>(x: [f32; N]) -> [f64; N] {
+    x.map(f64::from)
+}
+
+/// Declares a `Refusal` conversion, an [`Engine`] and [`Generated`] over one
+/// generated module.
 macro_rules! adapter {
     ($engine:ident, $($module:ident)::+) => {
-        #[doc = concat!("`", stringify!($($module)::+), "`'s f64 functions as an [`Engine`].")]
+        #[doc = concat!("`", stringify!($($module)::+), "`'s functions as an [`Engine`] (f64) and [`Generated`].")]
         pub struct $engine {
             geometry: Geometry,
         }
@@ -57,11 +80,13 @@ macro_rules! adapter {
             }
         }
 
-        impl Engine for $engine {
-            fn idm(&self, input: &IdmInput) -> Result<IdmOutput, ModelError> {
+        impl Generated for $engine {
+            fn as_engine(&self) -> &dyn Engine {
+                self
+            }
+
+            fn idm_f64(&self, input: &IdmInput) -> Result<IdmOutput, Refusal> {
                 use $($module)::+ as m;
-                let keys = idm_keys(input);
-                caller_checks(&keys, &input.state)?;
                 let s = &input.state;
                 let out = m::idm(&m::IdmInput {
                     position: s.position,
@@ -70,8 +95,7 @@ macro_rules! adapter {
                     angular_velocity: s.angular_velocity,
                     acceleration: input.accel.acceleration,
                     angular_acceleration: input.accel.angular_acceleration,
-                })
-                .map_err(|e| model_error(e.into(), &self.geometry, &keys, s))?;
+                })?;
                 Ok(IdmOutput {
                     forces: out.forces,
                     joint_positions: out.joint_positions,
@@ -81,10 +105,8 @@ macro_rules! adapter {
                 })
             }
 
-            fn ddm(&self, input: &DdmInput) -> Result<DdmOutput, ModelError> {
+            fn ddm_f64(&self, input: &DdmInput) -> Result<DdmOutput, Refusal> {
                 use $($module)::+ as m;
-                let keys = ddm_keys(input);
-                caller_checks(&keys, &input.state)?;
                 let s = &input.state;
                 let out = m::ddm(&m::DdmInput {
                     position: s.position,
@@ -92,8 +114,7 @@ macro_rules! adapter {
                     velocity: s.velocity,
                     angular_velocity: s.angular_velocity,
                     forces: input.forces,
-                })
-                .map_err(|e| model_error(e.into(), &self.geometry, &keys, s))?;
+                })?;
                 Ok(DdmOutput {
                     accel: PlatformAcceleration {
                         acceleration: out.acceleration,
@@ -101,6 +122,61 @@ macro_rules! adapter {
                     },
                     joint_accelerations: out.joint_accelerations,
                 })
+            }
+
+            fn idm_f32(&self, input: &IdmInput) -> Result<IdmOutput, Refusal> {
+                use $($module)::+ as m;
+                let s = &input.state;
+                let out = m::idm_f32(&m::IdmInput {
+                    position: narrow(s.position),
+                    rotation: s.rotation.map(narrow),
+                    velocity: narrow(s.velocity),
+                    angular_velocity: narrow(s.angular_velocity),
+                    acceleration: narrow(input.accel.acceleration),
+                    angular_acceleration: narrow(input.accel.angular_acceleration),
+                })?;
+                Ok(IdmOutput {
+                    forces: widen(out.forces),
+                    joint_positions: out.joint_positions.map(widen),
+                    joint_velocities: out.joint_velocities.map(widen),
+                    joint_accelerations: out.joint_accelerations.map(widen),
+                    spherical_forces: out.spherical_forces.map(widen),
+                })
+            }
+
+            fn ddm_f32(&self, input: &DdmInput) -> Result<DdmOutput, Refusal> {
+                use $($module)::+ as m;
+                let s = &input.state;
+                let out = m::ddm_f32(&m::DdmInput {
+                    position: narrow(s.position),
+                    rotation: s.rotation.map(narrow),
+                    velocity: narrow(s.velocity),
+                    angular_velocity: narrow(s.angular_velocity),
+                    forces: narrow(input.forces),
+                })?;
+                Ok(DdmOutput {
+                    accel: PlatformAcceleration {
+                        acceleration: widen(out.acceleration),
+                        angular_acceleration: widen(out.angular_acceleration),
+                    },
+                    joint_accelerations: out.joint_accelerations.map(widen),
+                })
+            }
+        }
+
+        impl Engine for $engine {
+            fn idm(&self, input: &IdmInput) -> Result<IdmOutput, ModelError> {
+                let keys = idm_keys(input);
+                caller_checks(&keys, &input.state)?;
+                self.idm_f64(input)
+                    .map_err(|e| model_error(e, &self.geometry, &keys, &input.state))
+            }
+
+            fn ddm(&self, input: &DdmInput) -> Result<DdmOutput, ModelError> {
+                let keys = ddm_keys(input);
+                caller_checks(&keys, &input.state)?;
+                self.ddm_f64(input)
+                    .map_err(|e| model_error(e, &self.geometry, &keys, &input.state))
             }
         }
     };
@@ -115,6 +191,16 @@ adapter!(GeneratedSample, hexgen_generated::sample);
 adapter!(GeneratedAsymmetric, hexgen_generated::asymmetric);
 adapter!(GeneratedSampleMassless, sample_massless);
 adapter!(GeneratedAsymmetricMassless, asymmetric_massless);
+
+/// The generated module of the example `name` (`sample` or `asymmetric`)
+/// in `hexgen-generated`, for `geometry` (that example's).
+pub fn example(name: &str, geometry: &Geometry) -> Option<Box<dyn Generated>> {
+    match name {
+        "sample" => Some(Box::new(GeneratedSample::new(geometry.clone()))),
+        "asymmetric" => Some(Box::new(GeneratedAsymmetric::new(geometry.clone()))),
+        _ => None,
+    }
+}
 
 /// The generated engines whose geometry is `geometry` (as far as the models
 /// see it: its name, home and workspace aside), with their names.
