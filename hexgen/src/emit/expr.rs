@@ -53,6 +53,11 @@ impl Expression {
         }
     }
 
+    /// A typed constant that is not a literal (`f64::INFINITY`).
+    pub(super) fn special(tokens: TokenStream) -> Self {
+        atom(tokens)
+    }
+
     /// The constant `value` as a literal of `float`, unsuffixed.
     pub(super) fn constant(value: f64, float: Float) -> Self {
         let (tokens, negative) = float.literal(value, false);
@@ -63,6 +68,11 @@ impl Expression {
             constant: Some(value),
             variable: None,
         }
+    }
+
+    /// The constant it is, if it is a literal.
+    pub(super) fn constant_value(&self) -> Option<f64> {
+        self.constant
     }
 
     pub(super) fn variable(&self) -> Option<&Ident> {

@@ -35,6 +35,21 @@ impl Float {
         }
     }
 
+    /// `f64::INFINITY`, `f64::NEG_INFINITY` or `f64::NAN` (or `f32::…`)
+    /// for a value that is not finite.
+    pub(super) fn non_finite(self, value: f64) -> Option<TokenStream> {
+        let ty = self.ty();
+        if value.is_nan() {
+            Some(quote!(#ty::NAN))
+        } else if value == f64::INFINITY {
+            Some(quote!(#ty::INFINITY))
+        } else if value == f64::NEG_INFINITY {
+            Some(quote!(#ty::NEG_INFINITY))
+        } else {
+            None
+        }
+    }
+
     /// `value` (rounded to this type) as a literal in its shortest form that
     /// reads back to the same number, with a type suffix if `suffix`; and
     /// whether it is negative (then the tokens are `-` and the literal).

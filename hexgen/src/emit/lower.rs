@@ -6,7 +6,7 @@ use quote::{format_ident, quote};
 
 use super::expr::{Binary, Builder, Expression};
 use super::name::input_variable;
-use crate::symbolic::{Dag, Node};
+use crate::symbolic::{Dag, Node, NodeId};
 
 /// The statements computing a graph, and an expression for each output.
 pub(super) struct Lowered {
@@ -14,6 +14,24 @@ pub(super) struct Lowered {
     pub(super) statements: Vec<TokenStream>,
     /// Per output of the graph, in order: a variable, an input or a literal.
     pub(super) outputs: Vec<Expression>,
+}
+
+/// A node of constants alone: a value the graph could not fold because it
+/// is not finite (`1/0`), emitted as `f64::INFINITY` and the like.
+fn non_finite_constant(
+    node: Node,
+    exprs: &[Option<Expression>],
+    builder: &Builder,
+) -> Option<Expression> {
+    let constant = |id: NodeId| exprs[id.index()].as_ref()?.constant_value();
+    let value = match node {
+        Node::Div(a, b) => constant(a)? / constant(b)?,
+        Node::Mul(a, b) => constant(a)? * constant(b)?,
+        Node::Add(a, b) => constant(a)? + constant(b)?,
+        Node::Sub(a, b) => constant(a)? - constant(b)?,
+        _ => return None,
+    };
+    builder.float.non_finite(value).map(Expression::special)
 }
 
 /// The variable of each declared input of `dag`, in order.
@@ -38,7 +56,11 @@ pub(super) fn lower(dag: &Dag, builder: &Builder) -> Lowered {
     let mut exprs: Vec<Option<Expression>> = vec![None; dag.nodes().len()];
     let mut statements = Vec::new();
     for (index, node) in dag.nodes().iter().enumerate() {
-        let mut operand = |id: crate::symbolic::NodeId| -> Expression {
+        if let Some(special) = non_finite_constant(*node, &exprs, builder) {
+            exprs[index] = Some(special);
+            continue;
+        }
+        let mut operand = |id: NodeId| -> Expression {
             let slot = &mut exprs[id.index()];
             let inlined = uses[id.index()] == 1 && !is_output[id.index()];
             let expr = if inlined { slot.take() } else { slot.clone() };
@@ -96,5 +118,123 @@ pub(super) fn lower(dag: &Dag, builder: &Builder) -> Lowered {
     Lowered {
         statements,
         outputs,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::emit::Math;
+    use crate::emit::float::Float;
+    use crate::model::Scalar;
+    use crate::symbolic::{Expr, Graph, Rules};
+
+    /// The statements lowering `model` of inputs `a, b, c` (no rule, so the
+    /// graph keeps the operations as written), tokens without spaces.
+    fn lowered(
+        float: Float,
+        math: Math,
+        model: impl for<'g> Fn([Expr<'g>; 3]) -> Expr<'g>,
+    ) -> String {
+        let graph = Graph::with_rules(Rules::none());
+        let inputs = ["position[0]", "position[1]", "position[2]"].map(|name| graph.input(name));
+        graph.output("y", model(inputs));
+        let lowered = lower(&graph.dag(), &Builder { float, math });
+        let text: String = lowered.statements.iter().map(ToString::to_string).collect();
+        text.replace(' ', "")
+    }
+
+    fn f64_std(model: impl for<'g> Fn([Expr<'g>; 3]) -> Expr<'g>) -> String {
+        lowered(Float::F64, Math::Std, model)
+    }
+
+    #[test]
+    fn parentheses_follow_precedence_and_keep_the_order_of_operations() {
+        assert_eq!(f64_std(|[a, b, c]| a - (b - c)), "letx0=p0-(p1-p2);");
+        assert_eq!(f64_std(|[a, b, c]| (a - b) - c), "letx0=p0-p1-p2;");
+        assert_eq!(f64_std(|[a, b, c]| a + (b + c)), "letx0=p0+(p1+p2);");
+        assert_eq!(f64_std(|[a, b, c]| a * (b * c)), "letx0=p0*(p1*p2);");
+        assert_eq!(f64_std(|[a, b, c]| a / (b * c)), "letx0=p0/(p1*p2);");
+        assert_eq!(f64_std(|[a, b, c]| a * b / c), "letx0=p0*p1/p2;");
+        assert_eq!(f64_std(|[a, b, c]| (a + b) / c), "letx0=(p0+p1)/p2;");
+        assert_eq!(f64_std(|[a, b, c]| a * b - c), "letx0=p0*p1-p2;");
+        assert_eq!(f64_std(|[a, b, c]| a + b * c), "letx0=p0+p1*p2;");
+        assert_eq!(f64_std(|[a, b, _]| -(a + b)), "letx0=-(p0+p1);");
+        assert_eq!(f64_std(|[a, b, _]| -a / b), "letx0=-p0/p1;");
+        assert_eq!(f64_std(|[a, b, _]| -a * b), "letx0=p1*-p0;");
+        assert_eq!(f64_std(|[a, _, _]| -(-a)), "letx0=-(-p0);");
+        assert_eq!(f64_std(|[a, b, _]| a - (-b)), "letx0=p0--p1;");
+    }
+
+    #[test]
+    fn negative_constants_bind_as_unary_minus() {
+        let k = Expr::constant;
+        assert_eq!(f64_std(|[a, _, _]| k(-2.0) * a), "letx0=-2.0*p0;");
+        assert_eq!(f64_std(|[a, _, _]| a - k(-2.5)), "letx0=p0--2.5;");
+        assert_eq!(f64_std(|[a, _, _]| a / k(-0.5)), "letx0=p0/-0.5;");
+        assert_eq!(
+            f64_std(|[a, _, _]| (a + k(-1e-7)).abs()),
+            "letx0=(-1e-7+p0).abs();"
+        );
+    }
+
+    #[test]
+    fn calls_take_their_receiver_tightly_and_follow_the_math() {
+        assert_eq!(f64_std(|[a, _, _]| (-a).abs()), "letx0=(-p0).abs();");
+        assert_eq!(f64_std(|[a, b, _]| (a + b).sqrt()), "letx0=(p0+p1).sqrt();");
+        assert_eq!(
+            f64_std(|[a, b, c]| a.atan2(b * c)),
+            "letx0=p0.atan2(p1*p2);"
+        );
+        assert_eq!(
+            f64_std(|[a, b, _]| a.min(b).sqrt()),
+            "letx0=p0.min(p1).sqrt();"
+        );
+        // Commutative operands are ordered oldest first: max(min(a, b), a) is max(a, …).
+        assert_eq!(
+            f64_std(|[a, b, _]| a.min(b).max(a)),
+            "letx0=p0.max(p0.min(p1));"
+        );
+        let libm = |float| {
+            lowered(float, Math::Libm, |[a, b, c]| {
+                (a + b).sqrt() + c.asin() + a.atan2(b)
+            })
+        };
+        assert_eq!(
+            libm(Float::F64),
+            "letx0=::libm::sqrt(p0+p1)+::libm::asin(p2)+::libm::atan2(p0,p1);"
+        );
+        assert_eq!(
+            libm(Float::F32),
+            "letx0=::libm::sqrtf(p0+p1)+::libm::asinf(p2)+::libm::atan2f(p0,p1);"
+        );
+        assert_eq!(f64_std(|[a, _, _]| a.sign()), "letx0=sign(p0);");
+        assert_eq!(
+            lowered(Float::F32, Math::Std, |[a, _, _]| a.sign()),
+            "letx0=sign_f32(p0);"
+        );
+    }
+
+    #[test]
+    fn shared_nodes_get_a_let_and_single_use_nodes_are_inlined() {
+        // s = a·b is used twice: named; t = s − c once: inlined into the output.
+        let text = f64_std(|[a, b, c]| {
+            let s = a * b;
+            (s - c) / s
+        });
+        assert_eq!(text, "letx0=p0*p1;letx1=(x0-p2)/x0;");
+    }
+
+    #[test]
+    fn constants_that_are_not_finite_are_named_constants() {
+        let k = Expr::constant;
+        assert_eq!(
+            f64_std(|[a, _, _]| a * (k(1.0) / k(0.0))),
+            "letx0=p0*f64::INFINITY;"
+        );
+        assert_eq!(
+            lowered(Float::F32, Math::Std, |[a, _, _]| a + k(-1.0) / k(0.0)),
+            "letx0=p0+f32::NEG_INFINITY;"
+        );
     }
 }
