@@ -207,11 +207,8 @@ pub fn example(name: &str, geometry: &Geometry) -> Option<Box<dyn Generated>> {
 pub fn engines(geometry: &Geometry) -> Vec<(&'static str, Box<dyn Engine>)> {
     let root = crate::workspace_root();
     let massless = |name: &str| root.join(format!("tests/geometries/{name}-massless.toml"));
-    let candidates: [(
-        &'static str,
-        std::path::PathBuf,
-        fn(Geometry) -> Box<dyn Engine>,
-    ); 4] = [
+    type Make = fn(Geometry) -> Box<dyn Engine>;
+    let candidates: [(&'static str, std::path::PathBuf, Make); 4] = [
         ("generated", crate::geometry_path("sample"), |g| {
             Box::new(GeneratedSample::new(g))
         }),

@@ -1,0 +1,88 @@
+//! `hexgen generate` as a user runs it: the module on stdout or in a file,
+//! the same bytes from every run, a refused geometry on stderr with exit 2.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use hexgen::Geometry;
+use hexgen::emit::{self, Math, Options};
+
+const BIN: &str = env!("CARGO_BIN_EXE_hexgen");
+
+fn geometry(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../geometries")
+        .join(format!("{name}.toml"))
+}
+
+fn generate(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(BIN)
+        .arg("generate")
+        .args(args)
+        .output()
+        .expect("the hexgen binary runs");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8(out.stdout).expect("UTF-8 code"),
+        String::from_utf8(out.stderr).expect("UTF-8 messages"),
+    )
+}
+
+#[test]
+fn stdout_is_the_rendered_module_and_every_run_is_byte_identical() {
+    for name in ["sample", "asymmetric"] {
+        let path = geometry(name);
+        let shown = path.display().to_string();
+        let (code, first, stderr) = generate(&[&shown]);
+        assert_eq!(code, 0, "{stderr}");
+        // Another process: other hash-map keys, the same bytes.
+        let (_, second, _) = generate(&[&shown]);
+        assert!(first == second, "{name}: two runs differ");
+        let options = Options {
+            source: Some(shown.clone()),
+            ..Options::default()
+        };
+        let geometry = Geometry::from_path(&path).expect("valid");
+        assert!(
+            first == emit::render(&geometry, &options),
+            "{name}: not emit::render's"
+        );
+        assert!(first.contains(&format!("pub mod {name} {{")));
+    }
+}
+
+#[test]
+fn output_file_and_math_std() {
+    let dir = std::env::temp_dir().join(format!("hexgen-generate-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("a temporary directory");
+    let file = dir.join("sample.rs");
+    let path = geometry("sample").display().to_string();
+    let out = file.display().to_string();
+    let (code, stdout, stderr) = generate(&[&path, "-o", &out, "--math", "std"]);
+    assert_eq!((code, stdout.as_str()), (0, ""), "{stderr}");
+    let written = std::fs::read_to_string(&file).expect("written");
+    let options = Options {
+        math: Math::Std,
+        source: Some(path),
+        ..Options::default()
+    };
+    let geometry = Geometry::from_path(geometry("sample")).expect("valid");
+    assert!(written == emit::render(&geometry, &options));
+    assert!(!written.contains("libm"));
+    std::fs::remove_dir_all(&dir).expect("cleaned up");
+}
+
+#[test]
+fn a_refused_geometry_exits_2_with_the_reason_on_stderr() {
+    let dir = std::env::temp_dir().join(format!("hexgen-generate-bad-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("a temporary directory");
+    let bad = dir.join("bad.toml");
+    std::fs::write(&bad, "name = \"bad\"\ngravity = [0.0, -9.81]\n").expect("written");
+    let (code, stdout, stderr) = generate(&[&bad.display().to_string()]);
+    std::fs::remove_dir_all(&dir).expect("cleaned up");
+    assert_eq!(code, 2);
+    assert_eq!(stdout, "");
+    assert!(stderr.contains("bad.toml:2: `gravity`"), "{stderr}");
+    let (code, stdout, _) = generate(&["/no/such/geometry.toml"]);
+    assert_eq!((code, stdout.as_str()), (2, ""));
+}
