@@ -1,7 +1,7 @@
 //! The generated models of the example hexapods: what a firmware crate
 //! looks like.
 //!
-//! `build.rs` runs [`hexgen::Builder`] on `geometries/sample.toml` and
+//! `build.rs` runs `hexgen::Builder` on `geometries/sample.toml` and
 //! `geometries/asymmetric.toml`; each becomes `$OUT_DIR/<name>.rs`, one
 //! `pub mod` that this file includes. The crate is `no_std` without
 //! `alloc`: it needs only `core` and `libm` (square roots, `atan2`,

@@ -123,6 +123,8 @@ pub(super) fn error() -> TokenStream {
             NonFiniteResult,
         }
 
+        /// Legs are counted from 1 here, as a person counts them in the
+        /// geometry file.
         impl core::fmt::Display for Error {
             fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
                 match self {
