@@ -234,8 +234,9 @@ fn verdict(
         }
     };
     let mut out = TokenStream::new();
-    for (leg, spec) in geometry.legs.iter().enumerate() {
-        let length = &lowered.outputs[checks.leg_lengths[leg]];
+    for (index, spec) in geometry.legs.iter().enumerate() {
+        let leg = proc_macro2::Literal::usize_unsuffixed(index);
+        let length = &lowered.outputs[checks.leg_lengths[index]];
         let [min, max] = spec.actuator.stroke.map(|x| float.literal(x, false).0);
         let range = quote!((#min..=#max));
         let length_ref = length.clone().into_tokens();
@@ -244,7 +245,7 @@ fn verdict(
                 return Err(Error::OutOfStroke { leg: #leg });
             }
         });
-        let sine = &lowered.outputs[checks.u_joint_sines[leg]];
+        let sine = &lowered.outputs[checks.u_joint_sines[index]];
         let (nan, value, u_joint) = (
             is_nan(sine),
             sine.clone().into_tokens(),
