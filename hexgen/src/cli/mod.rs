@@ -2,6 +2,7 @@
 
 mod check;
 mod eval;
+mod generate;
 mod simulate;
 
 use std::path::PathBuf;
@@ -60,6 +61,26 @@ enum Command {
         #[arg(long, value_enum, default_value_t = EngineName::Reference)]
         engine: EngineName,
     },
+    /// Write the generated Rust module of a geometry's models.
+    Generate {
+        /// The geometry file (TOML).
+        geometry: PathBuf,
+        /// Write to this file instead of standard output.
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+        /// Where square roots, atan2 and asin come from.
+        #[arg(long, value_enum, default_value_t = MathName::Libm)]
+        math: MathName,
+    },
+}
+
+/// `hexgen::emit::Math` on the command line.
+#[derive(Clone, Copy, ValueEnum)]
+pub enum MathName {
+    /// The `libm` crate (no_std; the crate using the code depends on libm).
+    Libm,
+    /// std's float methods.
+    Std,
 }
 
 /// The two dynamic models.
@@ -114,5 +135,10 @@ pub fn run() -> ExitCode {
             out,
             engine,
         }),
+        Command::Generate {
+            geometry,
+            output,
+            math,
+        } => generate::run(&geometry, output.as_deref(), math),
     }
 }
