@@ -67,8 +67,20 @@ fn output_file_and_math_std() {
         ..Options::default()
     };
     let geometry = Geometry::from_path(geometry("sample")).expect("valid");
-    assert!(written == emit::render(&geometry, &options));
+    let (rendered, cost) = emit::render_with_cost(&geometry, &options);
+    assert!(written == rendered);
     assert!(!written.contains("libm"));
+    // The summary says where the code went and what it costs.
+    assert!(
+        stderr.starts_with(&format!(
+            "wrote {out}: module `sample`, {} lines",
+            written.lines().count()
+        )),
+        "{stderr}"
+    );
+    let idm = format!("idm  {:>5} operations per call", cost.idm.operations());
+    let ddm = format!("ddm  {:>5} operations per call", cost.ddm.operations());
+    assert!(stderr.contains(&idm) && stderr.contains(&ddm), "{stderr}");
     std::fs::remove_dir_all(&dir).expect("cleaned up");
 }
 

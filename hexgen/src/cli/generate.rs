@@ -1,20 +1,29 @@
 //! `hexgen generate`: the Rust module of a geometry's models, to a file or
 //! standard output.
 //!
-//! Exit status: 0 when written, 2 when the geometry file is refused
-//! (message on stderr, nothing on stdout), 1 when the output fails (a
-//! closed pipe quietly).
+//! Written to a file, it also says on stderr where the code went and what
+//! it costs (lines, operations per call, generation time). Exit status: 0
+//! when written, 2 when the geometry file is refused (message on stderr,
+//! nothing on stdout), 1 when the output fails (a closed pipe quietly).
 
 use std::io::{self, Write};
 use std::path::Path;
 use std::process::ExitCode;
+use std::time::Instant;
 
 use hexgen::Geometry;
-use hexgen::emit::{self, Math, Options};
+use hexgen::emit::{self, Cost, Math, Options, Precision};
+use hexgen::symbolic::OpCounts;
 
-use super::MathName;
+use super::{MathName, PrecisionName};
 
-pub fn run(path: &Path, output: Option<&Path>, math: MathName) -> ExitCode {
+pub fn run(
+    path: &Path,
+    output: Option<&Path>,
+    math: MathName,
+    precision: PrecisionName,
+) -> ExitCode {
+    let started = Instant::now();
     let geometry = match Geometry::from_path(path) {
         Ok(geometry) => geometry,
         Err(error) => {
@@ -27,10 +36,16 @@ pub fn run(path: &Path, output: Option<&Path>, math: MathName) -> ExitCode {
             MathName::Libm => Math::Libm,
             MathName::Std => Math::Std,
         },
+        precision: match precision {
+            PrecisionName::F64 => Precision::F64,
+            PrecisionName::F32 => Precision::F32,
+            PrecisionName::Both => Precision::Both,
+        },
         source: Some(path.display().to_string()),
         ..Options::default()
     };
-    let code = emit::render(&geometry, &options);
+    let (code, cost) = emit::render_with_cost(&geometry, &options);
+    let elapsed = started.elapsed();
     let written = match output {
         Some(file) => std::fs::write(file, &code).map_err(|e| (file.display().to_string(), e)),
         None => {
@@ -41,11 +56,48 @@ pub fn run(path: &Path, output: Option<&Path>, math: MathName) -> ExitCode {
         }
     };
     match written {
-        Ok(()) => ExitCode::SUCCESS,
+        Ok(()) => {
+            if let Some(file) = output {
+                let module = options
+                    .module_name
+                    .unwrap_or_else(|| emit::module_name(&geometry.name));
+                eprint!(
+                    "{}",
+                    summary(file, &module, &code, &cost, elapsed.as_secs_f64())
+                );
+            }
+            ExitCode::SUCCESS
+        }
         Err((_, error)) if error.kind() == io::ErrorKind::BrokenPipe => ExitCode::from(1),
         Err((to, error)) => {
             eprintln!("error: cannot write {to}: {error}");
             ExitCode::from(1)
         }
     }
+}
+
+/// Where the code went and what it costs.
+fn summary(file: &Path, module: &str, code: &str, cost: &Cost, seconds: f64) -> String {
+    let row = |model: &str, c: &OpCounts| {
+        format!(
+            "  {model}  {:>5} operations per call: {:>5} mul, {:>5} add/sub, {:>3} div, {:>3} neg, {:>3} sqrt, {:>3} calls\n",
+            c.operations(),
+            c.multiplications,
+            c.additions,
+            c.divisions,
+            c.negations,
+            c.square_roots,
+            c.calls
+        )
+    };
+    format!(
+        "wrote {}: module `{module}`, {} lines, generated in {:.0} ms\n{}{}\
+         include it with `include!(\"{}\")` (it needs the `libm` crate unless --math std)\n",
+        file.display(),
+        code.lines().count(),
+        seconds * 1e3,
+        row("idm", &cost.idm),
+        row("ddm", &cost.ddm),
+        file.display(),
+    )
 }

@@ -71,7 +71,21 @@ enum Command {
         /// Where square roots, atan2 and asin come from.
         #[arg(long, value_enum, default_value_t = MathName::Libm)]
         math: MathName,
+        /// Which float types the functions are emitted for.
+        #[arg(long, value_enum, default_value_t = PrecisionName::Both)]
+        precision: PrecisionName,
     },
+}
+
+/// `hexgen::emit::Precision` on the command line.
+#[derive(Clone, Copy, ValueEnum)]
+pub enum PrecisionName {
+    /// `idm`, `ddm` over f64.
+    F64,
+    /// `idm_f32`, `ddm_f32` over f32.
+    F32,
+    /// All four functions.
+    Both,
 }
 
 /// `hexgen::emit::Math` on the command line.
@@ -139,6 +153,7 @@ pub fn run() -> ExitCode {
             geometry,
             output,
             math,
-        } => generate::run(&geometry, output.as_deref(), math),
+            precision,
+        } => generate::run(&geometry, output.as_deref(), math, precision),
     }
 }
