@@ -7,6 +7,7 @@ fn main() {
     hexgen::Builder::new()
         .geometry(root.join("geometries/sample.toml"))
         .geometry(root.join("geometries/asymmetric.toml"))
+        .geometry(root.join("geometries/sample-payload.toml"))
         .compile()
         .unwrap_or_else(|error| panic!("{error}"));
 }

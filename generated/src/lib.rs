@@ -1,8 +1,10 @@
 //! The generated models of the example hexapods: what a firmware crate
 //! looks like.
 //!
-//! `build.rs` runs `hexgen::Builder` on `geometries/sample.toml` and
-//! `geometries/asymmetric.toml`; each becomes `$OUT_DIR/<name>.rs`, one
+//! `build.rs` runs `hexgen::Builder` on `geometries/sample.toml`,
+//! `geometries/asymmetric.toml` and `geometries/sample-payload.toml` (the
+//! sample carrying a payload, the plant of the closed-loop simulation); each
+//! becomes `$OUT_DIR/<name>.rs`, one
 //! `pub mod` that this file includes. The crate is `no_std` without
 //! `alloc`: it needs only `core` and `libm` (square roots, `atan2`,
 //! `asin`), so the same code runs on a microcontroller.
@@ -23,3 +25,4 @@
 
 include!(concat!(env!("OUT_DIR"), "/sample.rs"));
 include!(concat!(env!("OUT_DIR"), "/asymmetric.rs"));
+include!(concat!(env!("OUT_DIR"), "/sample_payload.rs"));

@@ -189,6 +189,7 @@ hexgen_macros::hexapod!("geometries/asymmetric-massless.toml");
 
 adapter!(GeneratedSample, hexgen_generated::sample);
 adapter!(GeneratedAsymmetric, hexgen_generated::asymmetric);
+adapter!(GeneratedSamplePayload, hexgen_generated::sample_payload);
 adapter!(GeneratedSampleMassless, sample_massless);
 adapter!(GeneratedAsymmetricMassless, asymmetric_massless);
 
@@ -208,12 +209,15 @@ pub fn engines(geometry: &Geometry) -> Vec<(&'static str, Box<dyn Engine>)> {
     let root = crate::workspace_root();
     let massless = |name: &str| root.join(format!("tests/geometries/{name}-massless.toml"));
     type Make = fn(Geometry) -> Box<dyn Engine>;
-    let candidates: [(&'static str, std::path::PathBuf, Make); 4] = [
+    let candidates: [(&'static str, std::path::PathBuf, Make); 5] = [
         ("generated", crate::geometry_path("sample"), |g| {
             Box::new(GeneratedSample::new(g))
         }),
         ("generated", crate::geometry_path("asymmetric"), |g| {
             Box::new(GeneratedAsymmetric::new(g))
+        }),
+        ("generated", crate::geometry_path("sample-payload"), |g| {
+            Box::new(GeneratedSamplePayload::new(g))
         }),
         ("generated (macro)", massless("sample"), |g| {
             Box::new(GeneratedSampleMassless::new(g))

@@ -22,18 +22,26 @@ fn config(duration: f64, dt: f64, control: Control) -> Config {
     }
 }
 
-/// The controller on `controller`'s reference, the plant on `plant`'s.
+/// The generated code of `geometry` (the bundled examples are compiled
+/// into `hexgen-generated`).
+fn generated(geometry: &hexgen::Geometry) -> Box<dyn Engine> {
+    let mut engines = hexgen_tests::generated::engines(geometry);
+    assert!(!engines.is_empty(), "{} is generated", geometry.name);
+    engines.swap_remove(0).1
+}
+
+/// The controller on `controller`'s generated IDM, the plant integrating
+/// `plant`'s generated DDM.
 fn run(controller: &str, plant: &str, config: &Config) -> Run {
     let (model, robot) = (example(controller), example(plant));
-    let (model_engine, robot_engine) =
-        (Reference::new(model.clone()), Reference::new(robot.clone()));
+    let (model_engine, robot_engine) = (generated(&model), generated(&robot));
     simulate::simulate(
         Robot {
-            engine: &model_engine,
+            engine: model_engine.as_ref(),
             geometry: &model,
         },
         Robot {
-            engine: &robot_engine,
+            engine: robot_engine.as_ref(),
             geometry: &robot,
         },
         config,

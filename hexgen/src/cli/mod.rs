@@ -57,8 +57,9 @@ enum Command {
         /// Where simulation.csv and the SVG plots go.
         #[arg(long, default_value = "simulation")]
         out: PathBuf,
-        /// Which implementation computes the controller's and the plant's models.
-        #[arg(long, value_enum, default_value_t = EngineName::Reference)]
+        /// Which implementation computes the controller's and the plant's
+        /// models (by default the graph the generator emits, interpreted).
+        #[arg(long, value_enum, default_value_t = EngineName::Symbolic)]
         engine: EngineName,
     },
     /// Write the generated Rust module of a geometry's models.
