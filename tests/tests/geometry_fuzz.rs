@@ -1046,6 +1046,51 @@ fn mutated_bundled_geometries_never_panic() {
     );
 }
 
+// ------------------------------------------------------------ regressions
+
+/// The sample with `u_axis = axis` on its first leg.
+fn sample_with_u_axis(axis: [f64; 3]) -> String {
+    let path = workspace_root().join("geometries/sample.toml");
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let first = "platform = [0.192836, -0.229813, 0.0]\n";
+    assert!(text.contains(first), "the sample's first leg");
+    let line = format!(
+        "u_axis = [{}, {}, {}]\n",
+        float(axis[0]),
+        float(axis[1]),
+        float(axis[2])
+    );
+    text.replacen(first, &format!("{first}{line}"), 1)
+}
+
+/// Found by the schema trees: for an `s` a few 1e-6 from ez, `ez − (ez·s) s`
+/// lost its z component to cancellation and `u0` came out 4e-11 off
+/// orthogonal to `s`; written as `s × (ez × s)` it is orthogonal to rounding.
+#[test]
+fn zero_direction_stays_orthogonal_just_outside_the_vertical_band() {
+    for offset in [1.01e-6, 2e-6, 5e-6, 1e-5, 1e-4, 1e-3] {
+        for axis in [
+            [offset, 0.0, 1.0],
+            [0.0, -offset, 1.0],
+            [offset, offset, -1.0],
+        ] {
+            let g = read(&sample_with_u_axis(axis)).unwrap_or_else(|e| panic!("{e}"));
+            let (s, u0) = (g.legs[0].u_axis, g.legs[0].zero_direction);
+            assert!(
+                dot(s, u0).abs() < 1e-15,
+                "{axis:?}: s . u0 = {:e}",
+                dot(s, u0)
+            );
+            assert!(
+                (norm(u0) - 1.0).abs() < 1e-15,
+                "{axis:?}: |u0| = {}",
+                norm(u0)
+            );
+            assert!(u0[2] > 0.0, "{axis:?}: u0 = {u0:?} points up");
+        }
+    }
+}
+
 // ------------------------------------------------------------ (d) corpus
 
 /// Every input kept in `fuzz/corpus/geometry` (seeds and what cargo-fuzz

@@ -11,7 +11,7 @@ use toml::de::DeTable;
 
 use super::spanned::{At, Place, Source, Table};
 use super::validate;
-use super::vector::{cross, dot, normalize};
+use super::vector::{cross, normalize};
 use super::{Actuator, Body, Geometry, GeometryError, Home, Leg, Workspace};
 
 /// Where the values that [`validate::at_home`] judges were written.
@@ -342,12 +342,10 @@ pub(super) fn zero_direction(s: [f64; 3]) -> [f64; 3] {
     } else {
         ez
     };
-    let along = dot(up, s);
-    let v = [
-        up[0] - along * s[0],
-        up[1] - along * s[1],
-        up[2] - along * s[2],
-    ];
+    // `up − (up·s) s` written as `s × (up × s)` (s is unit): the same vector
+    // without the cancellation in `1 − s_z²` that left it 1e-11 off
+    // orthogonal to `s` for an `s` a few 1e-6 from ez.
+    let v = cross(s, cross(up, s));
     // |v| = |s × up| ≥ 1e-6 on either branch, so this never falls back.
     normalize(v, 0.0).unwrap_or(up)
 }
