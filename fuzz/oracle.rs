@@ -38,6 +38,10 @@ fn check_refusal(text: &str, e: &GeometryError) {
     assert!(shown.ends_with(&e.message), "no message: {shown}");
     if let Some(key) = &e.key {
         assert!(!key.is_empty(), "empty key: {e:?}");
+        assert!(
+            !key.contains(char::is_control),
+            "raw control character: {e:?}"
+        );
         assert!(shown.contains(&format!("`{key}`")), "no key: {shown}");
     }
     if let Some(line) = e.line {

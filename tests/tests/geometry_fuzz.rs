@@ -901,6 +901,40 @@ fn zero_direction_stays_orthogonal_just_outside_the_vertical_band() {
     }
 }
 
+/// Found by a long schema-tree run: an unknown empty key `"" = 1` was
+/// refused with the key `` (empty), and a key with a dot or a control
+/// character was named ambiguously or printed raw. Unknown keys are now
+/// named as TOML writes them.
+#[test]
+fn unknown_keys_are_named_as_toml_writes_them() {
+    let sample = std::fs::read_to_string(workspace_root().join("geometries/sample.toml"))
+        .expect("the sample");
+    for (written, named) in [
+        (r#""""#, r#""""#),
+        (r#""a.b""#, r#""a.b""#),
+        (r#""mass ""#, r#""mass ""#),
+        (r#""esc\u001B[2J""#, r#""esc\u001B[2J""#),
+        (r#""quote\"back\\""#, r#""quote\"back\\""#),
+        // A literal key comes back as the basic string of the same key.
+        ("'tab\there'", r#""tab\u0009here""#),
+        ("masse", "masse"),
+    ] {
+        let text = sample.replacen("mass = 15.0", &format!("mass = 15.0\n{written} = 1"), 1);
+        let e = read(&text).expect_err("an unknown key");
+        assert_eq!(
+            e.key.as_deref(),
+            Some(format!("platform.{named}").as_str()),
+            "{e}"
+        );
+        assert_eq!(e.line, Some(9), "{e}");
+        assert!(
+            e.message
+                .starts_with(&format!("unknown key `{named}` in table `platform`")),
+            "{e}"
+        );
+    }
+}
+
 // ------------------------------------------------------------ (d) corpus
 
 /// Every input kept in `fuzz/corpus/geometry` (seeds and what cargo-fuzz

@@ -129,8 +129,10 @@ impl<'a, 'i> Table<'a, 'i> {
         match unknown {
             None => Ok(()),
             Some(key) => {
+                // The file's own key, quoted where TOML would quote it.
+                let name = toml_key(key.get_ref());
                 let place = Place {
-                    key: self.key_path(key.get_ref()),
+                    key: self.key_path(&name),
                     line: Some(self.source.line(key.span().start)),
                 };
                 let expected = known
@@ -141,8 +143,7 @@ impl<'a, 'i> Table<'a, 'i> {
                 Err(self.source.refuse(
                     &place,
                     format!(
-                        "unknown key `{}` {} (expected one of {expected})",
-                        key.get_ref(),
+                        "unknown key `{name}` {} (expected one of {expected})",
                         self.describe()
                     ),
                 ))
@@ -304,6 +305,26 @@ impl<'a, 'i> Table<'a, 'i> {
             format!("in table `{}`", self.path)
         }
     }
+}
+
+/// A key as TOML writes it: bare where it may be, else quoted with its
+/// control characters escaped, so that a message names `""`, `"a.b"` or
+/// `"x\u001B"` unambiguously (and prints no raw control character).
+fn toml_key(key: &str) -> String {
+    let bare = |c: char| c.is_ascii_alphanumeric() || c == '_' || c == '-';
+    if !key.is_empty() && key.chars().all(bare) {
+        return key.to_string();
+    }
+    let mut quoted = String::from("\"");
+    for c in key.chars() {
+        match c {
+            '"' => quoted.push_str("\\\""),
+            '\\' => quoted.push_str("\\\\"),
+            c if c.is_control() => quoted.push_str(&format!("\\u{:04X}", u32::from(c))),
+            c => quoted.push(c),
+        }
+    }
+    quoted + "\""
 }
 
 /// A TOML float or integer as a finite `f64`, or what is wrong with it.
