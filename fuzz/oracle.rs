@@ -36,6 +36,7 @@ fn check_refusal(text: &str, e: &GeometryError) {
     let shown = e.to_string();
     assert!(shown.starts_with(ORIGIN), "no origin: {shown}");
     assert!(shown.ends_with(&e.message), "no message: {shown}");
+    assert!(!shown.contains(char::is_control), "not one clean line: {shown:?}");
     if let Some(key) = &e.key {
         assert!(!key.is_empty(), "empty key: {e:?}");
         assert!(
