@@ -36,7 +36,10 @@ fn check_refusal(text: &str, e: &GeometryError) {
     let shown = e.to_string();
     assert!(shown.starts_with(ORIGIN), "no origin: {shown}");
     assert!(shown.ends_with(&e.message), "no message: {shown}");
-    assert!(!shown.contains(char::is_control), "not one clean line: {shown:?}");
+    assert!(
+        !shown.contains(char::is_control),
+        "not one clean line: {shown:?}"
+    );
     if let Some(key) = &e.key {
         assert!(!key.is_empty(), "empty key: {e:?}");
         assert!(
@@ -186,8 +189,9 @@ pub fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
+/// `|a|`, without overflow: a file may give anchors 1e300 m apart.
 pub fn norm(a: [f64; 3]) -> f64 {
-    dot(a, a).sqrt()
+    a[0].hypot(a[1]).hypot(a[2])
 }
 
 fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {

@@ -15,6 +15,7 @@ use proptest::test_runner::{Config, FileFailurePersistence, RngSeed, TestError, 
 #[path = "../../fuzz/oracle.rs"]
 mod oracle;
 
+use hexgen::geometry::GeometryError;
 use oracle::{dot, norm, read};
 
 /// The seed of the CI-sized run.
@@ -49,11 +50,22 @@ fn config(cases: u32) -> Config {
 /// Runs `strategy` through the oracle's [`read`]; returns how many inputs
 /// were accepted, and how many were tried.
 fn run<S: Strategy>(cases: u32, strategy: S, text: impl Fn(&S::Value) -> String) -> (u32, u32) {
+    run_with(cases, strategy, &text, |value| read(&text(value)).is_ok())
+}
+
+/// [`run`] with a `check` of its own (true for an accepted input); `text`
+/// shows the minimal failing input.
+fn run_with<S: Strategy>(
+    cases: u32,
+    strategy: S,
+    text: impl Fn(&S::Value) -> String,
+    check: impl Fn(&S::Value) -> bool,
+) -> (u32, u32) {
     let accepted = Cell::new(0);
     let total = Cell::new(0);
     let mut runner = TestRunner::new(config(cases));
     let outcome = runner.run(&strategy, |value| {
-        let ok = read(&text(&value)).is_ok();
+        let ok = check(&value);
         total.set(total.get() + 1);
         accepted.set(accepted.get() + u32::from(ok));
         Ok(())
@@ -728,6 +740,52 @@ fn schema_trees_never_panic_and_accepted_ones_keep_the_promises() {
         "only {accepted} of {total} accepted"
     );
     assert!(accepted * 10 <= total * 9, "{accepted} of {total} accepted");
+}
+
+/// Every table of `entries` (and below) written in `style`.
+fn restyle(entries: &[(String, Node)], style: Style) -> Vec<(String, Node)> {
+    fn node(n: &Node, style: Style) -> Node {
+        match n {
+            Node::Literal(_) => n.clone(),
+            Node::Array(items) => Node::Array(items.iter().map(|i| node(i, style)).collect()),
+            Node::Table(entries, _) => Node::Table(restyle(entries, style), style),
+        }
+    }
+    entries
+        .iter()
+        .map(|(key, n)| (key.clone(), node(n, style)))
+        .collect()
+}
+
+/// How a tree is written (headers, inline tables, dotted keys) changes
+/// nothing but lines: the same geometry, or a refusal for the same reason.
+#[test]
+fn schema_trees_read_the_same_in_every_style() {
+    let trees = prop_oneof![geometry_tree(Noise(3)), geometry_tree(Noise(30))];
+    let check = |tree: &Vec<(String, Node)>| {
+        let mixed = read(&document(tree));
+        for style in [Style::Header, Style::Inline, Style::Dotted] {
+            let other = read(&document(&restyle(tree, style)));
+            match (&mixed, &other) {
+                (Ok(a), Ok(b)) => assert_eq!(a, b, "{style:?}"),
+                (Err(a), Err(b)) => {
+                    // Within one table the first unknown key in file order
+                    // is refused, and file order is what styles change.
+                    let unknown = |e: &GeometryError| e.message.starts_with("unknown key");
+                    if !unknown(a) && !unknown(b) {
+                        assert_eq!((&a.key, &a.message), (&b.key, &b.message), "{style:?}");
+                    }
+                }
+                _ => panic!("{style:?}: {mixed:?}\nbut\n{other:?}"),
+            }
+        }
+        mixed.is_ok()
+    };
+    let (accepted, total) = run_with(256, trees, |tree| document(tree), check);
+    assert!(
+        accepted * 10 >= total,
+        "only {accepted} of {total} accepted"
+    );
 }
 
 // ------------------------------------------------------------ (c) mutations
