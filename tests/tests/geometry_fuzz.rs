@@ -5,6 +5,7 @@
 use std::cell::Cell;
 use std::fmt::Write as _;
 
+use hexgen::geometry::GeometryError;
 use hexgen_tests::{EXAMPLES, workspace_root};
 use proptest::prelude::*;
 use proptest::sample::Index;
@@ -15,7 +16,6 @@ use proptest::test_runner::{Config, FileFailurePersistence, RngSeed, TestError, 
 #[path = "../../fuzz/oracle.rs"]
 mod oracle;
 
-use hexgen::geometry::GeometryError;
 use oracle::{dot, norm, read};
 
 /// The seed of the CI-sized run.
@@ -100,74 +100,23 @@ fn arbitrary_strings_never_panic() {
 /// Pieces of a geometry file, glued at random: deeper than characters.
 #[test]
 fn token_soup_never_panics() {
-    const TOKENS: &[&str] = &[
-        "name",
-        "gravity",
-        "platform",
-        "leg",
-        "legs",
-        "home",
-        "workspace",
-        "mass",
-        "com",
-        "inertia",
-        "xx",
-        "yy",
-        "zz",
-        "xy",
-        "xz",
-        "yz",
-        "cylinder",
-        "rod",
-        "actuator",
-        "stroke",
-        "viscous",
-        "coulomb",
-        "u_joint",
-        "base",
-        "u_axis",
-        "position",
-        "rpy_deg",
-        "translation",
-        "rotation_deg",
-        " = ",
-        "=",
-        ".",
-        ",",
-        "[",
-        "]",
-        "[[",
-        "]]",
-        "{",
-        "}",
-        "\n",
-        "\r\n",
-        " ",
-        "#",
-        "\"",
-        "'",
-        "\"\"\"",
-        "0",
-        "-1",
-        "0.5",
-        "1e308",
-        "-1e999",
-        "nan",
-        "inf",
-        "-inf",
-        "5e-324",
-        "0x10",
-        "1_0",
-        "true",
+    const PIECES: &[&str] = &[
+        " = ", "=", ".", ",", "[", "]", "[[", "]]", "{", "}", "\n", "\r\n", " ", "#", "\"", "'",
+        "\"\"\"", "0", "-1", "0.5", "1e308", "-1e999", "nan", "inf", "-inf", "5e-324", "0x10",
+        "1_0", "true", "\"s\"",
+    ];
+    const SNIPPETS: &[&str] = &[
         "1979-05-27",
-        "\"s\"",
         "[0.0, 0.0, 0.6]",
         "[0.5, 0.9]",
         "{ xx = 1, yy = 1, zz = 1 }",
         "\n[[legs]]\n",
         "\n[leg.actuator]\n",
     ];
-    let soup = prop::collection::vec(prop::sample::select(TOKENS), 0..120);
+    let tokens: Vec<&str> = keys()
+        .chain(PIECES.iter().chain(SNIPPETS).copied())
+        .collect();
+    let soup = prop::collection::vec(prop::sample::select(tokens), 0..120);
     run(2048, soup, |tokens| tokens.concat());
 }
 
@@ -297,41 +246,13 @@ type Entry = Option<(String, Node)>;
 
 /// A number the way a file may write it, extreme values included.
 fn any_number() -> BoxedStrategy<String> {
-    const EXTREMES: &[&str] = &[
-        "nan",
-        "+nan",
-        "-nan",
-        "inf",
-        "+inf",
-        "-inf",
-        "1e999",
-        "-1e999",
-        "1e-999",
-        "0",
-        "-0",
-        "+0",
-        "0.0",
-        "-0.0",
-        "5e-324",
-        "-5e-324",
-        "2.2250738585072014e-308",
-        "1.7976931348623157e308",
-        "-1.7976931348623157e308",
-        "1e308",
-        "9223372036854775807",
-        "-9223372036854775808",
-        "9223372036854775808",
-        "0x7fffffffffffffff",
-        "0xff",
-        "0o777",
-        "0b1011",
-        "1_000",
-        "1_000.5",
-        "6.02e+23",
-        "1E-3",
-    ];
+    const EXTREMES: &str = "nan +nan -nan inf +inf -inf 1e999 -1e999 1e-999 0 -0 +0 0.0 -0.0 \
+        5e-324 -5e-324 2.2250738585072014e-308 1.7976931348623157e308 -1.7976931348623157e308 \
+        1e308 9223372036854775807 -9223372036854775808 9223372036854775808 0x7fffffffffffffff \
+        0xff 0o777 0b1011 1_000 1_000.5 6.02e+23 1E-3";
+    let extremes: Vec<&str> = EXTREMES.split_whitespace().collect();
     prop_oneof![
-        prop::sample::select(EXTREMES).prop_map(str::to_string),
+        prop::sample::select(extremes).prop_map(str::to_string),
         any::<f64>().prop_map(float),
         any::<i64>().prop_map(|i| i.to_string()),
         (-10.0..10.0f64).prop_map(float),
@@ -395,43 +316,21 @@ fn junk() -> BoxedStrategy<Node> {
     .boxed()
 }
 
-const KEYS: &[&str] = &[
-    "name",
-    "gravity",
-    "platform",
-    "leg",
-    "legs",
-    "home",
-    "workspace",
-    "mass",
-    "com",
-    "inertia",
-    "xx",
-    "yy",
-    "zz",
-    "xy",
-    "xz",
-    "yz",
-    "cylinder",
-    "rod",
-    "actuator",
-    "u_joint",
-    "stroke",
-    "viscous",
-    "coulomb",
-    "base",
-    "u_axis",
-    "position",
-    "rpy_deg",
-    "translation",
-    "rotation_deg",
-];
+/// Every key of the schema.
+const KEYS: &str = "name gravity platform leg legs home workspace mass com inertia xx yy zz xy \
+                    xz yz cylinder rod actuator u_joint stroke viscous coulomb base u_axis \
+                    position rpy_deg translation rotation_deg";
+
+fn keys() -> impl Iterator<Item = &'static str> {
+    KEYS.split_whitespace()
+}
 
 /// A key of the schema, often misspelt, or some other key.
 fn key() -> BoxedStrategy<String> {
     prop_oneof![
-        3 => prop::sample::select(KEYS).prop_map(str::to_string),
-        3 => (prop::sample::select(KEYS), 0..6u8).prop_map(|(k, how)| misspell(k, how)),
+        3 => prop::sample::select(keys().collect::<Vec<_>>()).prop_map(str::to_string),
+        3 => (prop::sample::select(keys().collect::<Vec<_>>()), 0..6u8)
+            .prop_map(|(k, how)| misspell(k, how)),
         1 => "[a-z_]{1,8}",
         1 => any::<String>(),
     ]
@@ -990,6 +889,34 @@ fn unknown_keys_are_named_as_toml_writes_them() {
                 .starts_with(&format!("unknown key `{named}` in table `platform`")),
             "{e}"
         );
+    }
+}
+
+/// Found by libFuzzer: toml 1.2 reads `1_0r` (an underscore, then letters
+/// or even NUL bytes) as the integer "10r"; it was refused as "out of
+/// range", with the NUL bytes printed raw into the message.
+#[test]
+fn malformed_integers_are_not_valid_integers() {
+    let sample = std::fs::read_to_string(workspace_root().join("geometries/sample.toml"))
+        .expect("the sample");
+    for (written, message) in [
+        ("1_0r", "`10r` is not a valid integer"),
+        ("-1_0inf", "`-10inf` is not a valid integer"),
+        ("1_0\0\0", "`10\\u0000\\u0000` is not a valid integer"),
+        (
+            "9223372036854775808",
+            "integer `9223372036854775808` is out of range",
+        ),
+        (
+            "-9_223_372_036_854_775_809",
+            "integer `-9223372036854775809` is out of range",
+        ),
+    ] {
+        let text = sample.replacen("mass = 15.0", &format!("mass = {written}"), 1);
+        let e = read(&text).expect_err("a bad integer");
+        assert_eq!(e.key.as_deref(), Some("platform.mass"), "{e}");
+        assert_eq!(e.line, Some(8), "{e}");
+        assert_eq!(e.message, message);
     }
 }
 

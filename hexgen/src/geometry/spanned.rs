@@ -315,16 +315,22 @@ fn toml_key(key: &str) -> String {
     if !key.is_empty() && key.chars().all(bare) {
         return key.to_string();
     }
-    let mut quoted = String::from("\"");
-    for c in key.chars() {
-        match c {
-            '"' => quoted.push_str("\\\""),
-            '\\' => quoted.push_str("\\\\"),
-            c if c.is_control() => quoted.push_str(&format!("\\u{:04X}", u32::from(c))),
-            c => quoted.push(c),
+    let escaped = key.replace('\\', "\\\\").replace('"', "\\\"");
+    format!("\"{}\"", printable(&escaped))
+}
+
+/// `text` with its control characters written as `\uXXXX`: what a message
+/// quotes of the file stays one clean line.
+fn printable(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        if c.is_control() {
+            out.push_str(&format!("\\u{:04X}", u32::from(c)));
+        } else {
+            out.push(c);
         }
     }
-    quoted + "\""
+    out
 }
 
 /// A TOML float or integer as a finite `f64`, or what is wrong with it.
@@ -333,10 +339,23 @@ fn to_number(value: &DeValue<'_>) -> Result<f64, String> {
         DeValue::Float(float) => float
             .as_str()
             .parse::<f64>()
-            .map_err(|_| format!("`{}` is not a number", float.as_str()))?,
-        DeValue::Integer(integer) => i64::from_str_radix(integer.as_str(), integer.radix())
-            .map_err(|_| format!("integer `{integer}` is out of range"))?
-            as f64,
+            .map_err(|_| format!("`{}` is not a number", printable(float.as_str())))?,
+        DeValue::Integer(integer) => {
+            let text = integer.as_str();
+            i64::from_str_radix(text, integer.radix()).map_err(|_| {
+                // toml lets through some malformed decimals (`1_0r` reads
+                // as the integer "10r"): only digits can be out of range.
+                let digits = text.strip_prefix(['+', '-']).unwrap_or(text);
+                if !digits.is_empty() && digits.chars().all(|c| c.is_digit(integer.radix())) {
+                    format!("integer `{integer}` is out of range")
+                } else {
+                    format!(
+                        "`{}` is not a valid integer",
+                        printable(&integer.to_string())
+                    )
+                }
+            })? as f64
+        }
         other => {
             return Err(format!(
                 "wrong type: expected a number, found {}",
