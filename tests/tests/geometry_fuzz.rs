@@ -249,7 +249,7 @@ fn any_number() -> BoxedStrategy<String> {
     const EXTREMES: &str = "nan +nan -nan inf +inf -inf 1e999 -1e999 1e-999 0 -0 +0 0.0 -0.0 \
         5e-324 -5e-324 2.2250738585072014e-308 1.7976931348623157e308 -1.7976931348623157e308 \
         1e308 9223372036854775807 -9223372036854775808 9223372036854775808 0x7fffffffffffffff \
-        0xff 0o777 0b1011 1_000 1_000.5 6.02e+23 1E-3";
+        0xff 0o777 0b1011 1_000 1_000.5 6.02e+23 1E-3 1_0r -1_0inf";
     let extremes: Vec<&str> = EXTREMES.split_whitespace().collect();
     prop_oneof![
         prop::sample::select(extremes).prop_map(str::to_string),
