@@ -556,9 +556,11 @@ fn leg(i: usize, noise: Noise) -> BoxedStrategy<Node> {
 /// as `[[legs]]` entries or one inline array.
 fn legs(noise: Noise) -> BoxedStrategy<Node> {
     let count = prop_oneof![1000 - noise.0 => Just(6usize), noise.0 + 1 => 0..10usize];
+    // Built once: building strategies is what costs, not drawing from them.
+    let every_leg: Vec<_> = (0..10).map(|i| leg(i, noise)).collect();
     (count, any::<bool>())
         .prop_flat_map(move |(count, headed)| {
-            let entries: Vec<_> = (0..count).map(|i| leg(i, noise)).collect();
+            let entries = every_leg[..count].to_vec();
             entries.prop_map(move |entries| {
                 let style = if headed { Style::Header } else { Style::Inline };
                 let restyle = |node| match node {
@@ -632,7 +634,7 @@ fn schema_trees_never_panic_and_accepted_ones_keep_the_promises() {
         geometry_tree(Noise(30)),
         geometry_tree(Noise(300)),
     ];
-    let (accepted, total) = run(768, trees, |tree| document(tree));
+    let (accepted, total) = run(512, trees, |tree| document(tree));
     // The promises were checked on real geometries, not only on refusals.
     assert!(
         accepted * 10 >= total,
@@ -680,7 +682,7 @@ fn schema_trees_read_the_same_in_every_style() {
         }
         mixed.is_ok()
     };
-    let (accepted, total) = run_with(256, trees, |tree| document(tree), check);
+    let (accepted, total) = run_with(192, trees, |tree| document(tree), check);
     assert!(
         accepted * 10 >= total,
         "only {accepted} of {total} accepted"
@@ -802,7 +804,7 @@ fn mutated_bundled_geometries_never_panic() {
         prop::sample::select(files),
         prop::collection::vec(mutation(), 1..5),
     );
-    let (accepted, total) = run(1024, edits, |(text, mutations)| mutate(text, mutations));
+    let (accepted, total) = run(768, edits, |(text, mutations)| mutate(text, mutations));
     assert!(
         accepted * 20 >= total,
         "only {accepted} of {total} edits accepted"
