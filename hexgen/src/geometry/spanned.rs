@@ -129,8 +129,10 @@ impl<'a, 'i> Table<'a, 'i> {
         match unknown {
             None => Ok(()),
             Some(key) => {
+                // The file's own key, quoted where TOML would quote it.
+                let name = toml_key(key.get_ref());
                 let place = Place {
-                    key: self.key_path(key.get_ref()),
+                    key: self.key_path(&name),
                     line: Some(self.source.line(key.span().start)),
                 };
                 let expected = known
@@ -141,8 +143,7 @@ impl<'a, 'i> Table<'a, 'i> {
                 Err(self.source.refuse(
                     &place,
                     format!(
-                        "unknown key `{}` {} (expected one of {expected})",
-                        key.get_ref(),
+                        "unknown key `{name}` {} (expected one of {expected})",
                         self.describe()
                     ),
                 ))
@@ -306,16 +307,55 @@ impl<'a, 'i> Table<'a, 'i> {
     }
 }
 
+/// A key as TOML writes it: bare where it may be, else quoted with its
+/// control characters escaped, so that a message names `""`, `"a.b"` or
+/// `"x\u001B"` unambiguously (and prints no raw control character).
+fn toml_key(key: &str) -> String {
+    let bare = |c: char| c.is_ascii_alphanumeric() || c == '_' || c == '-';
+    if !key.is_empty() && key.chars().all(bare) {
+        return key.to_string();
+    }
+    let escaped = key.replace('\\', "\\\\").replace('"', "\\\"");
+    format!("\"{}\"", printable(&escaped))
+}
+
+/// `text` with its control characters written as `\uXXXX`: what a message
+/// quotes of the file stays one clean line.
+fn printable(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        if c.is_control() {
+            out.push_str(&format!("\\u{:04X}", u32::from(c)));
+        } else {
+            out.push(c);
+        }
+    }
+    out
+}
+
 /// A TOML float or integer as a finite `f64`, or what is wrong with it.
 fn to_number(value: &DeValue<'_>) -> Result<f64, String> {
     let number = match value {
         DeValue::Float(float) => float
             .as_str()
             .parse::<f64>()
-            .map_err(|_| format!("`{}` is not a number", float.as_str()))?,
-        DeValue::Integer(integer) => i64::from_str_radix(integer.as_str(), integer.radix())
-            .map_err(|_| format!("integer `{integer}` is out of range"))?
-            as f64,
+            .map_err(|_| format!("`{}` is not a number", printable(float.as_str())))?,
+        DeValue::Integer(integer) => {
+            let text = integer.as_str();
+            i64::from_str_radix(text, integer.radix()).map_err(|_| {
+                // toml lets through some malformed decimals (`1_0r` reads
+                // as the integer "10r"): only digits can be out of range.
+                let digits = text.strip_prefix(['+', '-']).unwrap_or(text);
+                if !digits.is_empty() && digits.chars().all(|c| c.is_digit(integer.radix())) {
+                    format!("integer `{integer}` is out of range")
+                } else {
+                    format!(
+                        "`{}` is not a valid integer",
+                        printable(&integer.to_string())
+                    )
+                }
+            })? as f64
+        }
         other => {
             return Err(format!(
                 "wrong type: expected a number, found {}",
