@@ -16,6 +16,7 @@ pub mod expand;
 pub mod geometry;
 pub mod limits;
 pub mod model;
+pub mod ops;
 pub mod reference;
 pub mod state;
 pub mod symbolic;

@@ -2,6 +2,7 @@
 
 mod check;
 mod eval;
+mod ops;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -36,6 +37,14 @@ enum Command {
         #[arg(long, value_enum, default_value_t = EngineName::Reference)]
         engine: EngineName,
     },
+    /// Count the operations of both models: emitted, and the generic reference's.
+    Ops {
+        /// The geometry file (TOML).
+        geometry: PathBuf,
+        /// How to print the counts.
+        #[arg(long, value_enum, default_value_t = ops::OpsFormat::Table)]
+        format: ops::OpsFormat,
+    },
 }
 
 /// The two dynamic models.
@@ -65,5 +74,6 @@ pub fn run() -> ExitCode {
             geometry,
             engine,
         } => eval::run(model, &geometry, engine),
+        Command::Ops { geometry, format } => ops::run(&geometry, format),
     }
 }

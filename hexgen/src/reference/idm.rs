@@ -2,39 +2,49 @@
 
 use nalgebra::{Matrix6, Vector3, Vector6};
 
-use super::Pose;
 use super::leg::{self, LegRates};
 use super::platform::PlacedPlatform;
+use super::{Pose, Real, lift3, lower, lower3};
 use crate::geometry::Geometry;
 use crate::limits::{self, ModelError};
 use crate::state::{IdmInput, IdmOutput};
 
 /// `[f; r × f]`: the wrench about `p` of a force `f` applied at `p + r`.
-fn wrench_about_p(r: &Vector3<f64>, force: &Vector3<f64>) -> Vector6<f64> {
+fn wrench_about_p<T: Real>(r: &Vector3<T>, force: &Vector3<T>) -> Vector6<T> {
     let moment = r.cross(force);
     Vector6::new(force.x, force.y, force.z, moment.x, moment.y, moment.z)
 }
 
-fn array(v: &Vector3<f64>) -> [f64; 3] {
-    [v.x, v.y, v.z]
+/// [`limits::platform_rcond`] over `T`: `min_k |R_kk| / max_k |R_kk|` of
+/// the QR factorization of `matrix`, the same operations in the same order.
+pub(super) fn platform_rcond<T: Real>(matrix: &Matrix6<T>) -> T {
+    let r = matrix.qr().r();
+    let diagonal = r.diagonal().map(|x| x.abs());
+    let (min, max) = (diagonal.min(), diagonal.max());
+    if max > T::zero() {
+        min / max
+    } else {
+        T::zero()
+    }
 }
 
 /// The IDM at a checked pose (`method.md`, "Platform equilibrium").
-pub(super) fn idm(
+pub(super) fn idm<T: Real>(
     geometry: &Geometry,
-    pose: &Pose,
+    pose: &Pose<T>,
     input: &IdmInput,
 ) -> Result<IdmOutput, ModelError> {
-    let velocity = Vector3::from(input.state.velocity);
-    let omega = Vector3::from(input.state.angular_velocity);
-    let acceleration = Vector3::from(input.accel.acceleration);
-    let alpha = Vector3::from(input.accel.angular_acceleration);
-    let gravity = Vector3::from(geometry.gravity);
+    let velocity = lift3(input.state.velocity);
+    let omega = lift3(input.state.angular_velocity);
+    let acceleration = lift3(input.accel.acceleration);
+    let alpha = lift3(input.accel.angular_acceleration);
+    let gravity = lift3(geometry.gravity);
 
     // Column i is [u_i; r_i × u_i]: the wrench about p of a unit axial force.
-    let columns: [[f64; 6]; 6] =
-        std::array::from_fn(|i| wrench_about_p(&pose.legs[i].r, &pose.legs[i].u).into());
-    let rcond = limits::platform_rcond(&columns);
+    let columns: [Vector6<T>; 6] =
+        std::array::from_fn(|i| wrench_about_p(&pose.legs[i].r, &pose.legs[i].u));
+    let matrix = Matrix6::from_fn(|row, col| columns[col][row]);
+    let rcond = lower(platform_rcond(&matrix));
     let regular = rcond >= limits::PLATFORM_MIN_RCOND; // false for a NaN too
     if !regular {
         return Err(ModelError::PlatformSingular { rcond });
@@ -58,26 +68,25 @@ pub(super) fn idm(
         // components of f_i along w and y.
         let f_w = -h.x / (leg_pose.length * leg_pose.sine);
         let f_y = h.y / leg_pose.length;
-        normal_forces[i] = f_w * leg_pose.w + f_y * leg_pose.y;
+        normal_forces[i] = leg_pose.w * f_w + leg_pose.y * f_y;
         normal_wrench += wrench_about_p(&leg_pose.r, &normal_forces[i]);
         joint_forces[i] = h;
-        output.joint_positions[i] = array(&leg_pose.q);
-        output.joint_velocities[i] = array(&rates.qd);
-        output.joint_accelerations[i] = array(&qdd);
+        output.joint_positions[i] = lower3(&leg_pose.q);
+        output.joint_velocities[i] = lower3(&rates.qd);
+        output.joint_accelerations[i] = lower3(&qdd);
     }
 
     // Σ_i f_i balances the platform's wrench: solve for the axial parts f_u,i.
     let platform = PlacedPlatform::new(&geometry.platform, &pose.rotation);
     let rhs = platform.wrench(&omega, &acceleration, &alpha, &gravity) - normal_wrench;
-    let matrix = Matrix6::from_fn(|row, col| columns[col][row]);
     let axial = matrix
         .lu()
         .solve(&rhs)
         .ok_or(ModelError::PlatformSingular { rcond })?;
 
     for (i, leg_pose) in pose.legs.iter().enumerate() {
-        output.forces[i] = joint_forces[i].z + axial[i];
-        output.spherical_forces[i] = array(&(normal_forces[i] + axial[i] * leg_pose.u));
+        output.forces[i] = lower(joint_forces[i].z + axial[i]);
+        output.spherical_forces[i] = lower3(&(normal_forces[i] + leg_pose.u * axial[i]));
     }
     Ok(output)
 }

@@ -6,62 +6,60 @@
 
 use nalgebra::{Matrix3, Matrix3x6, Vector3};
 
+use super::{Real, lift, lift3};
 use crate::geometry::{Body, Leg};
 
 /// `sign(x)` with `sign(0) = 0`, as the Coulomb friction of `geometry.md`
 /// wants (`f64::signum(0.0)` is 1).
-fn sign(x: f64) -> f64 {
-    if x > 0.0 {
-        1.0
-    } else if x < 0.0 {
-        -1.0
+fn sign<T: Real>(x: T) -> T {
+    if x > T::zero() {
+        T::one()
+    } else if x < T::zero() {
+        -T::one()
     } else {
-        0.0
+        T::zero()
     }
 }
 
 /// `[v]×`, the matrix with `[v]× x = v × x`.
-pub(super) fn skew(v: &Vector3<f64>) -> Matrix3<f64> {
-    Matrix3::new(0.0, -v.z, v.y, v.z, 0.0, -v.x, -v.y, v.x, 0.0)
+pub(super) fn skew<T: Real>(v: &Vector3<T>) -> Matrix3<T> {
+    let zero = T::zero();
+    Matrix3::new(zero, -v.z, v.y, v.z, zero, -v.x, -v.y, v.x, zero)
 }
 
-fn vector(a: [f64; 3]) -> Vector3<f64> {
-    Vector3::from(a)
-}
-
-fn matrix(rows: [[f64; 3]; 3]) -> Matrix3<f64> {
-    Matrix3::from_fn(|i, j| rows[i][j])
+fn matrix<T: Real>(rows: [[f64; 3]; 3]) -> Matrix3<T> {
+    Matrix3::from_fn(|i, j| lift(rows[i][j]))
 }
 
 /// The leg at one platform pose: the inverse geometric model.
 #[derive(Clone, Debug)]
-pub(super) struct LegPose {
+pub(super) struct LegPose<T = f64> {
     /// `s`, the first U-joint axis (fixed in the base).
-    pub s: Vector3<f64>,
+    pub s: Vector3<T>,
     /// `r = R b`, the S-joint centre relative to the platform origin `p`.
-    pub r: Vector3<f64>,
+    pub r: Vector3<T>,
     /// `ℓ = q3 = |B − A|`.
-    pub length: f64,
+    pub length: T,
     /// `u`, the leg direction.
-    pub u: Vector3<f64>,
+    pub u: Vector3<T>,
     /// `|n| = |s × u|`, the sine of the angle between `s` and the leg.
-    pub sine: f64,
+    pub sine: T,
     /// `w = (s × u) / |s × u|`, the second U-joint axis.
-    pub w: Vector3<f64>,
+    pub w: Vector3<T>,
     /// `y = u × w`.
-    pub y: Vector3<f64>,
+    pub y: Vector3<T>,
     /// `[q1, q2, q3]`.
-    pub q: Vector3<f64>,
+    pub q: Vector3<T>,
 }
 
-impl LegPose {
+impl<T: Real> LegPose<T> {
     /// The leg when the platform is at `(p, R)`. No check here: the caller
     /// checks the stroke and `sine` before using the frame (`w` is NaN when
     /// the U joint is exactly singular).
-    pub fn new(leg: &Leg, position: &Vector3<f64>, rotation: &Matrix3<f64>) -> LegPose {
-        let base = vector(leg.base);
-        let s = vector(leg.u_axis);
-        let r = rotation * vector(leg.platform);
+    pub fn new(leg: &Leg, position: &Vector3<T>, rotation: &Matrix3<T>) -> LegPose<T> {
+        let base = lift3(leg.base);
+        let s = lift3(leg.u_axis);
+        let r = rotation * lift3(leg.platform);
         let l = position + r - base;
         let length = l.norm();
         let u = l / length;
@@ -69,11 +67,11 @@ impl LegPose {
         let sine = n.norm();
         let w = n / sine;
         let y = u.cross(&w);
-        let u0 = vector(leg.zero_direction);
+        let u0 = lift3(leg.zero_direction);
         let w0 = s.cross(&u0);
         let q1 = u.dot(&w0).atan2(u.dot(&u0));
         // Clamped so that a rounding error past ±1 cannot make a NaN.
-        let q2 = -u.dot(&s).clamp(-1.0, 1.0).asin();
+        let q2 = -u.dot(&s).clamp(-T::one(), T::one()).asin();
         LegPose {
             s,
             r,
@@ -87,20 +85,20 @@ impl LegPose {
     }
 
     /// `Q = [w, y, u]`: the leg frame's axes as columns.
-    pub fn frame(&self) -> Matrix3<f64> {
+    pub fn frame(&self) -> Matrix3<T> {
         Matrix3::from_columns(&[self.w, self.y, self.u])
     }
 
     /// `J_i`, with `v_B = J_i q̇`: columns `ℓ s × u`, `ℓ w × u`, `u`.
     #[cfg(test)]
-    pub fn jacobian(&self) -> Matrix3<f64> {
+    pub fn jacobian(&self) -> Matrix3<T> {
         let l = self.length;
-        Matrix3::from_columns(&[l * self.s.cross(&self.u), l * self.w.cross(&self.u), self.u])
+        Matrix3::from_columns(&[self.s.cross(&self.u) * l, self.w.cross(&self.u) * l, self.u])
     }
 
     /// `J_i⁻¹`. The columns of `J_i` are `ℓ|n| w`, `−ℓ y` and `u`, mutually
     /// orthogonal, so the inverse's rows are `wᵀ/(ℓ|n|)`, `−yᵀ/ℓ`, `uᵀ`.
-    pub fn inverse_jacobian(&self) -> Matrix3<f64> {
+    pub fn inverse_jacobian(&self) -> Matrix3<T> {
         let l = self.length;
         Matrix3::from_rows(&[
             (self.w / (l * self.sine)).transpose(),
@@ -110,7 +108,7 @@ impl LegPose {
     }
 
     /// `J_vi = [I, −[r]×]`: maps the platform twist `[v; ω]` to `v_B`.
-    pub fn platform_jacobian(&self) -> Matrix3x6<f64> {
+    pub fn platform_jacobian(&self) -> Matrix3x6<T> {
         let mut jv = Matrix3x6::zeros();
         jv.fixed_view_mut::<3, 3>(0, 0)
             .copy_from(&Matrix3::identity());
@@ -121,40 +119,40 @@ impl LegPose {
 
 /// The leg's joint rates: the inverse kinematic model.
 #[derive(Clone, Debug)]
-pub(super) struct LegRates {
+pub(super) struct LegRates<T = f64> {
     /// `[q̇1, q̇2, q̇3]`.
-    pub qd: Vector3<f64>,
+    pub qd: Vector3<T>,
     /// `u̇`.
-    pub u_dot: Vector3<f64>,
+    pub u_dot: Vector3<T>,
     /// `ω_c = q̇1 s + q̇2 w`, the angular velocity of cylinder and rod.
-    pub omega: Vector3<f64>,
+    pub omega: Vector3<T>,
 }
 
-impl LegRates {
+impl<T: Real> LegRates<T> {
     /// The joint rates when the platform moves with `v`, `ω`.
-    pub fn new(pose: &LegPose, velocity: &Vector3<f64>, angular_velocity: &Vector3<f64>) -> Self {
+    pub fn new(pose: &LegPose<T>, velocity: &Vector3<T>, angular_velocity: &Vector3<T>) -> Self {
         let v_b = velocity + angular_velocity.cross(&pose.r);
         let qd3 = pose.u.dot(&v_b);
-        let u_dot = (v_b - qd3 * pose.u) / pose.length;
+        let u_dot = (v_b - pose.u * qd3) / pose.length;
         let qd1 = u_dot.dot(&pose.w) / pose.sine;
         let qd2 = -u_dot.dot(&pose.y);
         LegRates {
             qd: Vector3::new(qd1, qd2, qd3),
             u_dot,
-            omega: qd1 * pose.s + qd2 * pose.w,
+            omega: pose.s * qd1 + pose.w * qd2,
         }
     }
 }
 
 /// `q̈`, the joint accelerations when the platform moves with `ω` and
 /// accelerates with `a`, `α` (second-order inverse kinematics, `method.md`).
-pub(super) fn joint_accelerations(
-    pose: &LegPose,
-    rates: &LegRates,
-    angular_velocity: &Vector3<f64>,
-    acceleration: &Vector3<f64>,
-    angular_acceleration: &Vector3<f64>,
-) -> Vector3<f64> {
+pub(super) fn joint_accelerations<T: Real>(
+    pose: &LegPose<T>,
+    rates: &LegRates<T>,
+    angular_velocity: &Vector3<T>,
+    acceleration: &Vector3<T>,
+    angular_acceleration: &Vector3<T>,
+) -> Vector3<T> {
     let (u, l) = (&pose.u, pose.length);
     let (omega, qd) = (&rates.omega, &rates.qd);
     let r = &pose.r;
@@ -163,45 +161,51 @@ pub(super) fn joint_accelerations(
         + angular_velocity.cross(&angular_velocity.cross(r));
     let qdd3 = u.dot(&a_b) + l * rates.u_dot.norm_squared();
     let s_cross_w = pose.s.cross(&pose.w);
+    let two: T = lift(2.0);
     // X = (q̈1 s + q̈2 w) × u: what of ü the joint accelerations still have to explain.
-    let x = (a_b - qdd3 * u - 2.0 * qd.z * rates.u_dot - l * omega.cross(&omega.cross(u))) / l
-        - qd.x * qd.y * s_cross_w.cross(u);
+    let x = (a_b - u * qdd3 - rates.u_dot * (two * qd.z) - omega.cross(&omega.cross(u)) * l) / l
+        - s_cross_w.cross(u) * (qd.x * qd.y);
     Vector3::new(x.dot(&pose.w) / pose.sine, -x.dot(&pose.y), qdd3)
 }
 
 /// Angular acceleration of cylinder and rod:
 /// `ω̇_c = q̈1 s + q̈2 w + q̇1 q̇2 (s × w)` (`w` turns with `q̇1 s`).
-fn angular_acceleration(pose: &LegPose, rates: &LegRates, qdd: &Vector3<f64>) -> Vector3<f64> {
-    qdd.x * pose.s + qdd.y * pose.w + rates.qd.x * rates.qd.y * pose.s.cross(&pose.w)
+fn angular_acceleration<T: Real>(
+    pose: &LegPose<T>,
+    rates: &LegRates<T>,
+    qdd: &Vector3<T>,
+) -> Vector3<T> {
+    pose.s * qdd.x + pose.w * qdd.y + pose.s.cross(&pose.w) * (rates.qd.x * rates.qd.y)
 }
 
 /// `a_B` from the joint motion (the leg's forward second-order kinematics):
 /// `B = A + q3 u`, so `a_B = q̈3 u + 2 q̇3 u̇ + ℓ (ω̇_c × u + ω_c × (ω_c × u))`.
-pub(super) fn tip_acceleration(
-    pose: &LegPose,
-    rates: &LegRates,
-    qdd: &Vector3<f64>,
-) -> Vector3<f64> {
+pub(super) fn tip_acceleration<T: Real>(
+    pose: &LegPose<T>,
+    rates: &LegRates<T>,
+    qdd: &Vector3<T>,
+) -> Vector3<T> {
     let (u, omega) = (&pose.u, &rates.omega);
     let omega_dot = angular_acceleration(pose, rates, qdd);
-    qdd.z * u
-        + 2.0 * rates.qd.z * rates.u_dot
-        + pose.length * (omega_dot.cross(u) + omega.cross(&omega.cross(u)))
+    let two: T = lift(2.0);
+    u * qdd.z
+        + rates.u_dot * (two * rates.qd.z)
+        + (omega_dot.cross(u) + omega.cross(&omega.cross(u))) * pose.length
 }
 
 /// A body of the leg, placed in F0: the centre of mass relative to the
 /// body's origin (`Q c`) and the inertia about it (`Q I Qᵀ`).
-struct PlacedBody {
-    mass: f64,
-    com: Vector3<f64>,
-    inertia: Matrix3<f64>,
+struct PlacedBody<T> {
+    mass: T,
+    com: Vector3<T>,
+    inertia: Matrix3<T>,
 }
 
-impl PlacedBody {
-    fn new(body: &Body, frame: &Matrix3<f64>) -> Self {
+impl<T: Real> PlacedBody<T> {
+    fn new(body: &Body, frame: &Matrix3<T>) -> Self {
         PlacedBody {
-            mass: body.mass,
-            com: frame * vector(body.com),
+            mass: lift(body.mass),
+            com: frame * lift3(body.com),
             inertia: frame * matrix(body.inertia) * frame.transpose(),
         }
     }
@@ -211,14 +215,14 @@ impl PlacedBody {
     /// the body's origin.
     fn wrench(
         &self,
-        origin_acceleration: &Vector3<f64>,
-        omega: &Vector3<f64>,
-        omega_dot: &Vector3<f64>,
-        gravity: &Vector3<f64>,
-    ) -> (Vector3<f64>, Vector3<f64>) {
+        origin_acceleration: &Vector3<T>,
+        omega: &Vector3<T>,
+        omega_dot: &Vector3<T>,
+        gravity: &Vector3<T>,
+    ) -> (Vector3<T>, Vector3<T>) {
         let a_g =
             origin_acceleration + omega_dot.cross(&self.com) + omega.cross(&omega.cross(&self.com));
-        let force = self.mass * (a_g - gravity);
+        let force = (a_g - gravity) * self.mass;
         let moment = self.inertia * omega_dot + omega.cross(&(self.inertia * omega));
         (force, moment)
     }
@@ -229,13 +233,13 @@ impl PlacedBody {
 /// leg's Newton-Euler equations: the rod's force along the prismatic axis
 /// gives `H3`; the moment of both bodies about `A`, projected on the U-joint
 /// axes `s` and `w`, gives `H1` and `H2`.
-pub(super) fn joint_forces(
+pub(super) fn joint_forces<T: Real>(
     leg: &Leg,
-    pose: &LegPose,
-    rates: &LegRates,
-    qdd: &Vector3<f64>,
-    gravity: &Vector3<f64>,
-) -> Vector3<f64> {
+    pose: &LegPose<T>,
+    rates: &LegRates<T>,
+    qdd: &Vector3<T>,
+    gravity: &Vector3<T>,
+) -> Vector3<T> {
     let frame = pose.frame();
     let omega = &rates.omega;
     let omega_dot = angular_acceleration(pose, rates, qdd);
@@ -245,19 +249,19 @@ pub(super) fn joint_forces(
     let a_b = tip_acceleration(pose, rates, qdd);
     let (f_r, n_r) = rod.wrench(&a_b, omega, &omega_dot, gravity);
 
-    let rod_com_from_base = pose.length * pose.u + rod.com;
+    let rod_com_from_base = pose.u * pose.length + rod.com;
     let moment_about_base = n_c + cylinder.com.cross(&f_c) + n_r + rod_com_from_base.cross(&f_r);
 
     let actuator = &leg.actuator;
-    let [f1, f2] = leg.u_joint_viscous;
+    let [f1, f2] = leg.u_joint_viscous.map(lift::<T>);
     let qd = &rates.qd;
     Vector3::new(
         pose.s.dot(&moment_about_base) + f1 * qd.x,
         pose.w.dot(&moment_about_base) + f2 * qd.y,
         pose.u.dot(&f_r)
-            + actuator.inertia * qdd.z
-            + actuator.viscous * qd.z
-            + actuator.coulomb * sign(qd.z),
+            + lift::<T>(actuator.inertia) * qdd.z
+            + lift::<T>(actuator.viscous) * qd.z
+            + lift::<T>(actuator.coulomb) * sign(qd.z),
     )
 }
 
@@ -266,7 +270,7 @@ pub(super) fn joint_forces(
 /// The partial velocities are `∂ω/∂q̇ = (s, w, 0)` for both bodies and
 /// `∂v_G/∂q̇ = (s × c, w × c, 0)` (cylinder), `(ℓ s × u + s × c,
 /// ℓ w × u + w × c, u)` (rod), `c` each body's `Q c`.
-pub(super) fn mass_matrix(leg: &Leg, pose: &LegPose) -> Matrix3<f64> {
+pub(super) fn mass_matrix<T: Real>(leg: &Leg, pose: &LegPose<T>) -> Matrix3<T> {
     let frame = pose.frame();
     let cylinder = PlacedBody::new(&leg.cylinder, &frame);
     let rod = PlacedBody::new(&leg.rod, &frame);
@@ -278,14 +282,14 @@ pub(super) fn mass_matrix(leg: &Leg, pose: &LegPose) -> Matrix3<f64> {
         Vector3::zeros(),
     ]);
     let j_rod = Matrix3::from_columns(&[
-        l * s.cross(u) + s.cross(&rod.com),
-        l * w.cross(u) + w.cross(&rod.com),
+        s.cross(u) * l + s.cross(&rod.com),
+        w.cross(u) * l + w.cross(&rod.com),
         *u,
     ]);
-    let mut a = cylinder.mass * j_cylinder.transpose() * j_cylinder
+    let mut a = j_cylinder.transpose() * cylinder.mass * j_cylinder
         + j_omega.transpose() * cylinder.inertia * j_omega
-        + rod.mass * j_rod.transpose() * j_rod
+        + j_rod.transpose() * rod.mass * j_rod
         + j_omega.transpose() * rod.inertia * j_omega;
-    a[(2, 2)] += leg.actuator.inertia;
+    a[(2, 2)] += lift::<T>(leg.actuator.inertia);
     a
 }

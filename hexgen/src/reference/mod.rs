@@ -22,6 +22,10 @@
 //! and by unit tests of the identities golden files do not isolate (the leg's
 //! and the platform's affine forms, the Jacobians, the IDM-DDM round trip,
 //! every refusal).
+//!
+//! Its arithmetic is generic over the scalar ([`Real`]): [`Reference`]
+//! answers over f64, and `crate::ops` runs the very same code over a scalar
+//! that counts its operations.
 
 mod ddm;
 mod idm;
@@ -31,7 +35,7 @@ mod platform;
 #[cfg(test)]
 mod tests;
 
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{Matrix3, RealField, Vector3};
 
 use crate::engine::Engine;
 use crate::geometry::Geometry;
@@ -39,6 +43,32 @@ use crate::limits::{self, ModelError};
 use crate::state::{DdmInput, DdmOutput, IdmInput, IdmOutput, PlatformState};
 
 use leg::LegPose;
+
+/// The scalars the reference computes over: f64, or any real field that
+/// nalgebra's factorizations accept.
+pub trait Real: RealField + Copy {}
+
+impl<T: RealField + Copy> Real for T {}
+
+/// A number of the geometry or the state, as a `T`.
+fn lift<T: Real>(x: f64) -> T {
+    nalgebra::convert(x)
+}
+
+/// `[x, y, z]` as a vector of `T`.
+fn lift3<T: Real>(v: [f64; 3]) -> Vector3<T> {
+    Vector3::from(v.map(lift))
+}
+
+/// A `T` back as the f64 it holds.
+fn lower<T: Real>(x: T) -> f64 {
+    nalgebra::convert_unchecked(x)
+}
+
+/// A vector of `T` back as `[x, y, z]`.
+fn lower3<T: Real>(v: &Vector3<T>) -> [f64; 3] {
+    [lower(v.x), lower(v.y), lower(v.z)]
+}
 
 /// The numeric reference engine for one geometry.
 #[derive(Clone, Debug)]
@@ -60,53 +90,62 @@ impl Reference {
     /// [`ModelError`] lists before the model's own: the rotation, then each
     /// leg in order, its stroke and then its U joint. (The inputs' finiteness
     /// is checked by the caller, which knows every key.)
-    fn legs(&self, state: &PlatformState) -> Result<Pose, ModelError> {
+    fn legs<T: Real>(&self, state: &PlatformState) -> Result<Pose<T>, ModelError> {
         limits::check_rotation(&state.rotation)?;
-        let position = Vector3::from(state.position);
-        let rotation = Matrix3::from_fn(|i, j| state.rotation[i][j]);
-        let legs: [LegPose; 6] =
+        let position = lift3(state.position);
+        let rotation = Matrix3::from_fn(|i, j| lift(state.rotation[i][j]));
+        let legs: [LegPose<T>; 6] =
             std::array::from_fn(|i| LegPose::new(&self.geometry.legs[i], &position, &rotation));
         for (index, (leg, pose)) in self.geometry.legs.iter().zip(&legs).enumerate() {
             let stroke = leg.actuator.stroke;
-            if !(stroke[0]..=stroke[1]).contains(&pose.length) {
+            let length = lower(pose.length);
+            if !(stroke[0]..=stroke[1]).contains(&length) {
                 return Err(ModelError::OutOfStroke {
                     leg: index,
-                    length: pose.length,
+                    length,
                     stroke,
                 });
             }
-            let regular = pose.sine >= limits::U_JOINT_MIN_SINE; // false for a NaN too
+            let sine = lower(pose.sine);
+            let regular = sine >= limits::U_JOINT_MIN_SINE; // false for a NaN too
             if !regular {
-                return Err(ModelError::UJointSingular {
-                    leg: index,
-                    sine: pose.sine,
-                });
+                return Err(ModelError::UJointSingular { leg: index, sine });
             }
         }
         Ok(Pose { rotation, legs })
     }
-}
 
-/// The platform's rotation and its six legs at one checked pose.
-struct Pose {
-    rotation: Matrix3<f64>,
-    legs: [LegPose; 6],
-}
-
-impl Engine for Reference {
-    fn idm(&self, input: &IdmInput) -> Result<IdmOutput, ModelError> {
+    /// [`Engine::idm`], computed over `T` (the engine is this over f64).
+    pub fn idm_over<T: Real>(&self, input: &IdmInput) -> Result<IdmOutput, ModelError> {
         input.check_finite()?;
-        let pose = self.legs(&input.state)?;
+        let pose = self.legs::<T>(&input.state)?;
         let output = idm::idm(&self.geometry, &pose, input)?;
         output.check_finite()?;
         Ok(output)
     }
 
-    fn ddm(&self, input: &DdmInput) -> Result<DdmOutput, ModelError> {
+    /// [`Engine::ddm`], computed over `T` (the engine is this over f64).
+    pub fn ddm_over<T: Real>(&self, input: &DdmInput) -> Result<DdmOutput, ModelError> {
         input.check_finite()?;
-        let pose = self.legs(&input.state)?;
+        let pose = self.legs::<T>(&input.state)?;
         let output = ddm::ddm(&self.geometry, &pose, input)?;
         output.check_finite()?;
         Ok(output)
+    }
+}
+
+/// The platform's rotation and its six legs at one checked pose.
+struct Pose<T> {
+    rotation: Matrix3<T>,
+    legs: [LegPose<T>; 6],
+}
+
+impl Engine for Reference {
+    fn idm(&self, input: &IdmInput) -> Result<IdmOutput, ModelError> {
+        self.idm_over::<f64>(input)
+    }
+
+    fn ddm(&self, input: &DdmInput) -> Result<DdmOutput, ModelError> {
+        self.ddm_over::<f64>(input)
     }
 }

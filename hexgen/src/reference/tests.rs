@@ -1,13 +1,14 @@
 //! Unit tests of the reference: the identities and refusals that the golden files do not isolate.
 
-use nalgebra::{Matrix3, Vector3, Vector6};
+use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 
 use super::Reference;
+use super::idm::platform_rcond;
 use super::leg::{self, LegPose, LegRates};
 use super::platform::PlacedPlatform;
 use crate::engine::Engine;
 use crate::geometry::Geometry;
-use crate::limits::ModelError;
+use crate::limits::{self, ModelError};
 use crate::state::{DdmInput, IdmInput, PlatformAcceleration, WorkspaceSampler, rpy_to_rotation};
 
 fn example(name: &str) -> Geometry {
@@ -455,4 +456,72 @@ fn overflowing_results_are_refused_not_returned() {
         reference.ddm(&ddm_input(&input, [0.0; 6])),
         Err(ModelError::NonFiniteResult)
     );
+}
+
+#[test]
+fn the_generic_rcond_is_the_limits_one_bit_for_bit() {
+    let mut singular = [[0.0; 6]; 6];
+    for (i, column) in singular.iter_mut().enumerate() {
+        column[i] = 1.0 + i as f64;
+    }
+    singular[5] = singular[4];
+    let mut cases = vec![singular];
+    for name in ["sample", "asymmetric"] {
+        let geometry = example(name);
+        let mut sampler = WorkspaceSampler::new(&geometry, 5);
+        for _ in 0..50 {
+            let input = sampler.idm_input();
+            let columns = sampled_legs(&geometry, &input)
+                .into_iter()
+                .map(|(pose, _)| {
+                    let moment = pose.r.cross(&pose.u);
+                    [pose.u.x, pose.u.y, pose.u.z, moment.x, moment.y, moment.z]
+                });
+            cases.push(columns.collect::<Vec<_>>().try_into().expect("six legs"));
+        }
+    }
+    for columns in &cases {
+        let matrix = Matrix6::from_fn(|row, col| columns[col][row]);
+        let generic = platform_rcond(&matrix);
+        assert_eq!(generic.to_bits(), limits::platform_rcond(columns).to_bits());
+    }
+    assert!(platform_rcond(&Matrix6::from_fn(|r, c| cases[0][c][r])) < 1e-15);
+}
+
+#[test]
+fn the_reference_over_the_counting_scalar_counts_the_leg_rates_as_written() {
+    use crate::ops::{Counted, Tally, count};
+    let geometry = example("sample");
+    let input = WorkspaceSampler::new(&geometry, 2).idm_input();
+    let lift = |v: [f64; 3]| Vector3::from(v.map(Counted::new));
+    let position = lift(input.state.position);
+    let rotation = Matrix3::from_fn(|i, j| Counted::new(input.state.rotation[i][j]));
+    let pose = LegPose::new(&geometry.legs[0], &position, &rotation);
+    let (velocity, omega) = (
+        lift(input.state.velocity),
+        lift(input.state.angular_velocity),
+    );
+    let (rates, tally) = count(|| LegRates::new(&pose, &velocity, &omega));
+    // v_B = v + ω × r (6 mul, 6 add); q̇3 = u·v_B (3, 2); u̇ = (v_B − q̇3 u)/ℓ
+    // (3, 3, 3 div); q̇1 = u̇·w/|n| (3, 2, 1 div); q̇2 = −u̇·y (3, 2, 1 neg);
+    // ω_c = q̇1 s + q̇2 w (6, 3).
+    let expected = Tally {
+        multiplications: 24,
+        additions: 18,
+        divisions: 4,
+        negations: 1,
+        ..Tally::default()
+    };
+    assert_eq!(tally, expected);
+    let f64_pose = LegPose::new(
+        &geometry.legs[0],
+        &Vector3::from(input.state.position),
+        &Matrix3::from_fn(|i, j| input.state.rotation[i][j]),
+    );
+    let f64_rates = LegRates::new(
+        &f64_pose,
+        &Vector3::from(input.state.velocity),
+        &Vector3::from(input.state.angular_velocity),
+    );
+    assert_eq!(rates.qd.map(Counted::value), f64_rates.qd);
 }
