@@ -1,0 +1,158 @@
+//! The fixed workloads of hexgen's measurements: the example geometries,
+//! a set of valid workspace states, and every measured function under one
+//! name, so that the criterion benchmarks and `hexgen-measure` time the
+//! same calls.
+//!
+//! A measured function is `GEOMETRY/MODEL/ENGINE` ([`Function`]), e.g.
+//! `sample/idm/f64`: the generated `hexgen_generated::sample::idm` over
+//! f64, `…/f32` its f32 twin, `…/reference` the generic reference
+//! ([`hexgen::reference::Reference`]) on the same state. Each is called
+//! through an `#[inline(never)]` wrapper of [`measured`], so it has a
+//! symbol of its own in a release binary (for its size and its stack).
+
+pub mod measured;
+
+use std::fmt;
+use std::path::PathBuf;
+use std::str::FromStr;
+
+use hexgen::reference::Reference;
+use hexgen::state::{DdmInput, IdmInput, WorkspaceSampler};
+use hexgen::{Engine, Geometry};
+
+/// The example geometries, as `geometries/NAME.toml`.
+pub const GEOMETRIES: [&str; 2] = ["sample", "asymmetric"];
+
+/// How many states each benchmark cycles through.
+pub const STATES: usize = 256;
+
+/// The seed of the states (any fixed number: the same states every run).
+const SEED: u64 = 4;
+
+/// `geometries/NAME.toml` of the workspace.
+pub fn geometry_path(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../geometries")
+        .join(format!("{name}.toml"))
+}
+
+/// The example geometry `name`.
+pub fn example(name: &str) -> Result<Geometry, String> {
+    Geometry::from_path(geometry_path(name)).map_err(|e| e.to_string())
+}
+
+/// `count` states of `geometry` that both models answer, drawn by
+/// [`WorkspaceSampler`] (one the reference refuses is skipped); each DDM
+/// input has the forces the IDM answers at its state, so both models work
+/// on the same motions.
+pub struct Workload {
+    pub idm: Vec<IdmInput>,
+    pub ddm: Vec<DdmInput>,
+}
+
+impl Workload {
+    pub fn new(geometry: &Geometry, count: usize) -> Workload {
+        let reference = Reference::new(geometry.clone());
+        let mut sampler = WorkspaceSampler::new(geometry, SEED);
+        let (mut idm, mut ddm) = (Vec::with_capacity(count), Vec::with_capacity(count));
+        while idm.len() < count {
+            let input = sampler.idm_input();
+            let Ok(output) = reference.idm(&input) else {
+                continue;
+            };
+            let ddm_input = DdmInput {
+                state: input.state,
+                forces: output.forces,
+            };
+            if reference.ddm(&ddm_input).is_ok() {
+                idm.push(input);
+                ddm.push(ddm_input);
+            }
+        }
+        Workload { idm, ddm }
+    }
+}
+
+/// The dynamic models.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Model {
+    Idm,
+    Ddm,
+}
+
+/// What computes a model.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum EngineKind {
+    /// The generated function over f64.
+    F64,
+    /// The generated function over f32.
+    F32,
+    /// The generic reference (nalgebra, f64).
+    Reference,
+}
+
+/// One measured function: `GEOMETRY/MODEL/ENGINE`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Function {
+    pub geometry: &'static str,
+    pub model: Model,
+    pub engine: EngineKind,
+}
+
+impl Function {
+    /// Every measured function, geometry by geometry, IDM before DDM.
+    pub fn all() -> Vec<Function> {
+        let mut all = Vec::new();
+        for geometry in GEOMETRIES {
+            for model in [Model::Idm, Model::Ddm] {
+                for engine in [EngineKind::F64, EngineKind::F32, EngineKind::Reference] {
+                    all.push(Function {
+                        geometry,
+                        model,
+                        engine,
+                    });
+                }
+            }
+        }
+        all
+    }
+}
+
+impl fmt::Display for Model {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Model::Idm => "idm",
+            Model::Ddm => "ddm",
+        })
+    }
+}
+
+impl fmt::Display for EngineKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            EngineKind::F64 => "f64",
+            EngineKind::F32 => "f32",
+            EngineKind::Reference => "reference",
+        })
+    }
+}
+
+impl fmt::Display for Function {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}/{}/{}", self.geometry, self.model, self.engine)
+    }
+}
+
+impl FromStr for Function {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Function, String> {
+        Function::all()
+            .into_iter()
+            .find(|f| f.to_string() == s)
+            .ok_or_else(|| {
+                let names: Vec<String> = Function::all().iter().map(Function::to_string).collect();
+                format!("unknown function `{s}`: one of {}", names.join(", "))
+            })
+    }
+}
