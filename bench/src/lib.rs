@@ -156,3 +156,34 @@ impl FromStr for Function {
             })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use hexgen::Engine;
+
+    #[test]
+    fn every_function_name_reads_back() {
+        let all = Function::all();
+        assert_eq!(all.len(), 12);
+        for function in all {
+            assert_eq!(function.to_string().parse::<Function>(), Ok(function));
+        }
+        assert!("sample/idm/f16".parse::<Function>().is_err());
+    }
+
+    #[test]
+    fn the_workload_is_states_both_models_answer_with_the_idms_forces() {
+        let geometry = example("asymmetric").expect("bundled");
+        let workload = Workload::new(&geometry, 16);
+        assert_eq!((workload.idm.len(), workload.ddm.len()), (16, 16));
+        let reference = Reference::new(geometry);
+        for (idm, ddm) in workload.idm.iter().zip(&workload.ddm) {
+            let forces = reference.idm(idm).expect("accepted").forces;
+            assert_eq!((ddm.state, ddm.forces), (idm.state, forces));
+            assert!(reference.ddm(ddm).is_ok());
+        }
+        let again = Workload::new(&example("asymmetric").expect("bundled"), 16);
+        assert_eq!(again.idm, workload.idm, "the same states every run");
+    }
+}

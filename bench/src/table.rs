@@ -283,3 +283,55 @@ pub fn run(dir: &Path, criterion: &Path) -> Result<(), String> {
     print!("{out}");
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A run directory with some measurements, in the system's temp dir.
+    fn fake_run(tag: &str) -> std::path::PathBuf {
+        let dir = std::env::temp_dir().join(format!("hexgen-table-{tag}-{}", std::process::id()));
+        let criterion = dir.join("criterion");
+        for (engine, ns) in [("f64", 200.0), ("reference", 2500.0)] {
+            let path = criterion.join("sample_idm").join(engine).join("new");
+            fs::create_dir_all(&path).expect("temp dir");
+            let estimates = format!(r#"{{"median": {{"point_estimate": {ns}}}}}"#);
+            fs::write(path.join("estimates.json"), estimates).expect("temp file");
+        }
+        fs::write(dir.join("machine.txt"), "CPU: test\n").expect("temp file");
+        fs::write(dir.join("instructions.tsv"), "sample/idm/f64\t1234.5\n").expect("temp file");
+        fs::write(dir.join("compile.txt"), "75.2\n").expect("temp file");
+        let ops = r#"{"idm": {"generated": {"total": 100}, "reference": {"total": 400}},
+                      "ddm": {"generated": {"total": 200}, "reference": {"total": 500}}}"#;
+        fs::write(dir.join("ops-sample.json"), ops).expect("temp file");
+        dir
+    }
+
+    #[test]
+    fn the_report_shows_each_measurement_against_its_target() {
+        let dir = fake_run("targets");
+        let run = Run::load(&dir, &dir.join("criterion"));
+        let mut out = String::new();
+        run.ops_section(&mut out);
+        run.speed_section(&mut out);
+        run.cost_section(&mut out);
+        fs::remove_dir_all(&dir).expect("temp dir");
+        assert!(
+            out.contains("| sample | IDM | 100 | 400 | 0.250 | met |"),
+            "{out}"
+        );
+        assert!(
+            out.contains("| sample | DDM | 200 | 500 | 0.400 | **missed** |"),
+            "{out}"
+        );
+        assert!(
+            out.contains("| sample | IDM | 200 | n/a | 2500 | 12.5× | met | 1234 |"),
+            "{out}"
+        );
+        assert!(
+            out.contains("| asymmetric | IDM | n/a | n/a | n/a | n/a | n/a |"),
+            "{out}"
+        );
+        assert!(out.contains("75.2 s; target < 60 s: **missed**"), "{out}");
+    }
+}
