@@ -2,12 +2,17 @@
 
 mod check;
 mod eval;
+mod generate;
 mod ops;
+mod simulate;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand, ValueEnum};
+use hexgen::expand::Interpreted;
+use hexgen::reference::Reference;
+use hexgen::{Engine, Geometry};
 
 #[derive(Parser)]
 #[command(
@@ -37,6 +42,37 @@ enum Command {
         #[arg(long, value_enum, default_value_t = EngineName::Reference)]
         engine: EngineName,
     },
+    /// Track a manoeuvre by computed torque; write a CSV and SVG plots.
+    Simulate {
+        /// The controller's model (TOML); also the plant unless --plant.
+        geometry: PathBuf,
+        /// The simulated robot, when it differs from the model (e.g. a payload).
+        #[arg(long)]
+        plant: Option<PathBuf>,
+        /// Length of the manoeuvre (s).
+        #[arg(long, default_value_t = hexgen::simulate::Config::DEFAULT.duration)]
+        duration: f64,
+        /// Plant integration step and controller sample period (s).
+        #[arg(long, default_value_t = hexgen::simulate::Config::DEFAULT.dt)]
+        dt: f64,
+        /// Where simulation.csv and the SVG plots go.
+        #[arg(long, default_value = "simulation")]
+        out: PathBuf,
+        /// Which implementation computes the controller's and the plant's models.
+        #[arg(long, value_enum, default_value_t = EngineName::Reference)]
+        engine: EngineName,
+    },
+    /// Write the generated Rust module of a geometry's models.
+    Generate {
+        /// The geometry file (TOML).
+        geometry: PathBuf,
+        /// Write to this file instead of standard output.
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+        /// Where square roots, atan2 and asin come from.
+        #[arg(long, value_enum, default_value_t = MathName::Libm)]
+        math: MathName,
+    },
     /// Count the operations of both models: emitted, and the generic reference's.
     Ops {
         /// The geometry file (TOML).
@@ -45,6 +81,15 @@ enum Command {
         #[arg(long, value_enum, default_value_t = ops::OpsFormat::Table)]
         format: ops::OpsFormat,
     },
+}
+
+/// `hexgen::emit::Math` on the command line.
+#[derive(Clone, Copy, ValueEnum)]
+pub enum MathName {
+    /// The `libm` crate (no_std; the crate using the code depends on libm).
+    Libm,
+    /// std's float methods.
+    Std,
 }
 
 /// The two dynamic models.
@@ -65,6 +110,16 @@ pub enum EngineName {
     Symbolic,
 }
 
+impl EngineName {
+    /// The one place where an engine is chosen.
+    pub fn build(self, geometry: Geometry) -> Box<dyn Engine> {
+        match self {
+            EngineName::Reference => Box::new(Reference::new(geometry)),
+            EngineName::Symbolic => Box::new(Interpreted::new(geometry)),
+        }
+    }
+}
+
 pub fn run() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
@@ -74,6 +129,26 @@ pub fn run() -> ExitCode {
             geometry,
             engine,
         } => eval::run(model, &geometry, engine),
+        Command::Simulate {
+            geometry,
+            plant,
+            duration,
+            dt,
+            out,
+            engine,
+        } => simulate::run(&simulate::Options {
+            geometry,
+            plant,
+            duration,
+            dt,
+            out,
+            engine,
+        }),
+        Command::Generate {
+            geometry,
+            output,
+            math,
+        } => generate::run(&geometry, output.as_deref(), math),
         Command::Ops { geometry, format } => ops::run(&geometry, format),
     }
 }
