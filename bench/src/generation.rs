@@ -1,8 +1,10 @@
 //! How long generating a geometry's models takes: expanding each model into
-//! its graph, and the whole module (both expansions, emission, formatting).
+//! its graph, and the whole module (both expansions, emission, formatting:
+//! [`hexgen::emit::render`] with the default options, f64 and f32).
 
 use std::time::{Duration, Instant};
 
+use hexgen::emit::{self, Options};
 use hexgen::expand;
 use hexgen::symbolic::Rules;
 use hexgen_bench::{GEOMETRIES, example};
@@ -15,6 +17,9 @@ struct Generation {
     repeats: usize,
     expand_idm_ms: f64,
     expand_ddm_ms: f64,
+    module_ms: f64,
+    /// The module's size, as a check that it is the whole of it.
+    module_bytes: usize,
 }
 
 /// The median of `repeats` runs of `f`.
@@ -46,6 +51,10 @@ pub fn run(repeats: usize) -> Result<(), String> {
             expand_ddm_ms: median(repeats, || {
                 std::hint::black_box(expand::ddm(&geometry, Rules::all()));
             }),
+            module_ms: median(repeats, || {
+                std::hint::black_box(emit::render(&geometry, &Options::default()));
+            }),
+            module_bytes: emit::render(&geometry, &Options::default()).len(),
         };
         println!(
             "{}",
