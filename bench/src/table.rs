@@ -174,8 +174,8 @@ impl Run {
              callgrind (deterministic). Targets: generated f64 ≥ 10× faster than the reference, \
              and under 300 ns (IDM) / 600 ns (DDM).\n\n\
              | geometry | model | f64 ns | f32 ns | reference ns | speed-up (f64) | target | \
-             f64 instr | f32 instr | reference instr |\n\
-             |---|---|---:|---:|---:|---:|---|---:|---:|---:|"
+             f64 instr | f32 instr | reference instr | instr ratio (ref/f64) |\n\
+             |---|---|---:|---:|---:|---:|---|---:|---:|---:|---:|"
         );
         for g in GEOMETRIES {
             for model in [Model::Idm, Model::Ddm] {
@@ -194,9 +194,12 @@ impl Run {
                 let met = speedup
                     .zip(f64_ns)
                     .map(|(s, t)| s >= MIN_SPEEDUP && t < limit);
+                let instr_ratio = instr(EngineKind::Reference)
+                    .zip(instr(EngineKind::F64))
+                    .map(|(r, f)| r / f);
                 let _ = writeln!(
                     out,
-                    "| {g} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+                    "| {g} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
                     model_title(model),
                     or_na(f64_ns.map(|x| format!("{x:.0}"))),
                     or_na(f32_ns.map(|x| format!("{x:.0}"))),
@@ -206,6 +209,7 @@ impl Run {
                     or_na(instr(EngineKind::F64).map(|x| format!("{x:.0}"))),
                     or_na(instr(EngineKind::F32).map(|x| format!("{x:.0}"))),
                     or_na(instr(EngineKind::Reference).map(|x| format!("{x:.0}"))),
+                    or_na(instr_ratio.map(|x| format!("{x:.1}×"))),
                 );
             }
         }
@@ -299,7 +303,8 @@ mod tests {
             fs::write(path.join("estimates.json"), estimates).expect("temp file");
         }
         fs::write(dir.join("machine.txt"), "CPU: test\n").expect("temp file");
-        fs::write(dir.join("instructions.tsv"), "sample/idm/f64\t1234.5\n").expect("temp file");
+        let instructions = "sample/idm/f64\t1234.5\nsample/idm/reference\t4938\n";
+        fs::write(dir.join("instructions.tsv"), instructions).expect("temp file");
         fs::write(dir.join("compile.txt"), "75.2\n").expect("temp file");
         let ops = r#"{"idm": {"generated": {"total": 100}, "reference": {"total": 400}},
                       "ddm": {"generated": {"total": 200}, "reference": {"total": 500}}}"#;
@@ -325,7 +330,9 @@ mod tests {
             "{out}"
         );
         assert!(
-            out.contains("| sample | IDM | 200 | n/a | 2500 | 12.5× | met | 1234 |"),
+            out.contains(
+                "| sample | IDM | 200 | n/a | 2500 | 12.5× | met | 1234 | n/a | 4938 | 4.0× |"
+            ),
             "{out}"
         );
         assert!(
