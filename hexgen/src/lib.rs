@@ -19,6 +19,7 @@ pub mod geometry;
 pub mod limits;
 pub mod macro_support;
 pub mod model;
+pub mod ops;
 pub mod reference;
 pub mod simulate;
 pub mod state;

@@ -3,6 +3,7 @@
 mod check;
 mod eval;
 mod generate;
+mod ops;
 mod simulate;
 
 use std::path::PathBuf;
@@ -75,6 +76,14 @@ enum Command {
         /// Which float types the functions are emitted for.
         #[arg(long, value_enum, default_value_t = PrecisionName::Both)]
         precision: PrecisionName,
+    },
+    /// Count the operations of both models: emitted, and the generic reference's.
+    Ops {
+        /// The geometry file (TOML).
+        geometry: PathBuf,
+        /// How to print the counts.
+        #[arg(long, value_enum, default_value_t = ops::OpsFormat::Table)]
+        format: ops::OpsFormat,
     },
 }
 
@@ -156,5 +165,6 @@ pub fn run() -> ExitCode {
             math,
             precision,
         } => generate::run(&geometry, output.as_deref(), math, precision),
+        Command::Ops { geometry, format } => ops::run(&geometry, format),
     }
 }
