@@ -4,6 +4,7 @@ use std::fmt;
 
 use hexgen::ModelError;
 use hexgen::state::{DdmInput, IdmInput, PlatformAcceleration, PlatformState};
+use serde::Deserialize;
 use serde::de::{self, DeserializeSeed, IgnoredAny, MapAccess, Visitor};
 use serde_json::Value;
 
@@ -158,6 +159,9 @@ fn parse(line: &str, keys: &[(&'static str, Shape)]) -> Result<Vec<Vec<f64>>, Li
     if line.trim().is_empty() {
         return Err(LineError::Blank);
     }
+    if !line.trim_start().starts_with('{') {
+        return Err(not_an_object(line));
+    }
     let (mut problem, mut stopped) = (None, None);
     let seed = LineSeed {
         keys,
@@ -190,6 +194,18 @@ fn parse(line: &str, keys: &[(&'static str, Shape)]) -> Result<Vec<Vec<f64>>, Li
                 Err(LineError::MissingKeys(missing))
             }
         }
+    }
+}
+
+/// Why a line that does not open an object is refused: valid JSON that is
+/// not an object, or not JSON. Skimmed without reading its numbers, so
+/// that a number too large for f64 (valid JSON, which serde_json's typed
+/// parse calls a syntax error) is not mistaken for invalid JSON.
+fn not_an_object(line: &str) -> LineError {
+    let mut deserializer = serde_json::Deserializer::from_str(line);
+    match IgnoredAny::deserialize(&mut deserializer).and_then(|_| deserializer.end()) {
+        Ok(()) => LineError::NotAnObject,
+        Err(error) => LineError::InvalidJson(error.to_string()),
     }
 }
 
