@@ -146,3 +146,142 @@ fn a_50_mb_line_of_digits_is_one_error_line() {
         ],
     );
 }
+
+#[test]
+fn wrong_lengths_and_element_types_name_the_wrong_item() {
+    let idm = good("idm");
+    let shape = |key: &str, value: &str, reason: &'static str| (with(&idm, key, value), reason);
+    assert_refused(
+        "idm",
+        &[
+            shape(
+                "position",
+                "[]",
+                "\"position\" must be an array of 3 numbers, found an array of 0 items",
+            ),
+            shape(
+                "position",
+                "[[0], [0], [0.6]]",
+                "found an array whose item 1 is an array of 1 item",
+            ),
+            shape(
+                "position",
+                "[0, 0, \"0.6\"]",
+                "found an array whose item 3 is a string",
+            ),
+            shape(
+                "position",
+                "[0, {\"y\": 0}, 0.6]",
+                "found an array whose item 2 is an object",
+            ),
+            shape(
+                "velocity",
+                "{\"x\": 0, \"y\": 0, \"z\": 0}",
+                "\"velocity\" must be an array of 3 numbers, found an object",
+            ),
+            shape("velocity", "true", "found a boolean"),
+            shape("velocity", "0", "found a number"),
+            shape(
+                "angular_velocity",
+                "[0, false, 0]",
+                "found an array whose item 2 is a boolean",
+            ),
+            shape(
+                "angular_acceleration",
+                "null",
+                "\"angular_acceleration\" must be an array of 3 numbers, found null",
+            ),
+            shape(
+                "acceleration",
+                "[0, 0, 0, 0, 0, 0]",
+                "found an array of 6 items",
+            ),
+            shape(
+                "rotation",
+                "[[1, 0, 0], [0, 1, 0, 0], [0, 0, 1]]",
+                "must be 3 rows of 3 numbers, found 3 rows, row 2 being an array of 4 items",
+            ),
+            shape(
+                "rotation",
+                "[[1, 0, 0], 1, [0, 0, 1]]",
+                "found 3 rows, row 2 being a number",
+            ),
+            shape(
+                "rotation",
+                "[[1, 0, 0], [0, 1, 0], [0, 0, \"1\"]]",
+                "found 3 rows, row 3 being an array whose item 3 is a string",
+            ),
+            shape(
+                "rotation",
+                "[[1, 0, 0], [0, 1, 0], [0, 0, 1], [0, 0, 0]]",
+                "found an array of 4 items",
+            ),
+            shape(
+                "rotation",
+                "\"identity\"",
+                "\"rotation\" must be 3 rows of 3 numbers, found a string",
+            ),
+        ],
+    );
+    let ddm = good("ddm");
+    assert_refused(
+        "ddm",
+        &[
+            (
+                with(&ddm, "forces", "[1, 2, 3, 4, 5, 6, 7]"),
+                "\"forces\" must be an array of 6 numbers, found an array of 7 items",
+            ),
+            (
+                with(&ddm, "forces", "[1, 2, 3, 4, 5, \"6\"]"),
+                "found an array whose item 6 is a string",
+            ),
+            (
+                with(&ddm, "forces", "[1, 2, 3, 4, 5, [6]]"),
+                "found an array whose item 6 is an array of 1 item",
+            ),
+        ],
+    );
+}
+
+#[test]
+fn deep_nesting_is_an_error_line_not_a_stack_overflow() {
+    let deep = |open: &str, inner: &str, close: &str| {
+        format!("{}{inner}{}", open.repeat(100_000), close.repeat(100_000))
+    };
+    let arrays = deep("[", "", "]");
+    let objects = deep("{\"a\": ", "1", "}");
+    let idm = good("idm");
+    assert_refused(
+        "idm",
+        &[
+            (arrays.clone().into_bytes(), "the line is not a JSON object"),
+            (objects.clone().into_bytes(), "missing keys \"position\""),
+            (
+                with(&idm, "position", &arrays),
+                "invalid JSON: recursion limit exceeded",
+            ),
+            (
+                with(&idm, "rotation", &objects),
+                "invalid JSON: recursion limit exceeded",
+            ),
+            (
+                "[".repeat(100_000).into_bytes(),
+                "invalid JSON: EOF while parsing",
+            ),
+            (
+                format!("{{\"extra\": {}", "[".repeat(100_000)).into_bytes(),
+                "invalid JSON: EOF while parsing",
+            ),
+        ],
+    );
+    // Deep values under keys the model does not read are skimmed, not recursed into.
+    let mut stdin = Vec::new();
+    for value in [&arrays, &objects] {
+        stdin.extend(with(&idm, "extra", value));
+        stdin.push(b'\n');
+    }
+    let run = eval("idm", stdin);
+    assert_eq!(run.code, 0, "{:?}", run.lines);
+    assert_eq!(run.lines.len(), 2);
+    assert!(run.lines.iter().all(|line| line.get("forces").is_some()));
+}

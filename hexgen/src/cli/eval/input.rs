@@ -92,15 +92,47 @@ impl Shape {
     }
 }
 
-/// A short description of what was found instead, for the message.
-fn found(value: &Value) -> String {
+/// What `value` is, in a few words.
+fn kind(value: &Value) -> String {
     match value {
         Value::Null => "null".into(),
         Value::Bool(_) => "a boolean".into(),
         Value::Number(_) => "a number".into(),
         Value::String(_) => "a string".into(),
         Value::Object(_) => "an object".into(),
+        Value::Array(items) if items.len() == 1 => "an array of 1 item".into(),
         Value::Array(items) => format!("an array of {} items", items.len()),
+    }
+}
+
+/// What was found instead of `shape`, for the message: the value, or the
+/// first item (or row) that is wrong, counted from 1.
+fn found(value: &Value, shape: Shape) -> String {
+    let Some(items) = value.as_array() else {
+        return kind(value);
+    };
+    let (length, numbers) = match shape {
+        Shape::Numbers(n) => (n, true),
+        Shape::Rows3 => (3, false),
+    };
+    if items.len() != length {
+        return kind(value);
+    }
+    let wrong = |item: &Value| {
+        if numbers {
+            !item.is_number()
+        } else {
+            Shape::Numbers(3).numbers(item).is_none()
+        }
+    };
+    match items.iter().position(wrong) {
+        Some(k) if numbers => format!("an array whose item {} is {}", k + 1, kind(&items[k])),
+        Some(k) => format!(
+            "3 rows, row {} being {}",
+            k + 1,
+            found(&items[k], Shape::Numbers(3))
+        ),
+        None => kind(value),
     }
 }
 
@@ -268,7 +300,7 @@ impl<'de> Visitor<'de> for LineSeed<'_> {
                     self.problem.get_or_insert(LineError::WrongShape {
                         key: name,
                         expected: shape.describe(),
-                        found: found(&value),
+                        found: found(&value, shape),
                     });
                     // Keep a placeholder so the key does not also count as missing.
                     values[index] = Some(Vec::new());
