@@ -285,3 +285,356 @@ fn deep_nesting_is_an_error_line_not_a_stack_overflow() {
     assert_eq!(run.lines.len(), 2);
     assert!(run.lines.iter().all(|line| line.get("forces").is_some()));
 }
+
+#[test]
+fn malformed_lines_are_invalid_json_or_not_an_object() {
+    let idm = good("idm");
+    let line = |text: &str| text.as_bytes().to_vec();
+    let without_close = &idm[..idm.len() - 1];
+    assert_refused(
+        "idm",
+        &[
+            (with(&idm, "velocity", "[NaN, 0, 0]"), "invalid JSON"),
+            (with(&idm, "velocity", "[Infinity, 0, 0]"), "invalid JSON"),
+            (with(&idm, "velocity", "[-Infinity, 0, 0]"), "invalid JSON"),
+            (with(&idm, "velocity", "[0x10, 0, 0]"), "invalid JSON"),
+            (with(&idm, "velocity", "[.5, 0, 0]"), "invalid JSON"),
+            (with(&idm, "velocity", "[0, 0, 0,]"), "invalid JSON"),
+            (line(&format!("{without_close},}}")), "invalid JSON"),
+            (
+                line(&idm.replacen("\"position\"", "'position'", 1)),
+                "invalid JSON",
+            ),
+            (
+                line(&idm.replacen("\"position\"", "position", 1)),
+                "invalid JSON",
+            ),
+            (
+                line(&format!("{idm}{idm}")),
+                "invalid JSON: trailing characters",
+            ),
+            (
+                line(&format!("{idm},")),
+                "invalid JSON: trailing characters",
+            ),
+            (line(&format!("{idm} // a comment")), "invalid JSON"),
+            (line("}"), "invalid JSON"),
+            (line("]"), "invalid JSON"),
+            (line("nul"), "invalid JSON"),
+            (line("null"), "the line is not a JSON object"),
+            (line("true"), "the line is not a JSON object"),
+            (line("\"a string\""), "the line is not a JSON object"),
+            (line("1e999"), "the line is not a JSON object"),
+            (line("-1e999"), "the line is not a JSON object"),
+            (line(&format!("[{idm}]")), "the line is not a JSON object"),
+            // A byte-order mark is not JSON whitespace.
+            ([b"\xef\xbb\xbf", idm.as_bytes()].concat(), "invalid JSON"),
+            // Nor is a no-break space; alone on its line it is a blank line.
+            (line("\u{a0}"), "blank line"),
+        ],
+    );
+}
+
+#[test]
+fn keys_are_matched_exactly_after_unescaping() {
+    let idm = good("idm");
+    let line = |text: String| text.into_bytes();
+    assert_refused(
+        "idm",
+        &[
+            (
+                line(idm.replacen("\"position\"", "\"Position\"", 1)),
+                "missing key \"position\"",
+            ),
+            (
+                line(idm.replacen("\"position\"", "\" position\"", 1)),
+                "missing key \"position\"",
+            ),
+            (
+                line(idm.replacen("\"rotation\"", "\"rotation \"", 1)),
+                "missing key \"rotation\"",
+            ),
+            (
+                line(format!("{{\"\": 1, \"{}\": 2}}", "k".repeat(100_000))),
+                "missing keys \"position\", \"rotation\", \"velocity\", \"angular_velocity\", \"acceleration\", \"angular_acceleration\"",
+            ),
+            (
+                line(idm.replacen('{', "{\"posit\\u0069on\": [0, 0, 0.6], ", 1)),
+                "duplicate key \"position\"",
+            ),
+        ],
+    );
+    // An escaped key is the key; an escaped extra key is still ignored.
+    let escaped = idm.replacen("\"position\"", "\"posit\\u0069on\"", 1);
+    let extra = idm.replacen(
+        '{',
+        "{\"\\u00e9t\\u00e9\": \"\\ud83d\\ude00\", \"\\u0000\": 1, ",
+        1,
+    );
+    let run = eval("idm", format!("{idm}\n{escaped}\n{extra}\n").into_bytes());
+    assert_eq!(run.code, 0, "{:?}", run.lines);
+    assert_eq!(run.lines[1], run.lines[0]);
+    assert_eq!(run.lines[2], run.lines[0]);
+}
+
+#[test]
+fn non_finite_numbers_are_refused_by_key_and_tiny_ones_are_zero() {
+    let (idm, ddm) = (good("idm"), good("ddm"));
+    assert_refused(
+        "idm",
+        &[
+            (
+                with(&idm, "acceleration", "[1e999, 0, 0]"),
+                "non-finite number in acceleration",
+            ),
+            (
+                with(&idm, "angular_acceleration", "[0, 0, -1e400]"),
+                "non-finite number in angular_acceleration",
+            ),
+            (
+                with(&idm, "velocity", "[0, 1e99999999999999999999999999, 0]"),
+                "non-finite number in velocity",
+            ),
+            (
+                with(&idm, "rotation", "[[1, 0, 0], [0, 1, 0], [0, 0, -1e999]]"),
+                "non-finite number in rotation",
+            ),
+            // The first bad key in the line's own order.
+            (
+                format!("{{\"velocity\": [-1e999, 0, 0], {}", &idm[1..]).into_bytes(),
+                "non-finite number in velocity",
+            ),
+        ],
+    );
+    assert_refused(
+        "ddm",
+        &[
+            (
+                with(&ddm, "forces", "[1, 2, 3, 4, 5, -1e999]"),
+                "non-finite number in forces",
+            ),
+            (
+                with(&ddm, "forces", "[1e309, 2, 3, 4, 5, 6]"),
+                "non-finite number in forces",
+            ),
+        ],
+    );
+    // 1e-400 reads as 0 (it is finite); 1e999 under a key the DDM does not read is ignored.
+    let tiny = with(&idm, "velocity", "[1e-400, -1e-400, 0]");
+    let zero = with(&idm, "velocity", "[0, 0, 0]");
+    let unread = with(&ddm, "acceleration", "[1e999, -1e999, 0]");
+    let run = eval("idm", [tiny, b"\n".to_vec(), zero, b"\n".to_vec()].concat());
+    assert_eq!(run.code, 0, "{:?}", run.lines);
+    assert_eq!(run.lines[0], run.lines[1]);
+    let run = eval("ddm", [unread, b"\n".to_vec()].concat());
+    assert_eq!(run.code, 0, "{:?}", run.lines);
+}
+
+/// A rotation as JSON, row by row.
+fn rows(r: [[f64; 3]; 3]) -> String {
+    serde_json::to_string(&r).unwrap()
+}
+
+#[test]
+fn rotations_that_are_not_rotations_are_refused() {
+    let idm = good("idm");
+    let yaw = hexgen::state::rpy_to_rotation([0.0, 0.0, 0.3]);
+    let scaled = |k: f64| rows(yaw.map(|row| row.map(|x| x * k)));
+    let not_a_rotation = "rotation is not a rotation";
+    let mut swapped = yaw;
+    swapped.swap(0, 1);
+    assert_refused(
+        "idm",
+        &[
+            // Slightly off, just past the 1e-9 tolerance on RᵀR − I.
+            (with(&idm, "rotation", &scaled(1.0 + 1e-9)), not_a_rotation),
+            // Far off.
+            (with(&idm, "rotation", &scaled(2.0)), not_a_rotation),
+            (with(&idm, "rotation", &scaled(0.0)), not_a_rotation),
+            (
+                with(&idm, "rotation", "[[1, 1, 1], [1, 1, 1], [1, 1, 1]]"),
+                not_a_rotation,
+            ),
+            (
+                with(&idm, "rotation", "[[1, 0, 0], [0, 1, 0], [0, 0, 0]]"),
+                not_a_rotation,
+            ),
+            (
+                with(&idm, "rotation", "[[1e300, 0, 0], [0, 1, 0], [0, 0, 1]]"),
+                not_a_rotation,
+            ),
+            // Orthonormal with det −1: reflections.
+            (with(&idm, "rotation", &scaled(-1.0)), "det R = -1"),
+            (with(&idm, "rotation", &rows(swapped)), "det R = -1"),
+        ],
+    );
+    // Within the tolerance, a rotation is taken as it is.
+    let run = eval(
+        "idm",
+        [with(&idm, "rotation", &scaled(1.0 + 1e-10)), b"\n".to_vec()].concat(),
+    );
+    assert_eq!(run.code, 0, "{:?}", run.lines);
+}
+
+#[test]
+fn an_empty_input_gives_no_output_and_status_0() {
+    for model in ["idm", "ddm"] {
+        for engine in ["reference", "symbolic"] {
+            let run = eval_with(model, engine, Vec::new());
+            assert_eq!(run.code, 0, "{model} {engine}");
+            assert!(
+                run.stdout.is_empty(),
+                "{model} {engine}: no line, no output"
+            );
+            assert!(run.stderr.is_empty(), "{}", run.stderr);
+        }
+    }
+}
+
+#[test]
+fn truncated_last_lines_are_answered_or_refused_on_their_own_line() {
+    let idm = good("idm");
+    let cut = |n: usize| [idm.as_bytes(), b"\n", &idm.as_bytes()[..n]].concat();
+    let key_end = idm.find(':').unwrap();
+    let in_number = idm.find("0.02").unwrap() + 3;
+    for (stdin, last) in [
+        // A good last line ending in a lone CR, no LF.
+        (
+            [idm.as_bytes(), b"\n", idm.as_bytes(), b"\r"].concat(),
+            None,
+        ),
+        (cut(1), Some("invalid JSON: EOF while parsing")),
+        (cut(key_end), Some("invalid JSON: EOF while parsing")),
+        (cut(in_number), Some("invalid JSON: EOF while parsing")),
+        (cut(idm.len() - 1), Some("invalid JSON: EOF while parsing")),
+        // Cut inside a two-byte UTF-8 character.
+        (
+            [
+                idm.as_bytes(),
+                b"\n",
+                &idm.as_bytes()[..idm.len() - 1],
+                b", \"\xc3",
+            ]
+            .concat(),
+            Some("the line is not UTF-8"),
+        ),
+    ] {
+        let run = eval("idm", stdin);
+        assert_eq!(run.lines.len(), 2, "{last:?}");
+        assert!(run.stdout.ends_with(b"\n"), "the last answer ends its line");
+        assert!(run.lines[0].get("forces").is_some());
+        match last {
+            None => {
+                assert_eq!(run.code, 0);
+                assert_eq!(run.lines[1], run.lines[0]);
+            }
+            Some(reason) => {
+                assert_eq!(run.code, 1);
+                let message = error_of(&run.lines[1]);
+                assert!(
+                    message.contains(reason),
+                    "{message:?} should say {reason:?}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn invalid_utf8_and_nul_bytes_are_bad_lines() {
+    let idm = good("idm");
+    let in_extra = |bytes: &[u8]| {
+        [
+            b"{\"note\": \"".as_slice(),
+            bytes,
+            b"\", ",
+            &idm.as_bytes()[1..],
+        ]
+        .concat()
+    };
+    let not_utf8 = "the line is not UTF-8";
+    assert_refused(
+        "idm",
+        &[
+            (b"\xff\xfe".to_vec(), not_utf8),
+            (b"\xc0\xaf".to_vec(), not_utf8),     // overlong '/'
+            (b"\xed\xa0\x80".to_vec(), not_utf8), // an encoded surrogate
+            (in_extra(b"caf\xe9"), not_utf8),     // Latin-1, in a key nothing reads
+            (in_extra(b"\xf4\x90\x80\x80"), not_utf8), // above U+10FFFF
+            (b"\0".to_vec(), "invalid JSON"),
+            (vec![0; 1000], "invalid JSON"),
+            (
+                [idm.as_bytes(), b"\0"].concat(),
+                "invalid JSON: trailing characters",
+            ),
+            (in_extra(b"a\0b"), "invalid JSON: control character"),
+            (idm.replacen(", ", ",\0 ", 1).into_bytes(), "invalid JSON"),
+        ],
+    );
+}
+
+#[test]
+fn crlf_line_ends_are_accepted_and_a_lone_cr_is_not_a_line_end() {
+    let idm = good("idm");
+    let crlf = format!("{idm}\r\n{idm}\r\n\r\nnot json\r\n{idm}\r\n");
+    let run = eval("idm", crlf.into_bytes());
+    assert_eq!(run.code, 1);
+    assert_eq!(run.lines.len(), 5);
+    for k in [0, 1, 4] {
+        assert_eq!(run.lines[k], run.lines[0], "line {}", k + 1);
+        assert!(run.lines[k].get("forces").is_some());
+    }
+    assert_eq!(error_of(&run.lines[2]), "blank line");
+    assert!(error_of(&run.lines[3]).starts_with("invalid JSON"));
+    // Lines end at LF only: two CR-separated states are one (bad) line.
+    let run = eval("idm", format!("{idm}\r{idm}\r\n").into_bytes());
+    assert_eq!(run.lines.len(), 1);
+    assert!(error_of(&run.lines[0]).contains("trailing characters"));
+}
+
+/// Every abuse above, both models, both engines: one output line per input
+/// line, the same answers and the same errors from either engine.
+#[test]
+fn both_engines_answer_abuse_alike() {
+    for model in ["idm", "ddm"] {
+        let good = good(model);
+        let key = if model == "idm" {
+            "acceleration"
+        } else {
+            "forces"
+        };
+        let lines: Vec<Vec<u8>> = vec![
+            good.clone().into_bytes(),
+            Vec::new(),
+            b"\xff".to_vec(),
+            b"\0".to_vec(),
+            "[".repeat(10_000).into_bytes(),
+            with(&good, "position", &"[".repeat(1000)),
+            with(&good, key, "[1e999, 0, 0, 0, 0, 0]"),
+            with(&good, key, "[0, 0]"),
+            with(&good, "rotation", "[[1, 0, 0], [0, 1, 0], [0, 0, -1]]"),
+            with(&good, "position", "[0, 0, 5]"),
+            b"{\"position\": [0, 0, 0.6]}".to_vec(),
+            good.clone().into_bytes(),
+        ];
+        let stdin: Vec<u8> = lines
+            .iter()
+            .flat_map(|l| [l.as_slice(), b"\n"].concat())
+            .collect();
+        let runs = ["reference", "symbolic"].map(|engine| eval_with(model, engine, stdin.clone()));
+        for run in &runs {
+            assert_eq!(run.code, 1, "{model}");
+            assert_eq!(run.lines.len(), lines.len(), "{model}: one line per line");
+            assert!(run.stderr.is_empty(), "{}", run.stderr);
+        }
+        let errors = |run: &Run| -> Vec<Option<String>> {
+            run.lines
+                .iter()
+                .map(|l| l.get("error").map(|e| e.as_str().unwrap().to_string()))
+                .collect()
+        };
+        assert_eq!(errors(&runs[0]), errors(&runs[1]), "{model}");
+        let answered = errors(&runs[0]).iter().filter(|e| e.is_none()).count();
+        assert_eq!(answered, 2, "{model}: the two good lines");
+    }
+}
