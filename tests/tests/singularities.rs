@@ -20,7 +20,7 @@ mod truth;
 mod walk;
 
 use hexgen::Geometry;
-use hexgen::limits::{self, PLATFORM_MIN_RCOND, U_JOINT_MIN_SINE};
+use hexgen::limits::{self, DDM_MIN_PIVOT, PLATFORM_MIN_RCOND, U_JOINT_MIN_SINE};
 use hexgen::state::{IdmInput, PlatformAcceleration, PlatformState, rpy_to_rotation};
 use nalgebra::{Matrix3, Matrix6, Vector3};
 
@@ -34,6 +34,10 @@ hexgen_macros::hexapod!("geometries/sample-aligned-u-axis.toml");
 fn distances() -> impl Iterator<Item = f64> {
     (1..=12).map(|k| 10f64.powi(-k)).chain([0.0])
 }
+
+/// The relative error below which numbers are good (docs/guarantees.md):
+/// six digits, where an f64 engine gives fifteen at a regular pose.
+const GOOD: f64 = 1e-6;
 
 fn test_geometry(name: &str) -> Geometry {
     let path = hexgen_tests::workspace_root().join(format!("tests/geometries/{name}.toml"));
@@ -77,13 +81,15 @@ fn platform_rcond(geometry: &Geometry, state: &PlatformState) -> f64 {
     limits::platform_rcond(&std::array::from_fn(|i| std::array::from_fn(|k| m[(k, i)])))
 }
 
-/// The platform-singularity walk: the sample geometry (stroke widened)
-/// turned about z toward its torsion singularity near 90°.
-fn platform_walk(geometry: &Geometry) -> Walk<'_> {
+/// The platform-singularity walk: the sample geometry (stroke widened,
+/// `sample-wide-stroke.toml`) turned about z toward its torsion singularity
+/// near 90°; the distance is the yaw still to go (rad).
+fn platform_walk() -> Walk {
+    let geometry = test_geometry("sample-wide-stroke");
     let turned = |yaw: f64| moving([0.0, 0.0, 0.6], rpy_to_rotation([0.0, 0.0, yaw]));
     // rcond ≥ 0 has no sign to bisect on; the determinant of the very
     // matrix it measures changes sign where rcond vanishes.
-    let det = |yaw: f64| leg_matrix(geometry, &turned(yaw).state).determinant();
+    let det = |yaw: f64| leg_matrix(&geometry, &turned(yaw).state).determinant();
     let quarter = std::f64::consts::FRAC_PI_2;
     let (mut regular, mut beyond) = (quarter - 0.1, quarter + 0.1);
     assert_ne!(
@@ -103,24 +109,19 @@ fn platform_walk(geometry: &Geometry) -> Walk<'_> {
         }
     }
     let singular = regular;
-    let rcond = platform_rcond(geometry, &turned(singular).state);
+    let rcond = platform_rcond(&geometry, &turned(singular).state);
     assert!(
         rcond < 1e-14,
         "rcond {rcond:e} at the bisected yaw {singular}"
     );
-    let steps: Vec<_> = distances().map(|d| (d, turned(singular - d))).collect();
-    let forces = Exact::at(geometry, &steps[0].1, [0.0; 6]).idm.forces;
-    Walk {
-        geometry,
-        steps,
-        forces,
-    }
+    Walk::new(&geometry, distances().map(|d| (d, turned(singular - d))))
 }
 
 /// The U-joint walk: leg 1's first U axis `s` lies along leg 1 at a pose
 /// 2 cm from home (`sample-aligned-u-axis.toml`); the platform moves to
-/// that pose across `s`, so that `|s × u|` falls as the distance (m).
-fn u_joint_walk(geometry: &Geometry) -> Walk<'_> {
+/// that pose across `s`, so that `|s × u|` falls with the distance (m).
+fn u_joint_walk() -> Walk {
+    let geometry = test_geometry("sample-aligned-u-axis");
     let leg = &geometry.legs[0];
     let (s, base, tip) = (
         Vector3::from(leg.u_axis),
@@ -134,17 +135,48 @@ fn u_joint_walk(geometry: &Geometry) -> Walk<'_> {
         let p = aligned + d * across;
         moving([p.x, p.y, p.z], rpy_to_rotation([0.0; 3]))
     };
-    let steps: Vec<_> = distances().map(|d| (d, at(d))).collect();
-    let forces = Exact::at(geometry, &steps[0].1, [0.0; 6]).idm.forces;
+    Walk::new(&geometry, distances().map(|d| (d, at(d))))
+}
+
+/// The mass-matrix walk: `sample-massless.toml` (massless legs) with a
+/// platform whose centre of mass is at `p` and whose smallest principal
+/// moment, about a tilted axis, falls as the distance times 0.35 kg·m², so
+/// that the DDM's `A_R` tends to singular in a direction no axis isolates.
+/// The geometry changes at every step: no generated code, only the engines
+/// built at run time.
+fn mass_matrix_walk() -> Walk {
+    let massless = test_geometry("sample-massless");
+    let axis = Vector3::new(1.0, 2.0, 3.0).normalize();
+    let input = moving([0.01, -0.02, 0.6], rpy_to_rotation([0.05, -0.03, 0.1]));
+    let distances = (0..=10)
+        .map(|k| 10f64.powi(-k))
+        .chain([10f64.powf(-10.4)])
+        .chain((11..=16).map(|k| 10f64.powi(-k)));
+    let steps: Vec<_> = distances
+        .map(|d| {
+            let moment = 0.35;
+            let inertia =
+                Matrix3::identity() * moment - axis * axis.transpose() * (moment * (1.0 - d));
+            let mut geometry = massless.clone();
+            geometry.platform.com = [0.0; 3];
+            geometry.platform.inertia =
+                std::array::from_fn(|i| std::array::from_fn(|j| inertia[(i, j)]));
+            walk::Step {
+                distance: d,
+                geometry,
+                input,
+            }
+        })
+        .collect();
     Walk {
-        geometry,
         steps,
-        forces,
+        forces: [100.0, 120.0, 90.0, 110.0, 95.0, 105.0],
     }
 }
 
-/// The f64 engines of a walk's geometry, `generated` its `hexapod!` code.
-fn f64_engines(geometry: &Geometry, generated: GeneratedModule) -> Vec<Engine> {
+/// The f64 engines of `geometry`: those of `hexgen_tests::engines` and,
+/// if given, its `hexapod!` code.
+fn f64_engines(geometry: &Geometry, generated: Option<GeneratedModule>) -> Vec<Engine> {
     let mut engines: Vec<Engine> = hexgen_tests::engines::all(geometry)
         .into_iter()
         .map(|(name, engine)| Engine {
@@ -153,23 +185,19 @@ fn f64_engines(geometry: &Geometry, generated: GeneratedModule) -> Vec<Engine> {
             subject: Box::new(engine),
         })
         .collect();
-    engines.push(Engine {
+    engines.extend(generated.map(|code| Engine {
         name: "generated (macro)",
-        subject: Box::new(generated),
+        subject: Box::new(code),
         u_joint_power: 1,
-    });
+    }));
     engines
 }
 
 /// The exact measure at every step, which must cross `threshold` once and
 /// stay clear of it (so that no last-bit difference between engines
 /// decides a step), with regular steps before and refused steps after.
-fn assert_crosses_once(walk: &Walk<'_>, threshold: f64, measure: impl Fn(&Exact) -> f64) {
-    let measures: Vec<f64> = walk
-        .steps
-        .iter()
-        .map(|(_, input)| measure(&Exact::at(walk.geometry, input, walk.forces)))
-        .collect();
+fn assert_crosses_once(walk: &Walk, threshold: f64, measure: impl Fn(&Exact) -> f64) {
+    let measures: Vec<f64> = walk.exact().iter().map(measure).collect();
     assert!(
         measures.windows(2).all(|w| w[1] < w[0]),
         "the measure falls along the walk: {measures:?}"
@@ -187,43 +215,106 @@ fn assert_crosses_once(walk: &Walk<'_>, threshold: f64, measure: impl Fn(&Exact)
 
 #[test]
 fn toward_the_platform_torsion_singularity() {
-    let geometry = test_geometry("sample-wide-stroke");
-    let walk = platform_walk(&geometry);
+    let walk = platform_walk();
     assert_crosses_once(&walk, PLATFORM_MIN_RCOND, |e| e.idm_checks.conditioning);
-    let (generated, _) = generated_module!(sample_wide_stroke);
-    let table = walk.check(&f64_engines(&geometry, generated));
-    println!("platform walk (distance: yaw to the singular yaw, rad)\n{table}");
+    let report = walk.check(&|g| f64_engines(g, Some(generated_module!(sample_wide_stroke).0)));
+    println!("platform walk (distance: yaw to go, rad)\n{}", report.table);
     // The DDM has no platform singularity: it answers at every step.
-    let last = &walk.steps.last().expect("steps").1;
-    let exact = Exact::at(&geometry, last, walk.forces);
-    assert_eq!(exact.expected(&geometry).1, Status::Answered);
+    let exact = walk.exact();
+    let last = walk.steps.last().expect("steps");
+    assert_eq!(
+        exact.last().unwrap().expected(&last.geometry).1,
+        Status::Answered
+    );
+    // PLATFORM_MIN_RCOND refuses before the numbers go bad (the round trip
+    // aside: docs/guarantees.md).
+    for (what, worst) in [("IDM", report.idm), ("DDM", report.ddm)] {
+        assert!(
+            worst <= GOOD,
+            "{what}: answered with a relative error {worst:e}"
+        );
+    }
 }
 
 #[test]
 fn toward_a_u_joint_singularity() {
-    let geometry = test_geometry("sample-aligned-u-axis");
-    let walk = u_joint_walk(&geometry);
+    let walk = u_joint_walk();
     assert_crosses_once(&walk, U_JOINT_MIN_SINE, Exact::sine);
-    let (generated, _) = generated_module!(sample_aligned_u_axis);
-    let table = walk.check(&f64_engines(&geometry, generated));
-    println!("U-joint walk (distance: platform offset across s, m)\n{table}");
+    let report = walk.check(&|g| f64_engines(g, Some(generated_module!(sample_aligned_u_axis).0)));
+    println!(
+        "U-joint walk (distance: platform offset across s, m)\n{}",
+        report.table
+    );
+    // U_JOINT_MIN_SINE refuses before the numbers go bad (the round trip
+    // aside: docs/guarantees.md).
+    for (what, worst) in [("IDM", report.idm), ("DDM", report.ddm)] {
+        assert!(
+            worst <= GOOD,
+            "{what}: answered with a relative error {worst:e}"
+        );
+    }
 }
 
-/// Runs `check` on what the f32 functions say along both walks, after
-/// printing their table.
-fn on_f32_walks(check: impl Fn(&Walk<'_>, &[Exact], &[walk::Seen])) {
-    let wide = test_geometry("sample-wide-stroke");
-    let aligned = test_geometry("sample-aligned-u-axis");
-    let (_, wide_f32) = generated_module!(sample_wide_stroke);
-    let (_, aligned_f32) = generated_module!(sample_aligned_u_axis);
-    for (walk, code) in [
-        (platform_walk(&wide), wide_f32),
-        (u_joint_walk(&aligned), aligned_f32),
+#[test]
+fn toward_a_singular_mass_matrix() {
+    let walk = mass_matrix_walk();
+    assert_crosses_once(&walk, DDM_MIN_PIVOT, |e| e.ddm_checks.conditioning);
+    let report = walk.check(&|g| f64_engines(g, None));
+    println!(
+        "mass-matrix walk (distance: smallest moment / 0.35 kg m²)\n{}",
+        report.table
+    );
+}
+
+/// At `DDM_MIN_PIVOT = 1e-12` the DDM answers with up to ~`ε / pivot`
+/// relative error. docs/guarantees.md: the threshold should be 1e-9.
+#[test]
+#[ignore = "known: DDM_MIN_PIVOT = 1e-12 lets the DDM's numbers go bad (docs/guarantees.md)"]
+fn the_mass_matrix_threshold_comes_before_the_numbers_go_bad() {
+    let report = mass_matrix_walk().check(&|g| f64_engines(g, None));
+    assert!(report.ddm <= GOOD, "DDM: {:e}", report.ddm);
+}
+
+#[test]
+fn the_generated_code_checks_the_thresholds_of_limits() {
+    for (sine, rcond, pivot) in [
+        (
+            sample_wide_stroke::U_JOINT_MIN_SINE,
+            sample_wide_stroke::PLATFORM_MIN_RCOND,
+            sample_wide_stroke::DDM_MIN_PIVOT,
+        ),
+        (
+            sample_aligned_u_axis::U_JOINT_MIN_SINE,
+            sample_aligned_u_axis::PLATFORM_MIN_RCOND,
+            sample_aligned_u_axis::DDM_MIN_PIVOT,
+        ),
+        (
+            hexgen_generated::sample::U_JOINT_MIN_SINE,
+            hexgen_generated::sample::PLATFORM_MIN_RCOND,
+            hexgen_generated::sample::DDM_MIN_PIVOT,
+        ),
+        (
+            hexgen_generated::asymmetric::U_JOINT_MIN_SINE,
+            hexgen_generated::asymmetric::PLATFORM_MIN_RCOND,
+            hexgen_generated::asymmetric::DDM_MIN_PIVOT,
+        ),
     ] {
+        assert_eq!(sine.to_bits(), U_JOINT_MIN_SINE.to_bits());
+        assert_eq!(rcond.to_bits(), PLATFORM_MIN_RCOND.to_bits());
+        assert_eq!(pivot.to_bits(), DDM_MIN_PIVOT.to_bits());
+    }
+}
+
+/// Runs `check` on what the f32 functions say along the platform and the
+/// U-joint walks, after printing their table.
+fn on_f32_walks(check: impl Fn(&Walk, &[Exact], &[walk::Seen])) {
+    let (_, wide) = generated_module!(sample_wide_stroke);
+    let (_, aligned) = generated_module!(sample_aligned_u_axis);
+    for (walk, code) in [(platform_walk(), wide), (u_joint_walk(), aligned)] {
         let exact = walk.exact();
         let seen = walk.observe(&code, &exact);
         let table = walk.table(&exact, &["generated f32"], std::slice::from_ref(&seen));
-        println!("{} in f32\n{table}\n", walk.geometry.name);
+        println!("{} in f32\n{table}\n", walk.steps[0].geometry.name);
         check(&walk, &exact, &seen);
     }
 }
@@ -231,8 +322,12 @@ fn on_f32_walks(check: impl Fn(&Walk<'_>, &[Exact], &[walk::Seen])) {
 #[test]
 fn the_f32_code_never_answers_a_non_finite_number() {
     on_f32_walks(|walk, _, seen| {
-        for ((distance, _), seen) in walk.steps.iter().zip(seen) {
-            assert!(seen.finite, "{}: f32 at {distance:e}", walk.geometry.name);
+        for (step, seen) in walk.steps.iter().zip(seen) {
+            assert!(
+                seen.finite,
+                "{}: f32 at {:e}",
+                step.geometry.name, step.distance
+            );
         }
     });
 }
@@ -247,13 +342,14 @@ fn the_f32_code_never_answers_a_non_finite_number() {
 #[ignore = "known bug: the f32 functions use the f64 thresholds (docs/guarantees.md)"]
 fn the_f32_code_refuses_a_singular_platform() {
     on_f32_walks(|walk, exact, seen| {
-        for (((distance, _), exact), seen) in walk.steps.iter().zip(exact).zip(seen) {
-            if exact.expected(walk.geometry).0 == Status::PlatformSingular {
+        for ((step, exact), seen) in walk.steps.iter().zip(exact).zip(seen) {
+            if exact.expected(&step.geometry).0 == Status::PlatformSingular {
                 assert_eq!(
                     seen.idm,
                     Status::PlatformSingular,
-                    "{} at distance {distance:e}: idm_f32 answered, relative error {:?}",
-                    walk.geometry.name,
+                    "{} at distance {:e}: idm_f32 answered, relative error {:?}",
+                    step.geometry.name,
+                    step.distance,
                     seen.idm_error
                 );
             }
@@ -267,12 +363,13 @@ fn the_f32_code_refuses_a_singular_platform() {
 #[ignore = "known bug: the f32 functions use the f64 thresholds (docs/guarantees.md)"]
 fn the_f32_code_answers_only_with_good_numbers() {
     on_f32_walks(|walk, _, seen| {
-        for ((distance, _), seen) in walk.steps.iter().zip(seen) {
+        for (step, seen) in walk.steps.iter().zip(seen) {
             for (what, error) in [("idm", seen.idm_error), ("ddm", seen.ddm_error)] {
                 assert!(
                     error.is_none_or(|e| e <= 1e-3),
-                    "{} at distance {distance:e}: {what}_f32 relative error {error:?}",
-                    walk.geometry.name
+                    "{} at distance {:e}: {what}_f32 relative error {error:?}",
+                    step.geometry.name,
+                    step.distance
                 );
             }
         }
