@@ -4,6 +4,7 @@ use std::fmt;
 
 use hexgen::ModelError;
 use hexgen::state::{DdmInput, IdmInput, PlatformAcceleration, PlatformState};
+use serde::Deserialize;
 use serde::de::{self, DeserializeSeed, IgnoredAny, MapAccess, Visitor};
 use serde_json::Value;
 
@@ -91,15 +92,47 @@ impl Shape {
     }
 }
 
-/// A short description of what was found instead, for the message.
-fn found(value: &Value) -> String {
+/// What `value` is, in a few words.
+fn kind(value: &Value) -> String {
     match value {
         Value::Null => "null".into(),
         Value::Bool(_) => "a boolean".into(),
         Value::Number(_) => "a number".into(),
         Value::String(_) => "a string".into(),
         Value::Object(_) => "an object".into(),
+        Value::Array(items) if items.len() == 1 => "an array of 1 item".into(),
         Value::Array(items) => format!("an array of {} items", items.len()),
+    }
+}
+
+/// What was found instead of `shape`, for the message: the value, or the
+/// first item (or row) that is wrong, counted from 1.
+fn found(value: &Value, shape: Shape) -> String {
+    let Some(items) = value.as_array() else {
+        return kind(value);
+    };
+    let (length, numbers) = match shape {
+        Shape::Numbers(n) => (n, true),
+        Shape::Rows3 => (3, false),
+    };
+    if items.len() != length {
+        return kind(value);
+    }
+    let wrong = |item: &Value| {
+        if numbers {
+            !item.is_number()
+        } else {
+            Shape::Numbers(3).numbers(item).is_none()
+        }
+    };
+    match items.iter().position(wrong) {
+        Some(k) if numbers => format!("an array whose item {} is {}", k + 1, kind(&items[k])),
+        Some(k) => format!(
+            "3 rows, row {} being {}",
+            k + 1,
+            found(&items[k], Shape::Numbers(3))
+        ),
+        None => kind(value),
     }
 }
 
@@ -158,6 +191,9 @@ fn parse(line: &str, keys: &[(&'static str, Shape)]) -> Result<Vec<Vec<f64>>, Li
     if line.trim().is_empty() {
         return Err(LineError::Blank);
     }
+    if !line.trim_start().starts_with('{') {
+        return Err(not_an_object(line));
+    }
     let (mut problem, mut stopped) = (None, None);
     let seed = LineSeed {
         keys,
@@ -190,6 +226,18 @@ fn parse(line: &str, keys: &[(&'static str, Shape)]) -> Result<Vec<Vec<f64>>, Li
                 Err(LineError::MissingKeys(missing))
             }
         }
+    }
+}
+
+/// Why a line that does not open an object is refused: valid JSON that is
+/// not an object, or not JSON. Skimmed without reading its numbers, so
+/// that a number too large for f64 (valid JSON, which serde_json's typed
+/// parse calls a syntax error) is not mistaken for invalid JSON.
+fn not_an_object(line: &str) -> LineError {
+    let mut deserializer = serde_json::Deserializer::from_str(line);
+    match IgnoredAny::deserialize(&mut deserializer).and_then(|_| deserializer.end()) {
+        Ok(()) => LineError::NotAnObject,
+        Err(error) => LineError::InvalidJson(error.to_string()),
     }
 }
 
@@ -252,7 +300,7 @@ impl<'de> Visitor<'de> for LineSeed<'_> {
                     self.problem.get_or_insert(LineError::WrongShape {
                         key: name,
                         expected: shape.describe(),
-                        found: found(&value),
+                        found: found(&value, shape),
                     });
                     // Keep a placeholder so the key does not also count as missing.
                     values[index] = Some(Vec::new());
