@@ -22,7 +22,24 @@ pub const PLATFORM_MIN_RCOND: f64 = 1e-9;
 /// The direct model's 6x6 platform inertia matrix `A_R` is treated as not
 /// positive definite when a pivot `d_k` of its `LDLᵀ` factorization (`L_kk²`
 /// of its Cholesky factor) falls below this times its largest diagonal entry (massless platform and legs, or a degenerate mass model).
-pub const DDM_MIN_PIVOT: f64 = 1e-12;
+///
+/// The DDM's error grows as about `ε / pivot` (measured along a walk to a
+/// degenerate mass matrix, `tests/tests/singularities.rs`): 1e-9 keeps it
+/// under 1e-6.
+pub const DDM_MIN_PIVOT: f64 = 1e-9;
+
+/// The same three thresholds for the generated `f32` functions: f32 cannot
+/// resolve the f64 ones (its measures round to noise long before them), and
+/// its answers stay within 1e-3 relative only above these (measured along
+/// the same walks; `docs/guarantees.md`).
+pub mod f32 {
+    /// [`super::U_JOINT_MIN_SINE`] for f32.
+    pub const U_JOINT_MIN_SINE: f64 = 1e-3;
+    /// [`super::PLATFORM_MIN_RCOND`] for f32.
+    pub const PLATFORM_MIN_RCOND: f64 = 1e-4;
+    /// [`super::DDM_MIN_PIVOT`] for f32.
+    pub const DDM_MIN_PIVOT: f64 = 1e-3;
+}
 
 /// A rotation is refused when `max |RᵀR − I| >` this, or when `det R < 0`
 /// (`eval.md`). The generated functions trust their caller on this.

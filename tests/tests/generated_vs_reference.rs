@@ -26,7 +26,7 @@
 use hexgen::reference::Reference;
 use hexgen::state::{DdmInput, DdmOutput, IdmInput, IdmOutput, WorkspaceSampler};
 use hexgen::symbolic::{Dag, Node, Rules};
-use hexgen::{Engine, Geometry, expand, model};
+use hexgen::{Engine, Geometry, expand, limits, model};
 use hexgen_tests::generated::{self, Generated, Refusal};
 use hexgen_tests::physics::agreement;
 use hexgen_tests::{EXAMPLES, assert_close, example, flat};
@@ -338,19 +338,33 @@ fn f32_functions_refuse_what_f64_refuses_up_to_rounding_at_the_threshold() {
             borderline += 1;
             let checks = model::idm(&geometry, &model_input(&input)).checks;
             let near = |x: f64, limit: f64| (x - limit).abs() <= idm_depth * U * limit.abs();
-            let explained = geometry.legs.iter().enumerate().any(|(leg, spec)| {
+            let at_stroke_bound = geometry.legs.iter().enumerate().any(|(leg, spec)| {
                 let [min, max] = spec.actuator.stroke;
                 let length = checks.leg_lengths[leg];
                 near(length, min) || near(length, max)
             });
+            // f32 has thresholds of its own, above the f64 ones.
+            let between = |x: f64, f64_limit: f64, f32_limit: f64| f64_limit <= x && x < f32_limit;
+            let f32_stricter = checks.u_joint_sines.iter().any(|&sine| {
+                between(
+                    sine,
+                    limits::U_JOINT_MIN_SINE,
+                    limits::f32::U_JOINT_MIN_SINE,
+                )
+            }) || between(
+                checks.conditioning,
+                limits::PLATFORM_MIN_RCOND,
+                limits::f32::PLATFORM_MIN_RCOND,
+            );
+            let explained = at_stroke_bound || f32_stricter;
             assert!(
                 explained,
-                "{name} wide #{k}: f64 {f64_verdict:?} vs f32 {f32_verdict:?}, no leg length at a stroke bound: {:?}",
+                "{name} wide #{k}: f64 {f64_verdict:?} vs f32 {f32_verdict:?}, no leg length at a stroke bound, no check between the f64 and f32 thresholds: {:?}",
                 checks.leg_lengths
             );
         }
         eprintln!(
-            "{name}: f32 and f64 verdicts on {STATES} wide states: {refused} refused, {borderline} differ at a stroke bound"
+            "{name}: f32 and f64 verdicts on {STATES} wide states: {refused} refused, {borderline} differ (at a stroke bound or between the thresholds)"
         );
         assert!(refused > STATES / 10);
     }

@@ -269,7 +269,6 @@ fn toward_a_singular_mass_matrix() {
 /// At `DDM_MIN_PIVOT = 1e-12` the DDM answers with up to ~`ε / pivot`
 /// relative error. docs/guarantees.md: the threshold should be 1e-9.
 #[test]
-#[ignore = "known: DDM_MIN_PIVOT = 1e-12 lets the DDM's numbers go bad (docs/guarantees.md)"]
 fn the_mass_matrix_threshold_comes_before_the_numbers_go_bad() {
     let report = mass_matrix_walk().check(&|g| f64_engines(g, None));
     assert!(report.ddm <= GOOD, "DDM: {:e}", report.ddm);
@@ -332,14 +331,12 @@ fn the_f32_code_never_answers_a_non_finite_number() {
     });
 }
 
-// The f32 functions compare their f32 measures with the f64 thresholds,
-// which f32 cannot resolve (docs/guarantees.md). The two tests below state
-// what they should do; they fail today.
+// The f32 functions compare their f32 measures with thresholds of their own
+// (`hexgen::limits::f32`): the f64 ones are below what f32 resolves.
 
 /// `idm_f32` never refuses the platform singularity: its rounding keeps the
 /// measured rcond above 1e-9, and it answers noise, even at the singular pose.
 #[test]
-#[ignore = "known bug: the f32 functions use the f64 thresholds (docs/guarantees.md)"]
 fn the_f32_code_refuses_a_singular_platform() {
     on_f32_walks(|walk, exact, seen| {
         for ((step, exact), seen) in walk.steps.iter().zip(exact).zip(seen) {
@@ -360,7 +357,6 @@ fn the_f32_code_refuses_a_singular_platform() {
 /// Where the f32 functions answer, their numbers are good to 1e-3: they
 /// refuse before f32's 7 digits are gone.
 #[test]
-#[ignore = "known bug: the f32 functions use the f64 thresholds (docs/guarantees.md)"]
 fn the_f32_code_answers_only_with_good_numbers() {
     on_f32_walks(|walk, _, seen| {
         for (step, seen) in walk.steps.iter().zip(seen) {

@@ -7,11 +7,21 @@ use quote::{format_ident, quote};
 use super::float::Float;
 use crate::limits;
 
-/// The thresholds of [`crate::limits`], as public constants of the module.
+/// The thresholds of [`crate::limits`], as public constants of the module:
+/// the f64 ones, and (`*_F32`, as `f32`) those of the f32 functions.
 pub(super) fn thresholds() -> TokenStream {
-    let u_joint = Float::F64.literal(limits::U_JOINT_MIN_SINE, false).0;
-    let platform = Float::F64.literal(limits::PLATFORM_MIN_RCOND, false).0;
-    let pivot = Float::F64.literal(limits::DDM_MIN_PIVOT, false).0;
+    let f64 = |x: f64| Float::F64.literal(x, false).0;
+    let f32 = |x: f64| Float::F32.literal(x, false).0;
+    let (u_joint, platform, pivot) = (
+        f64(limits::U_JOINT_MIN_SINE),
+        f64(limits::PLATFORM_MIN_RCOND),
+        f64(limits::DDM_MIN_PIVOT),
+    );
+    let (u_joint_f32, platform_f32, pivot_f32) = (
+        f32(limits::f32::U_JOINT_MIN_SINE),
+        f32(limits::f32::PLATFORM_MIN_RCOND),
+        f32(limits::f32::DDM_MIN_PIVOT),
+    );
     quote! {
         /// A leg's U joint is singular when `|s × u|`, the sine of the angle
         /// between its first axis and the leg, is below this
@@ -26,6 +36,15 @@ pub(super) fn thresholds() -> TokenStream {
         /// `LDLᵀ` factorisation over its largest diagonal entry is below this
         /// (`hexgen::limits::DDM_MIN_PIVOT`).
         pub const DDM_MIN_PIVOT: f64 = #pivot;
+        /// [`U_JOINT_MIN_SINE`] for the f32 functions, which cannot resolve
+        /// the f64 threshold (`hexgen::limits::f32::U_JOINT_MIN_SINE`).
+        pub const U_JOINT_MIN_SINE_F32: f32 = #u_joint_f32;
+        /// [`PLATFORM_MIN_RCOND`] for the f32 functions
+        /// (`hexgen::limits::f32::PLATFORM_MIN_RCOND`).
+        pub const PLATFORM_MIN_RCOND_F32: f32 = #platform_f32;
+        /// [`DDM_MIN_PIVOT`] for the f32 functions
+        /// (`hexgen::limits::f32::DDM_MIN_PIVOT`).
+        pub const DDM_MIN_PIVOT_F32: f32 = #pivot_f32;
     }
 }
 

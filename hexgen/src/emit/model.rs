@@ -225,13 +225,10 @@ fn verdict(
         math: Math::Std,
     };
     let is_nan = |e: &Expression| builder.method("is_nan", e, &[]).into_tokens();
-    let ty = float.ty();
-    let limit = |name: &str| {
-        let name = format_ident!("{name}");
-        match float {
-            Float::F64 => quote!(#name),
-            Float::F32 => quote!((#name as #ty)),
-        }
+    // Each precision compares with its own thresholds (`limits::f32`).
+    let limit = |name: &str| match float {
+        Float::F64 => format_ident!("{name}"),
+        Float::F32 => format_ident!("{name}_F32"),
     };
     let mut out = TokenStream::new();
     for (index, spec) in geometry.legs.iter().enumerate() {

@@ -438,8 +438,12 @@ fn a_massless_robot_has_no_direct_model() {
         };
         Reference::new(g).ddm(&ddm_input(&home, [1.0; 6]))
     };
-    assert_eq!(with_moment(1e-13), Err(ModelError::MassMatrixSingular));
-    assert!(with_moment(1e-10).is_ok());
+    let at_threshold = 10.0 * crate::limits::DDM_MIN_PIVOT;
+    assert_eq!(
+        with_moment(0.1 * at_threshold),
+        Err(ModelError::MassMatrixSingular)
+    );
+    assert!(with_moment(10.0 * at_threshold).is_ok());
     // The IDM of a massless robot is fine: all forces zero.
     let idm = reference.idm(&home).unwrap();
     assert!(idm.forces.iter().all(|f| f.abs() < 1e-12));
