@@ -113,7 +113,10 @@ mod tests {
             let scale = want.iter().fold(0.0_f64, |m, f| m.max(f.abs()));
             for (leg, (&got, &want)) in forces.iter().zip(&want).enumerate() {
                 let error = (f64::from(got) - want).abs();
-                assert!(error < 1e-5 * scale, "tick {tick} leg {leg}: {got} vs {want}");
+                assert!(
+                    error < 1e-5 * scale,
+                    "tick {tick} leg {leg}: {got} vs {want}"
+                );
             }
             // A slow small circle: every leg still pushes the platform up.
             assert!(forces.iter().all(|&f| f > 0.0), "tick {tick}: {forces:?}");

@@ -57,7 +57,11 @@ const fn state(k: usize) -> IdmInput<f32> {
     let (sp, cp) = (sin(psi), cos(psi));
     IdmInput {
         position: f32s([RADIUS * c, RADIUS * s, HEIGHT]),
-        rotation: [f32s([cp, -sp, 0.0]), f32s([sp, cp, 0.0]), f32s([0.0, 0.0, 1.0])],
+        rotation: [
+            f32s([cp, -sp, 0.0]),
+            f32s([sp, cp, 0.0]),
+            f32s([0.0, 0.0, 1.0]),
+        ],
         velocity: f32s([-RADIUS * w * s, RADIUS * w * c, 0.0]),
         angular_velocity: f32s([0.0, 0.0, YAW * w * c]),
         acceleration: f32s([-RADIUS * w * w * c, -RADIUS * w * w * s, 0.0]),
@@ -117,7 +121,9 @@ mod tests {
         let h = 1.0 / (FREQUENCY * SAMPLES as f64);
         let wh = 2.0 * core::f64::consts::PI * FREQUENCY * h;
         let factor = libm::sin(wh) / wh;
-        let yaw = |s: &IdmInput<f32>| libm::atan2(f64::from(s.rotation[1][0]), f64::from(s.rotation[0][0]));
+        let yaw = |s: &IdmInput<f32>| {
+            libm::atan2(f64::from(s.rotation[1][0]), f64::from(s.rotation[0][0]))
+        };
         let diff = |a: f64, b: f64| (b - a) / (2.0 * h);
         for k in 0..SAMPLES {
             let before = &STATES[(k + SAMPLES - 1) % SAMPLES];
@@ -125,17 +131,27 @@ mod tests {
             let after = &STATES[(k + 1) % SAMPLES];
             let close = |difference: f64, rate: f32, what: &str| {
                 let want = factor * f64::from(rate);
-                assert!((difference - want).abs() < 1e-5, "{what} at {k}: {difference} vs {want}");
+                assert!(
+                    (difference - want).abs() < 1e-5,
+                    "{what} at {k}: {difference} vs {want}"
+                );
             };
             for i in 0..3 {
                 let p = diff(f64::from(before.position[i]), f64::from(after.position[i]));
                 close(p, now.velocity[i], "velocity");
                 let v = diff(f64::from(before.velocity[i]), f64::from(after.velocity[i]));
                 close(v, now.acceleration[i], "acceleration");
-                let w = diff(f64::from(before.angular_velocity[i]), f64::from(after.angular_velocity[i]));
+                let w = diff(
+                    f64::from(before.angular_velocity[i]),
+                    f64::from(after.angular_velocity[i]),
+                );
                 close(w, now.angular_acceleration[i], "angular acceleration");
             }
-            close(diff(yaw(before), yaw(after)), now.angular_velocity[2], "yaw rate");
+            close(
+                diff(yaw(before), yaw(after)),
+                now.angular_velocity[2],
+                "yaw rate",
+            );
         }
     }
 

@@ -27,8 +27,8 @@ use hexgen_generated::{asymmetric, sample};
 macro_rules! wrappers {
     ($module:ident) => {
         pub mod $module {
-            use hexgen_generated::$module as generated;
             use generated::{DdmInput, DdmOutput, Error, IdmInput, IdmOutput};
+            use hexgen_generated::$module as generated;
 
             #[cfg_attr(feature = "prove", no_panic::no_panic)]
             #[inline(never)]
