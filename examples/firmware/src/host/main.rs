@@ -18,6 +18,7 @@
 #![no_main]
 
 mod mem;
+mod round_trip;
 mod sys;
 
 use core::fmt::Write;
@@ -75,7 +76,21 @@ extern "C" fn main() -> ! {
             "firmware-host: refused ({fault}), held the last forces: {refusal_held}"
         );
     }
-    sys::exit(if table_ok && refusal_held { 0 } else { 1 })
+
+    // The build.rs-generated crate links the same way: its DDMs undo the
+    // IDMs along the table, in f32 (undoing the firmware's IDM) and f64.
+    let (f32_worst, f64_worst) = (round_trip::f32_sample(), round_trip::f64_asymmetric());
+    let round_trips = f32_worst < 1e-4 && f64_worst < 1e-11;
+    let _ = writeln!(
+        sys::Stdout,
+        "firmware-host: ddm(idm) round trips, worst acceleration error: \
+         sample f32 {f32_worst:.1e}, asymmetric f64 {f64_worst:.1e}"
+    );
+    sys::exit(if table_ok && refusal_held && round_trips {
+        0
+    } else {
+        1
+    })
 }
 
 #[panic_handler]
