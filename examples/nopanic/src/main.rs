@@ -11,12 +11,21 @@
 //! cargo build --release -p hexgen-nopanic --features prove --config 'profile.release.lto="fat"'
 //! ```
 //!
-//! Fat LTO lets the optimiser see into `hexgen-generated` and `libm` (it
-//! cannot prove that a call into another crate does not unwind);
-//! `panic = "unwind"` (the release default) is needed, since with `abort`
-//! nothing unwinds and the guard proves nothing. The inputs come through
-//! `black_box` into `#[inline(never)]` wrappers, so the proof holds for
-//! every input, not for constants folded through the code.
+//! `.ci/run` runs it. Fat LTO puts `hexgen-generated`, `libm` and the
+//! wrappers in one module, where the optimiser can see that no callee
+//! unwinds; without LTO, or with thin LTO, every wrapper fails, since a call
+//! into another crate might. `panic = "unwind"` (the release default) is
+//! needed: with `abort` nothing unwinds and the guard proves nothing. The
+//! inputs come through `black_box` into `#[inline(never)]` wrappers that
+//! return the whole output, so the proof holds for every input, not for
+//! constants folded through the code.
+//!
+//! It catches what it should (tried, then reverted): an index by the
+//! runtime `tick` (`forces[tick]`) in `control_step`, or `.unwrap()` on
+//! `idm_f32`'s result, fails the link with "ERROR\[no-panic\]: detected
+//! panic in function `control_step`" (resp. `idm_f32`). Without the
+//! feature the wrappers are plain functions, so `cargo build` and
+//! `cargo clippy` of the workspace need none of this.
 
 use std::hint::black_box;
 
@@ -75,8 +84,8 @@ fn main() {
     println!("{}", exercise(black_box(0.6), black_box(0.62)));
 }
 
-/// Calls every wrapper once at each geometry's home height; the line it
-/// returns shows the answers (so that nothing is dead code).
+/// Calls every wrapper once, at each geometry's height at rest; the line
+/// shows the answers, so that no wrapper is dead code.
 fn exercise(sample_height: f64, asymmetric_height: f64) -> String {
     let mut line = String::new();
     macro_rules! run {
