@@ -29,8 +29,8 @@ use hexgen_firmware::{Controller, SAMPLES, STATES};
 /// Periods of the setpoint table the loop runs.
 const PERIODS: usize = 100;
 
-#[allow(clippy::cast_precision_loss)] // 1600: exact
-const TICKS_F32: f32 = (PERIODS * SAMPLES) as f32;
+/// Ticks the loop runs.
+const TICKS: usize = PERIODS * SAMPLES;
 
 // The kernel enters with the stack 16-byte aligned and no return address;
 // `extern "C"` code expects the alignment a `call` leaves, so the entry
@@ -50,18 +50,19 @@ extern "C" fn main() -> ! {
     let mut mean = [0.0_f32; 6];
     // The timer interrupt's body; on a microcontroller each pass is one
     // tick, with `wfi` between them.
-    for tick in 0..PERIODS * SAMPLES {
+    #[allow(clippy::cast_precision_loss)] // 1600: exact
+    let share = 1.0 / TICKS as f32;
+    for tick in 0..TICKS {
         let forces = controller.control_step(black_box(tick));
         for (mean, force) in mean.iter_mut().zip(forces) {
-            *mean += force / TICKS_F32;
+            *mean += force * share;
         }
     }
-    let ticks = PERIODS * SAMPLES;
     let table_faults = controller.faults();
     let table_ok = table_faults == 0 && mean.iter().all(|f| f.is_finite() && *f > 0.0);
     let _ = writeln!(
         sys::Stdout,
-        "firmware-host: {ticks} ticks, {table_faults} faults, mean forces {mean:.2?} N"
+        "firmware-host: {TICKS} ticks, {table_faults} faults, mean forces {mean:.2?} N"
     );
 
     // A setpoint the model refuses: the step must hold the last forces.
