@@ -27,6 +27,7 @@
 
 mod controller;
 mod plant;
+#[cfg(feature = "cli")]
 mod plot;
 mod record;
 mod rotation;
@@ -35,6 +36,7 @@ mod trajectory;
 
 pub use controller::{ComputedTorque, Gains, pose_error};
 pub use plant::{ForceLaw, Plant};
+#[cfg(feature = "cli")]
 pub use plot::{PLOTS, write_plots};
 pub use record::{CSV_HEADER, write_csv};
 pub use summary::{Report, Summary};
