@@ -3,6 +3,7 @@
 //! ```ignore
 //! hexgen_macros::hexapod!("geometries/sample.toml"); // pub mod sample { … }
 //! hexgen_macros::hexapod!("geometries/sample.toml", math = std);
+//! hexgen_macros::hexapod!("geometries/sample.toml", precision = f32); // idm_f32, ddm_f32 only
 //! ```
 //!
 //! The path is relative to the calling crate's `CARGO_MANIFEST_DIR`; with the

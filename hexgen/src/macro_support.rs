@@ -1,8 +1,9 @@
 //! The work of `hexgen_macros::hexapod!`, on `proc_macro2` tokens so that it
 //! is tested outside a macro.
 //!
-//! `hexapod!("path/to/geometry.toml")` or `hexapod!("…", math = std)`: the
-//! path is relative to the calling crate's `CARGO_MANIFEST_DIR`. The
+//! `hexapod!("path/to/geometry.toml")`, with optional `math = libm | std`
+//! and `precision = f64 | f32 | both` (a firmware crate asks for `f32`
+//! only): the path is relative to the calling crate's `CARGO_MANIFEST_DIR`. The
 //! expansion is the module of [`emit::models`] (named after the geometry),
 //! with `const _: &[u8] = include_bytes!("<absolute path>");` inside so that
 //! editing the file rebuilds the crate. A refused geometry is a
@@ -14,18 +15,20 @@ use proc_macro2::TokenStream;
 use syn::parse::{ParseStream, Parser};
 use syn::{Ident, LitStr, Token};
 
-use crate::emit::{self, Math, Options};
+use crate::emit::{self, Math, Options, Precision};
 use crate::geometry::{Geometry, GeometryError};
 
 /// The macro's arguments.
 struct Arguments {
     path: LitStr,
     math: Math,
+    precision: Precision,
 }
 
 fn arguments(input: ParseStream<'_>) -> syn::Result<Arguments> {
     let path: LitStr = input.parse()?;
     let mut math = Math::default();
+    let mut precision = Precision::default();
     while !input.is_empty() {
         input.parse::<Token![,]>()?;
         if input.is_empty() {
@@ -34,19 +37,28 @@ fn arguments(input: ParseStream<'_>) -> syn::Result<Arguments> {
         let key: Ident = input.parse()?;
         input.parse::<Token![=]>()?;
         let value: Ident = input.parse()?;
-        if key != "math" {
-            return Err(syn::Error::new(
-                key.span(),
-                "expected `math = libm` or `math = std`",
-            ));
+        let unexpected = |what: &str| Err(syn::Error::new(value.span(), what));
+        match (key.to_string().as_str(), value.to_string().as_str()) {
+            ("math", "libm") => math = Math::Libm,
+            ("math", "std") => math = Math::Std,
+            ("math", _) => return unexpected("expected `libm` or `std`"),
+            ("precision", "f64") => precision = Precision::F64,
+            ("precision", "f32") => precision = Precision::F32,
+            ("precision", "both") => precision = Precision::Both,
+            ("precision", _) => return unexpected("expected `f64`, `f32` or `both`"),
+            _ => {
+                return Err(syn::Error::new(
+                    key.span(),
+                    "expected `math = libm | std` or `precision = f64 | f32 | both`",
+                ));
+            }
         }
-        math = match value.to_string().as_str() {
-            "libm" => Math::Libm,
-            "std" => Math::Std,
-            _ => return Err(syn::Error::new(value.span(), "expected `libm` or `std`")),
-        };
     }
-    Ok(Arguments { path, math })
+    Ok(Arguments {
+        path,
+        math,
+        precision,
+    })
 }
 
 /// Expands `hexapod!(input)` for a crate whose manifest directory is
@@ -59,7 +71,11 @@ pub fn hexapod(input: TokenStream, manifest_dir: Option<&Path>) -> TokenStream {
 }
 
 fn expand(input: TokenStream, manifest_dir: Option<&Path>) -> syn::Result<TokenStream> {
-    let Arguments { path, math } = arguments.parse2(input)?;
+    let Arguments {
+        path,
+        math,
+        precision,
+    } = arguments.parse2(input)?;
     let Some(manifest_dir) = manifest_dir else {
         return Err(syn::Error::new(
             path.span(),
@@ -74,6 +90,7 @@ fn expand(input: TokenStream, manifest_dir: Option<&Path>) -> syn::Result<TokenS
         .map_err(|e| syn::Error::new(path.span(), e.to_string()))?;
     let options = Options {
         math,
+        precision,
         source: Some(written),
         track: Some(file),
         ..Options::default()
@@ -116,6 +133,22 @@ mod tests {
     }
 
     #[test]
+    fn precision_f32_emits_only_the_f32_functions() {
+        let tokens = hexapod(
+            quote!("geometries/sample.toml", precision = f32, math = std),
+            Some(&root()),
+        );
+        let code = tokens.to_string();
+        assert!(code.contains("fn idm_f32") && code.contains("fn ddm_f32"));
+        assert!(
+            !code.contains("fn idm (") && !code.contains("fn ddm ("),
+            "no f64 functions"
+        );
+        let both = hexapod(quote!("geometries/sample.toml"), Some(&root())).to_string();
+        assert!(both.contains("fn idm (") && both.contains("fn idm_f32"));
+    }
+
+    #[test]
     fn a_refused_geometry_is_a_compile_error_naming_file_line_and_key() {
         let dir = std::env::temp_dir().join(format!("hexgen-macro-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
@@ -144,6 +177,7 @@ mod tests {
             quote!(sample),
             quote!("g.toml", math = fast),
             quote!("g.toml", speed = std),
+            quote!("g.toml", precision = f16),
         ] {
             let code = hexapod(input.clone(), Some(&root())).to_string();
             assert!(code.contains("compile_error"), "{input}: {code}");
