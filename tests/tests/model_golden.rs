@@ -395,6 +395,9 @@ impl Scalar for Counted {
     fn abs(self) -> Self {
         self.unary(f64::abs, Op::Other)
     }
+    fn copysign(self, sign: Self) -> Self {
+        self.binary(sign, f64::copysign)
+    }
     fn min(self, other: Self) -> Self {
         self.binary(other, f64::min)
     }
@@ -461,8 +464,9 @@ fn zero_terms_of_the_geometry_cost_nothing() {
             .filter(|leg| leg.actuator.coulomb != 0.0);
         assert_eq!(idm.sign, coulomb.clone().count(), "{name}");
         assert_eq!(ddm.sign, coulomb.count(), "{name}");
-        // Two square roots per leg, and one for the IDM's conditioning.
-        assert_eq!((idm.sqrt, ddm.sqrt), (13, 12), "{name}");
+        // Two square roots per leg, and one per Householder reflection
+        // (five) of the IDM's platform solve.
+        assert_eq!((idm.sqrt, ddm.sqrt), (17, 12), "{name}");
         totals.push((idm.total(), ddm.total()));
     }
     // The symmetric sample (on-axis centres of mass, diagonal inertias, no

@@ -82,6 +82,10 @@ pub(super) fn lower(dag: &Dag, builder: &Builder) -> Lowered {
                 builder.call(quote!(#sign), &[&operand(a)])
             }
             Node::Abs(a) => builder.method("abs", &operand(a), &[]),
+            Node::Copysign(a, b) => {
+                let (a, b) = (operand(a), operand(b));
+                builder.method("copysign", &a, &[&b])
+            }
             Node::Min(a, b) => {
                 let (a, b) = (operand(a), operand(b));
                 builder.method("min", &a, &[&b])

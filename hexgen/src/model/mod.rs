@@ -7,7 +7,7 @@
 //!
 //! [`idm`] and [`ddm`] are built from `leg` (each leg in its own frame:
 //! kinematics, Newton-Euler, inertia at the S joint), `platform` (its wrench
-//! and mass matrix about `p`) and `solve` (straight-line 6x6 MGS QR and LDLᵀ),
+//! and mass matrix about `p`) and `solve` (straight-line 6x6 Householder QR and LDLᵀ),
 //! over the tiny fixed-size helpers of `vector`.
 
 mod ddm;

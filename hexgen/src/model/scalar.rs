@@ -21,6 +21,8 @@ pub trait Scalar:
     /// −1, 0 or +1, with `sign(0) = 0` (Coulomb friction).
     fn sign(self) -> Self;
     fn abs(self) -> Self;
+    /// `|self|` with the sign of `sign` (as `f64::copysign`: `+` for `+0`).
+    fn copysign(self, sign: Self) -> Self;
     fn min(self, other: Self) -> Self;
     fn max(self, other: Self) -> Self;
     /// `atan2(self, x)`.
@@ -46,6 +48,9 @@ impl Scalar for f64 {
     }
     fn abs(self) -> Self {
         f64::abs(self)
+    }
+    fn copysign(self, sign: Self) -> Self {
+        f64::copysign(self, sign)
     }
     fn min(self, other: Self) -> Self {
         f64::min(self, other)

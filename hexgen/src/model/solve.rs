@@ -1,4 +1,4 @@
-//! Straight-line 6x6 solvers: modified Gram-Schmidt QR (IDM) and LDLᵀ (DDM).
+//! Straight-line 6x6 solvers: Householder QR (IDM) and LDLᵀ (DDM).
 //!
 //! No pivoting and no branch on the data: the same operations run for every
 //! state, so they unroll into the expression graph.
@@ -7,54 +7,51 @@ use super::Scalar;
 
 type Vec6<S> = [S; 6];
 
-fn dot6<S: Scalar>(a: &Vec6<S>, b: &Vec6<S>) -> S {
-    (1..6).fold(a[0] * b[0], |s, k| s + a[k] * b[k])
-}
-
-/// `a −= t b`.
-fn sub_scaled<S: Scalar>(a: &mut Vec6<S>, t: S, b: &Vec6<S>) {
-    for k in 0..6 {
-        a[k] = a[k] - t * b[k];
-    }
-}
-
-/// Solves `M x = b` (`columns[i]` = column `i` of `M`) by modified
-/// Gram-Schmidt on `[M | b]`, and returns `x` with `min_k R_kk / max_k R_kk`.
+/// Solves `M x = b` (`columns[i]` = column `i` of `M`) by Householder QR
+/// on `[M | b]`, and returns `x` with `min_k |R_kk| / max_k |R_kk|`.
 ///
-/// The columns are orthogonalised without normalising them: `M = Q' T` with
-/// `Q'` orthogonal columns of norms `R_kk` and `T` unit upper triangular, so
-/// no square root is needed but the one of the conditioning.
+/// Each reflection `H = I − v vᵀ / (s v_k)`, `v = x + s e_k`, `s = ±‖x‖`
+/// with the sign of `x_k` (no cancellation in `v_k`), maps the column's
+/// lower part `x` to `−s e_k`: `|R_kk| = ‖x‖`, the numbers `limits::
+/// platform_rcond` takes (nalgebra's QR is Householder too). It costs about
+/// two thirds of modified Gram-Schmidt's operations, as the columns shrink.
 pub fn qr_solve<S: Scalar>(columns: [Vec6<S>; 6], rhs: Vec6<S>) -> (Vec6<S>, S) {
     let mut a = columns;
     let mut b = rhs;
     let zero = S::constant(0.0);
-    let mut t = [[zero; 6]; 6];
-    let mut beta = [zero; 6];
-    let mut norms = [zero; 6];
-    for k in 0..6 {
+    // s_k, and ‖x‖ = |R_kk|.
+    let mut pivot = [zero; 5];
+    let mut size = [zero; 6];
+    for k in 0..5 {
         let (done, rest) = a.split_at_mut(k + 1);
-        let q = &done[k];
-        norms[k] = dot6(q, q);
-        let inv = S::constant(1.0) / norms[k];
-        for (j, column) in rest.iter_mut().enumerate() {
-            let tj = dot6(q, column) * inv;
-            sub_scaled(column, tj, q);
-            t[k][k + 1 + j] = tj;
-        }
-        beta[k] = dot6(q, &b) * inv;
-        if k < 5 {
-            sub_scaled(&mut b, beta[k], q);
-        }
+        let x = &mut done[k];
+        let norm = (k + 1..6).fold(x[k] * x[k], |s, i| s + x[i] * x[i]).sqrt();
+        let s = norm.copysign(x[k]);
+        x[k] = x[k] + s; // x is now v
+        let inv = S::constant(1.0) / (s * x[k]);
+        let v = &*x;
+        let reflect = |c: &mut Vec6<S>| {
+            let w = (k + 1..6).fold(v[k] * c[k], |acc, i| acc + v[i] * c[i]) * inv;
+            for i in k..6 {
+                c[i] = c[i] - w * v[i];
+            }
+        };
+        rest.iter_mut().for_each(reflect);
+        reflect(&mut b);
+        pivot[k] = s;
+        size[k] = norm;
     }
-    let mut x = beta;
+    size[5] = a[5][5].abs();
+    // R x = Qᵀ b, with R_kk = −s_k and R_kj = a[j][k] above the diagonal.
+    let mut x = [zero; 6];
+    x[5] = b[5] / a[5][5];
     for k in (0..5).rev() {
-        for j in k + 1..6 {
-            x[k] = x[k] - t[k][j] * x[j];
-        }
+        let above = (k + 2..6).fold(a[k + 1][k] * x[k + 1], |t, j| t + a[j][k] * x[j]);
+        x[k] = (above - b[k]) / pivot[k];
     }
-    let min = norms[1..].iter().fold(norms[0], |m, &n| m.min(n));
-    let max = norms[1..].iter().fold(norms[0], |m, &n| m.max(n));
-    (x, (min / max).sqrt())
+    let min = size[1..].iter().fold(size[0], |m, &n| m.min(n));
+    let max = size[1..].iter().fold(size[0], |m, &n| m.max(n));
+    (x, min / max)
 }
 
 /// Solves `A x = b` for a symmetric `A` given by its upper triangle
@@ -124,6 +121,31 @@ mod tests {
         }
         let reference = crate::limits::platform_rcond(&m);
         assert!((cond - reference).abs() < 1e-12, "{cond} vs {reference}");
+    }
+
+    #[test]
+    fn qr_solves_a_permutation_with_zero_and_negative_leading_entries() {
+        // Every reflection meets x_k = 0 or x_k < 0: the sign choice must hold.
+        let mut m = [[0.0; 6]; 6];
+        for (i, column) in m.iter_mut().enumerate() {
+            column[(i + 2) % 6] = if i % 2 == 0 { -3.0 } else { 3.0 };
+        }
+        let x_true = [1.0, -2.0, 0.5, 3.0, -1.5, 0.25];
+        let b = std::array::from_fn(|r| (0..6).map(|c| m[c][r] * x_true[c]).sum());
+        let (x, cond) = qr_solve(m, b);
+        for k in 0..6 {
+            assert!((x[k] - x_true[k]).abs() < 1e-14, "{x:?}");
+        }
+        assert_eq!(cond, 1.0);
+        assert!((crate::limits::platform_rcond(&m) - 1.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn qr_gives_zero_conditioning_for_a_singular_system() {
+        let mut m = matrix();
+        m[4] = m[1];
+        let (_, cond) = qr_solve(m, [1.0; 6]);
+        assert!(cond < 1e-14, "{cond}");
     }
 
     #[test]

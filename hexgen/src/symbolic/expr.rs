@@ -135,6 +135,9 @@ impl<'g> Scalar for Expr<'g> {
     fn abs(self) -> Self {
         self.unary(f64::abs, Builder::abs)
     }
+    fn copysign(self, sign: Self) -> Self {
+        self.binary(sign, f64::copysign, Builder::copysign)
+    }
     fn min(self, other: Self) -> Self {
         self.binary(other, f64::min, Builder::min)
     }

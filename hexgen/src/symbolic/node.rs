@@ -48,6 +48,8 @@ pub enum Node {
     /// −1, 0 or +1, with `sign(0) = 0` (and `sign(NaN) = 0`, as `Scalar for f64`).
     Sign(NodeId),
     Abs(NodeId),
+    /// `|a|` with the sign of `b`.
+    Copysign(NodeId, NodeId),
     Min(NodeId, NodeId),
     Max(NodeId, NodeId),
     /// `atan2(y, x)`.
@@ -67,6 +69,7 @@ impl Node {
             | Node::Sub(a, b)
             | Node::Mul(a, b)
             | Node::Div(a, b)
+            | Node::Copysign(a, b)
             | Node::Min(a, b)
             | Node::Max(a, b)
             | Node::Atan2(a, b) => (Some(a), Some(b)),
@@ -86,6 +89,7 @@ impl Node {
             Node::Sqrt(a) => Node::Sqrt(f(a)),
             Node::Sign(a) => Node::Sign(f(a)),
             Node::Abs(a) => Node::Abs(f(a)),
+            Node::Copysign(a, b) => Node::Copysign(f(a), f(b)),
             Node::Min(a, b) => Node::Min(f(a), f(b)),
             Node::Max(a, b) => Node::Max(f(a), f(b)),
             Node::Atan2(a, b) => Node::Atan2(f(a), f(b)),

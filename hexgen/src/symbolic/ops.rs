@@ -19,7 +19,7 @@ pub struct OpCounts {
     pub divisions: usize,
     pub negations: usize,
     pub square_roots: usize,
-    /// `sign`, `abs`, `min`, `max`, `atan2`, `asin`.
+    /// `sign`, `abs`, `copysign`, `min`, `max`, `atan2`, `asin`.
     pub calls: usize,
 }
 
@@ -40,6 +40,7 @@ impl OpCounts {
                 Node::Sqrt(_) => &mut c.square_roots,
                 Node::Sign(_)
                 | Node::Abs(_)
+                | Node::Copysign(..)
                 | Node::Min(..)
                 | Node::Max(..)
                 | Node::Atan2(..)

@@ -349,6 +349,22 @@ impl Builder {
         }
     }
 
+    pub(crate) fn copysign(&mut self, a: NodeId, b: NodeId) -> NodeId {
+        match (self.konst(a), self.konst(b)) {
+            (Some(x), Some(y)) => self.constant(x.copysign(y)),
+            // A constant sign is known (a constant zero is +0): |a| or −|a|.
+            (_, Some(y)) => {
+                let magnitude = self.abs(a);
+                if y.is_sign_negative() {
+                    self.neg(magnitude)
+                } else {
+                    magnitude
+                }
+            }
+            _ => self.intern(Node::Copysign(a, b)),
+        }
+    }
+
     pub(crate) fn min(&mut self, a: NodeId, b: NodeId) -> NodeId {
         self.min_max(a, b, Node::Min, f64::min)
     }

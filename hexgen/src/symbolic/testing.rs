@@ -16,6 +16,7 @@ pub(crate) fn show(dag: &Dag, id: NodeId) -> String {
         Node::Sub(a, b) => format!("(- {} {})", s(a), s(b)),
         Node::Mul(a, b) => format!("(* {} {})", s(a), s(b)),
         Node::Div(a, b) => format!("(/ {} {})", s(a), s(b)),
+        Node::Copysign(a, b) => format!("(copysign {} {})", s(a), s(b)),
         Node::Min(a, b) => format!("(min {} {})", s(a), s(b)),
         Node::Max(a, b) => format!("(max {} {})", s(a), s(b)),
         Node::Atan2(a, b) => format!("(atan2 {} {})", s(a), s(b)),
