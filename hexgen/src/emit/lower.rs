@@ -42,6 +42,42 @@ pub(super) fn input_variables(dag: &Dag) -> Vec<Ident> {
         .collect()
 }
 
+/// The order the nodes are computed in: depth first from the outputs, in
+/// their order, each node just before its first user needs it (operands in
+/// order). The graph's creation order computes all six legs' kinematics
+/// before any of their dynamics; this one keeps each piece of work next to
+/// where its result is read, so fewer values are live at once (fewer spills).
+/// Deterministic: it depends on the dag alone.
+fn schedule(dag: &Dag) -> Vec<usize> {
+    let nodes = dag.nodes();
+    let mut done = vec![false; nodes.len()];
+    let mut order = Vec::with_capacity(nodes.len());
+    // (node, its operands have been pushed)
+    let mut stack = Vec::new();
+    for &(_, root) in dag.outputs().iter().rev() {
+        stack.push((root.index(), false));
+    }
+    // Outputs are visited first to last: push them reversed, pop in order.
+    while let Some((index, expanded)) = stack.pop() {
+        if done[index] {
+            continue;
+        }
+        if expanded {
+            done[index] = true;
+            order.push(index);
+            continue;
+        }
+        stack.push((index, true));
+        let operands: Vec<NodeId> = nodes[index].operands().collect();
+        for id in operands.into_iter().rev() {
+            if !done[id.index()] {
+                stack.push((id.index(), false));
+            }
+        }
+    }
+    order
+}
+
 /// Lowers `dag` with `builder`'s float type and math. Variables are named
 /// `x0, x1, …` in the order they are computed.
 pub(super) fn lower(dag: &Dag, builder: &Builder) -> Lowered {
@@ -55,7 +91,8 @@ pub(super) fn lower(dag: &Dag, builder: &Builder) -> Lowered {
     // and literals are copied, inlined ones moved).
     let mut exprs: Vec<Option<Expression>> = vec![None; dag.nodes().len()];
     let mut statements = Vec::new();
-    for (index, node) in dag.nodes().iter().enumerate() {
+    for index in schedule(dag) {
+        let node = &dag.nodes()[index];
         if let Some(special) = non_finite_constant(*node, &exprs, builder) {
             exprs[index] = Some(special);
             continue;
@@ -227,6 +264,27 @@ mod tests {
             (s - c) / s
         });
         assert_eq!(text, "letx0=p0*p1;letx1=(x0-p2)/x0;");
+    }
+
+    #[test]
+    fn each_output_is_computed_just_after_what_it_needs() {
+        // Built: t, then s; needed: s by the first output, t by the second.
+        let graph = Graph::with_rules(Rules::none());
+        let [a, b, c] = ["position[0]", "position[1]", "position[2]"].map(|n| graph.input(n));
+        let t = b * b;
+        let s = a * a;
+        graph.output("y", (s - c) / s);
+        graph.output("z", (t - c) / t);
+        let builder = Builder {
+            float: Float::F64,
+            math: Math::Std,
+        };
+        let lowered = lower(&graph.dag(), &builder);
+        let text: String = lowered.statements.iter().map(ToString::to_string).collect();
+        assert_eq!(
+            text.replace(' ', ""),
+            "letx0=p0*p0;letx1=(x0-p2)/x0;letx2=p1*p1;letx3=(x2-p2)/x2;"
+        );
     }
 
     #[test]
