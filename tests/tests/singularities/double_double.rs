@@ -145,6 +145,15 @@ impl Scalar for DoubleDouble {
         if self.hi < 0.0 { -self } else { self }
     }
 
+    fn copysign(self, sign: Self) -> Self {
+        let magnitude = self.abs();
+        if sign.hi.is_sign_negative() {
+            -magnitude
+        } else {
+            magnitude
+        }
+    }
+
     fn min(self, other: Self) -> Self {
         if other < self { other } else { self }
     }
