@@ -9,9 +9,11 @@
 //!     .unwrap_or_else(|error| panic!("{error}"));
 //! ```
 //!
-//! writes `$OUT_DIR/sample.rs`, which the crate includes with
-//! `include!(concat!(env!("OUT_DIR"), "/sample.rs"));` to get `pub mod
+//! writes `$OUT_DIR/sample.rs` (only when its bytes change, so that an
+//! unchanged geometry does not rebuild the crate), which the crate includes
+//! with `include!(concat!(env!("OUT_DIR"), "/sample.rs"));` to get `pub mod
 //! sample`. The crate depends on `libm` unless `.math(Math::Std)`.
+//! [`Builder::generate`] hands the code back instead of writing it.
 
 use std::fmt;
 use std::path::{Path, PathBuf};
@@ -120,17 +122,11 @@ impl Builder {
         self
     }
 
-    /// Reads every geometry, then writes every module; prints
-    /// `cargo:rerun-if-changed` for each file so that Cargo reruns the
-    /// build script when one is edited. Nothing is written if a geometry is
-    /// refused.
-    pub fn compile(self) -> Result<(), BuildError> {
-        let out_dir = match self.out_dir.clone() {
-            Some(dir) => dir,
-            None => std::env::var_os("OUT_DIR")
-                .map(PathBuf::from)
-                .ok_or(BuildError::NoOutDir)?,
-        };
+    /// Reads every geometry and generates its module, without writing
+    /// anything: `(module name, code)` in the order the geometries were
+    /// added. Prints `cargo:rerun-if-changed` for each file, so that Cargo
+    /// reruns the build script when one is edited.
+    pub fn generate(&self) -> Result<Vec<(String, String)>, BuildError> {
         let mut modules: Vec<(String, &PathBuf, Geometry)> = Vec::new();
         for path in &self.geometries {
             println!("cargo:rerun-if-changed={}", path.display());
@@ -145,23 +141,47 @@ impl Builder {
             }
             modules.push((module, path, geometry));
         }
-        for (module, path, geometry) in &modules {
-            let options = Options {
-                math: self.math,
-                precision: self.precision,
-                module_name: Some(module.clone()),
-                source: Some(shown(path)),
-                track: None,
-            };
+        Ok(modules
+            .into_iter()
+            .map(|(module, path, geometry)| {
+                let options = Options {
+                    math: self.math,
+                    precision: self.precision,
+                    module_name: Some(module.clone()),
+                    source: Some(shown(path)),
+                    track: None,
+                };
+                let code = emit::render(&geometry, &options);
+                (module, code)
+            })
+            .collect())
+    }
+
+    /// [`Builder::generate`], then writes each module to `<module>.rs` in
+    /// the output directory, but only where the file's bytes differ: a
+    /// rewritten identical file would make Cargo rebuild the crate that
+    /// includes it. Nothing is written if a geometry is refused.
+    pub fn compile(self) -> Result<(), BuildError> {
+        let out_dir = match self.out_dir.clone() {
+            Some(dir) => dir,
+            None => std::env::var_os("OUT_DIR")
+                .map(PathBuf::from)
+                .ok_or(BuildError::NoOutDir)?,
+        };
+        for (module, code) in self.generate()? {
             let file = out_dir.join(format!("{module}.rs"));
-            std::fs::write(&file, emit::render(geometry, &options)).map_err(|error| {
-                BuildError::Write {
-                    path: file.clone(),
-                    error,
-                }
-            })?;
+            write_if_changed(&file, &code)
+                .map_err(|error| BuildError::Write { path: file, error })?;
         }
         Ok(())
+    }
+}
+
+/// Writes `code` to `file` unless it already holds exactly these bytes.
+fn write_if_changed(file: &Path, code: &str) -> std::io::Result<()> {
+    match std::fs::read(file) {
+        Ok(existing) if existing == code.as_bytes() => Ok(()),
+        _ => std::fs::write(file, code),
     }
 }
 

@@ -1,13 +1,39 @@
-//! What every engine answers: the IDM and the DDM of one geometry.
+//! What every engine answers: the models of one geometry, and the checks
+//! of their inputs that every engine makes first.
 
-use crate::limits::ModelError;
-use crate::state::{DdmInput, DdmOutput, IdmInput, IdmOutput};
+use crate::limits::{self, ModelError};
+use crate::model::Model;
+use crate::numbers::{Block, Numbers};
+use crate::state::{self, DdmInput, DdmOutput, IdmInput, IdmOutput};
 
-/// The two dynamic models of one robot, however they are computed
-/// (the numeric reference, the symbolic graph's interpreter, generated code).
+/// The models of one robot, however they are computed (the numeric
+/// reference, the symbolic graph's interpreter, generated code).
 pub trait Engine {
     /// Inverse dynamic model: actuator forces from the platform's motion.
     fn idm(&self, input: &IdmInput) -> Result<IdmOutput, ModelError>;
     /// Direct dynamic model: the platform's acceleration from the actuator forces.
     fn ddm(&self, input: &DdmInput) -> Result<DdmOutput, ModelError>;
+}
+
+/// The checks of an input that come before a model's own, in order: every
+/// number finite (naming the first key that is not), then every 3x3 block
+/// (a rotation, row by row) a proper rotation.
+pub fn check_input<M: Model>(input: &M::Input<f64>) -> Result<(), ModelError> {
+    state::check_finite_input(input)?;
+    let numbers = input.to_numbers();
+    let mut rest = numbers.as_slice();
+    for block in M::Input::<f64>::block_list() {
+        let (these, after) = rest.split_at(block.len());
+        if is_rotation(&block) {
+            let rows = [0, 1, 2].map(|i| [0, 1, 2].map(|j| these[3 * i + j]));
+            limits::check_rotation(&rows)?;
+        }
+        rest = after;
+    }
+    Ok(())
+}
+
+/// Whether a block is a rotation matrix: every 3x3 block of a model is.
+pub fn is_rotation(block: &Block) -> bool {
+    block.shape == [3, 3]
 }

@@ -45,24 +45,281 @@ pub mod f32 {
 /// (`eval.md`). The generated functions trust their caller on this.
 pub const ROTATION_TOLERANCE: f64 = 1e-9;
 
+/// A threshold as the generated code names it: its constant, its values
+/// for the f64 and the f32 functions, and what it bounds.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Threshold {
+    /// The constant's name in generated code (`_F32` appended for f32).
+    pub name: &'static str,
+    pub f64: f64,
+    pub f32: f64,
+    pub doc: &'static str,
+}
+
+/// Every threshold, in the order generated code declares them.
+pub const THRESHOLDS: [Threshold; 3] = [
+    Threshold {
+        name: "U_JOINT_MIN_SINE",
+        f64: U_JOINT_MIN_SINE,
+        f32: f32::U_JOINT_MIN_SINE,
+        doc: "A leg's U joint is singular when `|s × u|`, the sine of the angle between its \
+              first axis and the leg, is below this.",
+    },
+    Threshold {
+        name: "PLATFORM_MIN_RCOND",
+        f64: PLATFORM_MIN_RCOND,
+        f32: f32::PLATFORM_MIN_RCOND,
+        doc: "The platform is singular for the IDM when the QR factorisation of the 6x6 \
+              matrix of leg lines and their moments has `min |R_kk| / max |R_kk|` below this.",
+    },
+    Threshold {
+        name: "DDM_MIN_PIVOT",
+        f64: DDM_MIN_PIVOT,
+        f32: f32::DDM_MIN_PIVOT,
+        doc: "The DDM's platform mass matrix is singular when a pivot of its `LDLᵀ` \
+              factorisation over its largest diagonal entry is below this.",
+    },
+];
+
+/// The unit of a leg's actuated coordinate.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Coordinate {
+    /// A prismatic actuator: metres.
+    Length,
+    /// A revolute actuator: radians (shown in degrees).
+    Angle,
+}
+
+/// One check a model makes before it answers: what is measured, the limit
+/// it must respect, the error its failure is. The models list their checks
+/// with the measured values; [`verdict`] (every engine) and the emitter
+/// (generated code) turn the list into the same answer, in the same order.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Check {
+    /// Leg `leg`'s actuated coordinate (a U-P-S leg's length) lies in `stroke`.
+    Stroke {
+        leg: usize,
+        stroke: [f64; 2],
+        coordinate: Coordinate,
+    },
+    /// Leg `leg`'s U joint: `|s × u|` at least [`U_JOINT_MIN_SINE`].
+    UJoint { leg: usize },
+    /// The IDM's 6x6 of leg lines: its rcond at least [`PLATFORM_MIN_RCOND`].
+    Platform,
+    /// The DDM's mass matrix: its pivot ratio at least [`DDM_MIN_PIVOT`].
+    MassMatrix,
+}
+
+impl Check {
+    /// The threshold a measure must reach, if the check is one.
+    pub fn threshold(&self) -> Option<&'static Threshold> {
+        match self {
+            Check::Stroke { .. } => None,
+            Check::UJoint { .. } => Some(&THRESHOLDS[0]),
+            Check::Platform => Some(&THRESHOLDS[1]),
+            Check::MassMatrix => Some(&THRESHOLDS[2]),
+        }
+    }
+
+    /// The leg it is about, if any.
+    pub fn leg(&self) -> Option<usize> {
+        match *self {
+            Check::Stroke { leg, .. } | Check::UJoint { leg } => Some(leg),
+            Check::Platform | Check::MassMatrix => None,
+        }
+    }
+
+    /// Whether `value` passes, against the f64 thresholds. A NaN fails.
+    pub fn passes(&self, value: f64) -> bool {
+        match (self, self.threshold()) {
+            (Check::Stroke { stroke, .. }, _) => stroke[0] <= value && value <= stroke[1],
+            (_, Some(threshold)) => value >= threshold.f64,
+            (_, None) => unreachable!("every other check has a threshold"),
+        }
+    }
+
+    /// The error of a failed check (not a stroke: see [`verdict`]).
+    fn error(&self, value: f64) -> ModelError {
+        match *self {
+            Check::Stroke {
+                leg,
+                stroke,
+                coordinate,
+            } => ModelError::OutOfStroke {
+                legs: vec![StrokeMiss {
+                    leg,
+                    value,
+                    stroke,
+                    coordinate,
+                }],
+            },
+            Check::UJoint { leg } => ModelError::UJointSingular { leg, sine: value },
+            Check::Platform => ModelError::PlatformSingular { rcond: value },
+            Check::MassMatrix => ModelError::MassMatrixSingular,
+        }
+    }
+}
+
+/// How generated code reports a refusal: one variant of its `Error`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Refusal {
+    pub variant: &'static str,
+    pub doc: &'static str,
+    /// What its `Display` says, after `leg N ` when it has a leg.
+    pub message: &'static str,
+    /// The same after `legs N, M ` when it names several.
+    pub plural: &'static str,
+    pub fields: RefusalFields,
+}
+
+/// What a [`Refusal`] variant carries.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RefusalFields {
+    None,
+    /// `{ leg: usize }`, 0-based.
+    Leg,
+    /// `{ legs: [bool; 6] }`: which legs, in leg order.
+    Legs,
+}
+
+/// Every refusal, in the order generated code declares (and checks) them.
+pub const REFUSALS: [Refusal; 6] = [
+    Refusal {
+        variant: "NonFiniteInput",
+        doc: "An input number is NaN or infinite.",
+        message: "non-finite number in the input",
+        plural: "",
+        fields: RefusalFields::None,
+    },
+    Refusal {
+        variant: "OutOfStroke",
+        doc: "These legs' actuated coordinates are outside their strokes (for a U-P-S leg, its length).",
+        message: "outside its stroke",
+        plural: "outside their strokes",
+        fields: RefusalFields::Legs,
+    },
+    Refusal {
+        variant: "UJointSingular",
+        doc: "Leg `leg`'s (0-based) U joint is at or near its singularity (`|s × u|` below [`U_JOINT_MIN_SINE`]).",
+        message: "U joint singular",
+        plural: "",
+        fields: RefusalFields::Leg,
+    },
+    Refusal {
+        variant: "PlatformSingular",
+        doc: "The platform is at or near a singular configuration (conditioning below [`PLATFORM_MIN_RCOND`]).",
+        message: "singular platform configuration",
+        plural: "",
+        fields: RefusalFields::None,
+    },
+    Refusal {
+        variant: "MassMatrixSingular",
+        doc: "The platform mass matrix is not positive definite (a pivot below [`DDM_MIN_PIVOT`]).",
+        message: "the platform mass matrix is not positive definite",
+        plural: "",
+        fields: RefusalFields::None,
+    },
+    Refusal {
+        variant: "NonFiniteResult",
+        doc: "The result overflowed to a non-finite number.",
+        message: "the result is not finite (overflow)",
+        plural: "",
+        fields: RefusalFields::None,
+    },
+];
+
+impl Check {
+    /// The refusal a failure of this check is.
+    pub fn refusal(&self) -> &'static Refusal {
+        match self {
+            Check::Stroke { .. } => &REFUSALS[1],
+            Check::UJoint { .. } => &REFUSALS[2],
+            Check::Platform => &REFUSALS[3],
+            Check::MassMatrix => &REFUSALS[4],
+        }
+    }
+}
+
+/// The order every engine checks in: every stroke first (one error names
+/// every leg out of its stroke), then the other checks in the order the
+/// model listed them. Generated code runs the same two groups.
+pub fn in_order<T>(checks: &[(Check, T)]) -> (Vec<&(Check, T)>, Vec<&(Check, T)>) {
+    checks
+        .iter()
+        .partition(|(check, _)| matches!(check, Check::Stroke { .. }))
+}
+
+/// The first failure of `checks` in [`in_order`]'s order, or `Ok`.
+pub fn verdict(checks: &[(Check, f64)]) -> Result<(), ModelError> {
+    let (strokes, others) = in_order(checks);
+    let out: Vec<StrokeMiss> = strokes
+        .into_iter()
+        .filter(|(check, value)| !check.passes(*value))
+        .map(|&(check, value)| match check {
+            Check::Stroke {
+                leg,
+                stroke,
+                coordinate,
+            } => StrokeMiss {
+                leg,
+                value,
+                stroke,
+                coordinate,
+            },
+            _ => unreachable!("partitioned"),
+        })
+        .collect();
+    if !out.is_empty() {
+        return Err(ModelError::OutOfStroke { legs: out });
+    }
+    match others.into_iter().find(|(check, value)| !check.passes(*value)) {
+        Some(&(check, value)) => Err(check.error(value)),
+        None => Ok(()),
+    }
+}
+
+/// One leg outside its stroke: which, where, and the stroke it left.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StrokeMiss {
+    /// 0-based.
+    pub leg: usize,
+    pub value: f64,
+    pub stroke: [f64; 2],
+    pub coordinate: Coordinate,
+}
+
+/// `at 0.95 m, not in [0.5, 0.9] m` (an angle in degrees).
+impl fmt::Display for StrokeMiss {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let [min, max] = self.stroke;
+        match self.coordinate {
+            Coordinate::Length => write!(f, "at {} m, not in [{min}, {max}] m", self.value),
+            Coordinate::Angle => write!(
+                f,
+                "at {:.4}°, not in [{:.4}, {:.4}]°",
+                self.value.to_degrees(),
+                min.to_degrees(),
+                max.to_degrees()
+            ),
+        }
+    }
+}
+
 /// Why a model refused to answer for a state.
 ///
 /// Every engine checks in the same order and reports the first failure:
-/// non-finite input, then (reference and eval only) the rotation, then for
-/// each leg in order its stroke and then its U joint, then the platform
-/// (IDM) or the mass matrix (DDM), then a non-finite result.
+/// non-finite input, then (reference and eval only) the rotation, then
+/// every leg's stroke (all legs out of stroke are named), then each leg's
+/// other checks in order, then the platform (IDM) or the mass matrix
+/// (DDM), then a non-finite result ([`verdict`]).
 #[derive(Clone, Debug, PartialEq)]
 pub enum ModelError {
     /// An input number is NaN or infinite (`what` names it, e.g. `"velocity"`).
     NonFinite { what: &'static str },
     /// `rotation` is not a rotation: `max |RᵀR − I|` is `deviation`, or `det R < 0`.
     NotARotation { deviation: f64, determinant: f64 },
-    /// Leg `leg` (0-based) has length `length` outside its stroke.
-    OutOfStroke {
-        leg: usize,
-        length: f64,
-        stroke: [f64; 2],
-    },
+    /// Legs outside their strokes, in leg order (at least one).
+    OutOfStroke { legs: Vec<StrokeMiss> },
     /// Leg `leg`'s U joint is at (or within [`U_JOINT_MIN_SINE`] of) its singularity.
     UJointSingular { leg: usize, sine: f64 },
     /// The platform is at (or near, per [`PLATFORM_MIN_RCOND`]) a singularity.
@@ -84,17 +341,23 @@ impl fmt::Display for ModelError {
                 f,
                 "rotation is not a rotation: max |R^T R - I| = {deviation:e} (limit {ROTATION_TOLERANCE:e}), det R = {determinant}"
             ),
-            ModelError::OutOfStroke {
-                leg,
-                length,
-                stroke,
-            } => write!(
-                f,
-                "leg {} outside its stroke: length {length} m not in [{}, {}]",
-                leg + 1,
-                stroke[0],
-                stroke[1]
-            ),
+            ModelError::OutOfStroke { legs } => match legs.as_slice() {
+                [miss] => write!(f, "leg {} outside its stroke: {miss}", miss.leg + 1),
+                _ => {
+                    let numbers: Vec<String> =
+                        legs.iter().map(|m| (m.leg + 1).to_string()).collect();
+                    let misses: Vec<String> = legs
+                        .iter()
+                        .map(|m| format!("leg {} {m}", m.leg + 1))
+                        .collect();
+                    write!(
+                        f,
+                        "legs {} outside their strokes: {}",
+                        numbers.join(", "),
+                        misses.join("; ")
+                    )
+                }
+            },
             ModelError::UJointSingular { leg, sine } => write!(
                 f,
                 "leg {} U joint singular: |s x u| = {sine:e} < {U_JOINT_MIN_SINE:e}",

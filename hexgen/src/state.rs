@@ -3,69 +3,85 @@
 
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use serde::{Deserialize, Serialize};
-
 use crate::geometry::Geometry;
 use crate::limits::ModelError;
+use crate::numbers;
+use crate::numbers::Numbers;
 
-/// Pose and twist of the platform: what both models take.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct PlatformState {
-    /// `p`: origin of Fp in F0 (m).
-    pub position: [f64; 3],
-    /// `R`, row by row: its columns are Fp's axes in F0.
-    pub rotation: [[f64; 3]; 3],
-    /// `v = dp/dt` (m/s).
-    pub velocity: [f64; 3],
-    /// `ω` (rad/s).
-    pub angular_velocity: [f64; 3],
+numbers! {
+    /// Pose and twist of the platform: what both models take.
+    pub struct PlatformState {
+        /// `p`: the origin of the platform frame Fp in the base frame F0 (m).
+        pub position: [T; 3] as "p",
+        /// `R`, row by row: its columns are Fp's axes in F0.
+        pub rotation: [[T; 3]; 3] as "r",
+        /// `v = dp/dt`, in F0 (m/s).
+        pub velocity: [T; 3] as "v",
+        /// `ω`, the platform's angular velocity, in F0 (rad/s).
+        pub angular_velocity: [T; 3] as "omega",
+    }
 }
 
-/// The platform's acceleration: `a = dv/dt` (m/s²) and `α = dω/dt` (rad/s²).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct PlatformAcceleration {
-    pub acceleration: [f64; 3],
-    pub angular_acceleration: [f64; 3],
+numbers! {
+    /// The platform's acceleration.
+    pub struct PlatformAcceleration {
+        /// `a = dv/dt`, in F0 (m/s²).
+        pub acceleration: [T; 3] as "a",
+        /// `α = dω/dt`, in F0 (rad/s²).
+        pub angular_acceleration: [T; 3] as "alpha",
+    }
 }
 
-/// Input of the inverse dynamic model.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct IdmInput {
-    #[serde(flatten)]
-    pub state: PlatformState,
-    #[serde(flatten)]
-    pub accel: PlatformAcceleration,
+numbers! {
+    /// What the inverse dynamic model takes: the platform's motion.
+    pub struct IdmInput {
+        #[serde(flatten)]
+        pub state: PlatformState<T>,
+        #[serde(flatten)]
+        pub accel: PlatformAcceleration<T>,
+    }
 }
 
-/// Input of the direct dynamic model.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct DdmInput {
-    #[serde(flatten)]
-    pub state: PlatformState,
-    /// The six actuator forces `tau` (N), positive pushing the leg longer.
-    pub forces: [f64; 6],
+numbers! {
+    /// What the direct dynamic model takes: the platform's pose and twist,
+    /// and the actuator forces.
+    pub struct DdmInput {
+        #[serde(flatten)]
+        pub state: PlatformState<T>,
+        /// The six actuator forces `τ`, in leg order (N for a prismatic
+        /// actuator, positive pushing the leg longer; N·m for a revolute one).
+        pub forces: [T; 6] as "tau",
+    }
 }
 
-/// Output of the inverse dynamic model.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct IdmOutput {
-    /// The six actuator forces `tau` (N).
-    pub forces: [f64; 6],
-    /// Per leg `[q1, q2, q3]` (rad, rad, m).
-    pub joint_positions: [[f64; 3]; 6],
-    pub joint_velocities: [[f64; 3]; 6],
-    pub joint_accelerations: [[f64; 3]; 6],
-    /// The force of each leg on the platform at its S joint, in F0 (N).
-    pub spherical_forces: [[f64; 3]; 6],
+numbers! {
+    /// What the inverse dynamic model gives.
+    pub struct IdmOutput {
+        /// The six actuator forces `τ`, in leg order (N for a prismatic
+        /// actuator, positive pushing the leg longer; N·m for a revolute one).
+        pub forces: [T; 6] as "tau",
+        /// Per leg, `[q1, q2, q3]`: for a U-P-S leg the U joint's angles
+        /// (rad) and the leg length between joint centres (m); for a rotary
+        /// or rail leg the actuated coordinate first (`legs.md`).
+        pub joint_positions: [[T; 3]; 6] as "q",
+        /// Per leg, `[q1d, q2d, q3d]`.
+        pub joint_velocities: [[T; 3]; 6] as "qd",
+        /// Per leg, `[q1dd, q2dd, q3dd]`.
+        pub joint_accelerations: [[T; 3]; 6] as "qdd",
+        /// Per leg, the force it applies to the platform at its S joint,
+        /// in F0 (N).
+        pub spherical_forces: [[T; 3]; 6] as "f",
+    }
 }
 
-/// Output of the direct dynamic model.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct DdmOutput {
-    #[serde(flatten)]
-    pub accel: PlatformAcceleration,
-    /// Per leg `[q1dd, q2dd, q3dd]`.
-    pub joint_accelerations: [[f64; 3]; 6],
+numbers! {
+    /// What the direct dynamic model gives.
+    pub struct DdmOutput {
+        #[serde(flatten)]
+        pub accel: PlatformAcceleration<T>,
+        /// Per leg, `[q1dd, q2dd, q3dd]`.
+        pub joint_accelerations: [[T; 3]; 6] as "qdd",
+    }
 }
 
 /// `R = Rz(yaw) · Ry(pitch) · Rx(roll)`, angles in radians, row by row.
@@ -153,84 +169,26 @@ impl WorkspaceSampler {
 }
 
 /// `NonFinite` naming the first key (in `eval.md`'s order) that holds a NaN
-/// or an infinity.
-fn first_non_finite(keys: &[(&'static str, &[f64])]) -> Result<(), ModelError> {
-    match keys
-        .iter()
-        .find(|(_, numbers)| numbers.iter().any(|x| !x.is_finite()))
-    {
-        Some(&(what, _)) => Err(ModelError::NonFinite { what }),
-        None => Ok(()),
+/// or an infinity: the first check of every engine.
+pub fn check_finite_input<I: Numbers<f64>>(input: &I) -> Result<(), ModelError> {
+    let numbers = input.to_numbers();
+    let mut rest = numbers.as_slice();
+    for block in I::block_list() {
+        let (these, after) = rest.split_at(block.len());
+        if these.iter().any(|x| !x.is_finite()) {
+            return Err(ModelError::NonFinite { what: block.key });
+        }
+        rest = after;
     }
+    Ok(())
 }
 
-/// `NonFiniteResult` unless every number is finite.
-fn all_finite(numbers: &[&[f64]]) -> Result<(), ModelError> {
-    if numbers
-        .iter()
-        .all(|part| part.iter().all(|x| x.is_finite()))
-    {
+/// `NonFiniteResult` unless every number is finite: the last check of
+/// every engine.
+pub fn check_finite_output<O: Numbers<f64>>(output: &O) -> Result<(), ModelError> {
+    if output.to_numbers().iter().all(|x| x.is_finite()) {
         Ok(())
     } else {
         Err(ModelError::NonFiniteResult)
-    }
-}
-
-impl PlatformState {
-    fn keys(&self) -> [(&'static str, &[f64]); 4] {
-        [
-            ("position", &self.position),
-            ("rotation", self.rotation.as_flattened()),
-            ("velocity", &self.velocity),
-            ("angular_velocity", &self.angular_velocity),
-        ]
-    }
-}
-
-impl IdmInput {
-    /// The first check of every engine: each input number is finite.
-    pub fn check_finite(&self) -> Result<(), ModelError> {
-        let [p, r, v, w] = self.state.keys();
-        let accel = &self.accel;
-        first_non_finite(&[
-            p,
-            r,
-            v,
-            w,
-            ("acceleration", &accel.acceleration),
-            ("angular_acceleration", &accel.angular_acceleration),
-        ])
-    }
-}
-
-impl DdmInput {
-    /// The first check of every engine: each input number is finite.
-    pub fn check_finite(&self) -> Result<(), ModelError> {
-        let [p, r, v, w] = self.state.keys();
-        first_non_finite(&[p, r, v, w, ("forces", &self.forces)])
-    }
-}
-
-impl IdmOutput {
-    /// The last check of every engine: each output number is finite.
-    pub fn check_finite(&self) -> Result<(), ModelError> {
-        all_finite(&[
-            &self.forces,
-            self.joint_positions.as_flattened(),
-            self.joint_velocities.as_flattened(),
-            self.joint_accelerations.as_flattened(),
-            self.spherical_forces.as_flattened(),
-        ])
-    }
-}
-
-impl DdmOutput {
-    /// The last check of every engine: each output number is finite.
-    pub fn check_finite(&self) -> Result<(), ModelError> {
-        all_finite(&[
-            &self.accel.acceleration,
-            &self.accel.angular_acceleration,
-            self.joint_accelerations.as_flattened(),
-        ])
     }
 }

@@ -18,6 +18,7 @@ use std::io::{self, BufRead, BufReader, BufWriter, Read, Write};
 use std::path::Path;
 use std::process::ExitCode;
 
+use hexgen::model::{Ddm, Idm};
 use hexgen::{Engine, Geometry};
 use serde::Serialize;
 
@@ -93,17 +94,22 @@ fn answer(
     line: &str,
     output: &mut impl Write,
 ) -> io::Result<bool> {
-    let model_error = LineError::Model;
     match model {
-        Model::Idm => respond(
-            output,
-            input::idm(line).and_then(|x| engine.idm(&x).map_err(model_error)),
-        ),
-        Model::Ddm => respond(
-            output,
-            input::ddm(line).and_then(|x| engine.ddm(&x).map_err(model_error)),
-        ),
+        Model::Idm => respond(output, answer_with::<Idm>(engine, line)),
+        Model::Ddm => respond(output, answer_with::<Ddm>(engine, line)),
     }
+}
+
+/// Model `M`'s answer to one line, or why there is none.
+fn answer_with<M: hexgen::model::Model>(
+    engine: &dyn Engine,
+    line: &str,
+) -> Result<M::Output<f64>, LineError>
+where
+    M::Output<f64>: Serialize,
+{
+    let input = input::parse::<M>(line)?;
+    M::on(engine, &input).map_err(LineError::Model)
 }
 
 /// `{"error": "…"}`.

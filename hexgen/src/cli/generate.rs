@@ -90,14 +90,13 @@ fn summary(file: &Path, module: &str, code: &str, cost: &Cost, seconds: f64) -> 
             c.calls
         )
     };
+    let rows: String = cost.models.iter().map(|(name, c)| row(name, c)).collect();
     format!(
-        "wrote {}: module `{module}`, {} lines, generated in {:.0} ms\n{}{}\
+        "wrote {}: module `{module}`, {} lines, generated in {:.0} ms\n{rows}\
          include it with `include!(\"{}\")` (it needs the `libm` crate unless --math std)\n",
         file.display(),
         code.lines().count(),
         seconds * 1e3,
-        row("idm", &cost.idm),
-        row("ddm", &cost.ddm),
         file.display(),
     )
 }

@@ -1,11 +1,10 @@
 //! A graph as straight-line statements: one `let` per node used more than
 //! once (or read as an output), every other node inlined into its one user.
 
-use proc_macro2::{Ident, Span, TokenStream};
+use proc_macro2::{Ident, TokenStream};
 use quote::{format_ident, quote};
 
 use super::expr::{Binary, Builder, Expression};
-use super::name::input_variable;
 use crate::symbolic::{Dag, Node, NodeId};
 
 /// The statements computing a graph, and an expression for each output.
@@ -32,14 +31,6 @@ fn non_finite_constant(
         _ => return None,
     };
     builder.float.non_finite(value).map(Expression::special)
-}
-
-/// The variable of each declared input of `dag`, in order.
-pub(super) fn input_variables(dag: &Dag) -> Vec<Ident> {
-    dag.inputs()
-        .iter()
-        .map(|path| Ident::new(&input_variable(path), Span::call_site()))
-        .collect()
 }
 
 /// The order the nodes are computed in: depth first from the outputs, in
@@ -78,10 +69,10 @@ fn schedule(dag: &Dag) -> Vec<usize> {
     order
 }
 
-/// Lowers `dag` with `builder`'s float type and math. Variables are named
-/// `x0, x1, …` in the order they are computed.
-pub(super) fn lower(dag: &Dag, builder: &Builder) -> Lowered {
-    let inputs = input_variables(dag);
+/// Lowers `dag` with `builder`'s float type and math; `inputs` are the
+/// variables holding its inputs. Variables are named `x0, x1, …` in the
+/// order they are computed.
+pub(super) fn lower(dag: &Dag, inputs: &[Ident], builder: &Builder) -> Lowered {
     let uses = dag.uses();
     let mut is_output = vec![false; dag.nodes().len()];
     for &(_, id) in dag.outputs() {
@@ -136,6 +127,8 @@ pub(super) fn lower(dag: &Dag, builder: &Builder) -> Lowered {
                 builder.math("atan2", &[&y, &x])
             }
             Node::Asin(a) => builder.math("asin", &[&operand(a)]),
+            Node::Sin(a) => builder.math("sin", &[&operand(a)]),
+            Node::Cos(a) => builder.math("cos", &[&operand(a)]),
         };
         let computed = !matches!(node, Node::Const(_) | Node::Input(_));
         exprs[index] = Some(if computed && (uses[index] > 1 || is_output[index]) {
@@ -164,10 +157,12 @@ pub(super) fn lower(dag: &Dag, builder: &Builder) -> Lowered {
 
 #[cfg(test)]
 mod tests {
+    use proc_macro2::Span;
+
     use super::*;
     use crate::emit::Math;
     use crate::emit::float::Float;
-    use crate::model::Scalar;
+    use crate::scalar::Scalar;
     use crate::symbolic::{Expr, Graph, Rules};
 
     /// The statements lowering `model` of inputs `a, b, c` (no rule, so the
@@ -180,7 +175,8 @@ mod tests {
         let graph = Graph::with_rules(Rules::none());
         let inputs = ["position[0]", "position[1]", "position[2]"].map(|name| graph.input(name));
         graph.output("y", model(inputs));
-        let lowered = lower(&graph.dag(), &Builder { float, math });
+        let variables = ["p0", "p1", "p2"].map(|name| Ident::new(name, Span::call_site()));
+        let lowered = lower(&graph.dag(), &variables, &Builder { float, math });
         let text: String = lowered.statements.iter().map(ToString::to_string).collect();
         text.replace(' ', "")
     }
@@ -279,7 +275,8 @@ mod tests {
             float: Float::F64,
             math: Math::Std,
         };
-        let lowered = lower(&graph.dag(), &builder);
+        let variables = ["p0", "p1", "p2"].map(|name| Ident::new(name, Span::call_site()));
+        let lowered = lower(&graph.dag(), &variables, &builder);
         let text: String = lowered.statements.iter().map(ToString::to_string).collect();
         assert_eq!(
             text.replace(' ', ""),

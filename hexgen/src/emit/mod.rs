@@ -36,8 +36,10 @@ use std::path::PathBuf;
 use proc_macro2::TokenStream;
 use quote::{format_ident, quote};
 
-use crate::expand;
+use crate::expand::{self, Expanded};
 use crate::geometry::Geometry;
+use crate::limits::{Check, Refusal};
+use crate::model::{Ddm, Idm, Model};
 use crate::symbolic::{Dag, Node, OpCounts, Rules};
 use float::Float;
 
@@ -95,95 +97,144 @@ pub struct Options {
 
 /// The module of `geometry`'s models, as tokens: `pub mod NAME { … }`.
 pub fn models(geometry: &Geometry, options: &Options) -> TokenStream {
-    module(geometry, options, &Graphs::expand(geometry))
+    Module::expand(geometry).tokens(options)
 }
 
-/// Both models of one geometry, expanded with every rule.
-struct Graphs {
-    idm: expand::IdmGraph,
-    ddm: expand::DdmGraph,
+/// One model, expanded, with what the emitter needs of its description.
+struct Emitted {
+    name: &'static str,
+    expanded: Expanded,
+    structs: TokenStream,
+    function: fn(&Geometry, &Expanded, Float, Math) -> TokenStream,
 }
 
-impl Graphs {
-    fn expand(geometry: &Geometry) -> Self {
-        Graphs {
-            idm: expand::idm(geometry, Rules::all()),
-            ddm: expand::ddm(geometry, Rules::all()),
+impl Emitted {
+    fn new<M: Model>(geometry: &Geometry) -> Self {
+        Emitted {
+            name: M::NAME,
+            expanded: expand::expand::<M>(geometry, Rules::all()),
+            structs: items::structs::<M>(),
+            function: model::function::<M>,
         }
     }
+}
+
+/// The pipeline behind every way in (the Builder, `hexapod!`, `hexgen
+/// generate`): a geometry's models expanded once, then emitted as tokens
+/// or as formatted source.
+pub struct Module<'g> {
+    geometry: &'g Geometry,
+    models: Vec<Emitted>,
 }
 
 /// What a rendered module costs, per call of each model.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Cost {
-    pub idm: OpCounts,
-    pub ddm: OpCounts,
+    /// `(model name, its op counts)`, in the module's order.
+    pub models: Vec<(&'static str, OpCounts)>,
 }
 
-fn module(geometry: &Geometry, options: &Options, graphs: &Graphs) -> TokenStream {
-    let Graphs { idm, ddm } = graphs;
-    let name = options
-        .module_name
-        .clone()
-        .unwrap_or_else(|| module_name(&geometry.name));
-    let name = format_ident!("{name}");
-    let doc = module_doc(geometry, options, &idm.dag, &ddm.dag);
-    let track = options.track.as_ref().map(|path| {
-        let path = path.display().to_string();
-        quote!(
-            const _: &[u8] = include_bytes!(#path);
+impl Cost {
+    /// The op counts of model `name`, if the module holds it.
+    pub fn of(&self, name: &str) -> Option<OpCounts> {
+        self.models
+            .iter()
+            .find(|(model, _)| *model == name)
+            .map(|&(_, counts)| counts)
+    }
+}
+
+impl<'g> Module<'g> {
+    /// Expands every model of `geometry` with every rule.
+    pub fn expand(geometry: &'g Geometry) -> Self {
+        Module {
+            geometry,
+            models: vec![Emitted::new::<Idm>(geometry), Emitted::new::<Ddm>(geometry)],
+        }
+    }
+
+    /// What each model costs per call.
+    pub fn cost(&self) -> Cost {
+        Cost {
+            models: self
+                .models
+                .iter()
+                .map(|m| (m.name, m.expanded.dag.op_counts()))
+                .collect(),
+        }
+    }
+
+    /// The module as tokens: `pub mod NAME { … }`.
+    pub fn tokens(&self, options: &Options) -> TokenStream {
+        let geometry = self.geometry;
+        let name = options
+            .module_name
+            .clone()
+            .unwrap_or_else(|| module_name(&geometry.name));
+        let name = format_ident!("{name}");
+        let doc = self::doc(&module_doc(geometry, options, &self.cost()));
+        let track = options.track.as_ref().map(|path| {
+            let path = path.display().to_string();
+            quote!(
+                const _: &[u8] = include_bytes!(#path);
+            )
+        });
+        let thresholds = items::thresholds();
+        let structs = self.models.iter().map(|m| &m.structs);
+        let used: Vec<&Refusal> = self
+            .models
+            .iter()
+            .flat_map(|m| m.expanded.checks.iter().map(Check::refusal))
+            .collect();
+        let error = items::error(&used);
+        let uses_sign = self.models.iter().any(|m| uses_sign(&m.expanded.dag));
+        let mut functions = TokenStream::new();
+        for &float in options.precision.floats() {
+            for m in &self.models {
+                functions.extend((m.function)(geometry, &m.expanded, float, options.math));
+            }
+            if uses_sign {
+                functions.extend(items::sign(float));
+            }
+        }
+        quote! {
+            #doc
+            pub mod #name {
+                #track
+                #thresholds
+                #(#structs)*
+                #error
+                #functions
+            }
+        }
+    }
+
+    /// The module as formatted source: a `// @generated` line, then the
+    /// module laid out by prettyplease.
+    pub fn render(&self, options: &Options) -> String {
+        let file: syn::File = syn::parse2(self.tokens(options))
+            .unwrap_or_else(|e| unreachable!("the emitted tokens are a Rust file: {e}"));
+        let from = match &options.source {
+            Some(source) => format!(" from {source}"),
+            None => String::new(),
+        };
+        format!(
+            "// @generated by hexgen {}{from}. Do not edit.\n\n{}",
+            env!("CARGO_PKG_VERSION"),
+            space_items(&prettyplease::unparse(&file))
         )
-    });
-    let thresholds = items::thresholds();
-    let structs = items::structs();
-    let error = items::error();
-    let mut functions = TokenStream::new();
-    for &float in options.precision.floats() {
-        functions.extend(model::idm(geometry, idm, float, options.math));
-        functions.extend(model::ddm(geometry, ddm, float, options.math));
-        if uses_sign(&idm.dag) || uses_sign(&ddm.dag) {
-            functions.extend(items::sign(float));
-        }
-    }
-    let doc = self::doc(&doc);
-    quote! {
-        #doc
-        pub mod #name {
-            #track
-            #thresholds
-            #structs
-            #error
-            #functions
-        }
     }
 }
 
-/// [`models`] as formatted source: a `// @generated` line, then the module
-/// laid out by prettyplease.
+/// [`models`] as formatted source ([`Module::render`]).
 pub fn render(geometry: &Geometry, options: &Options) -> String {
-    render_with_cost(geometry, options).0
+    Module::expand(geometry).render(options)
 }
 
-/// [`render`], and the op counts of the two models it emitted.
+/// [`render`], and the op counts of the models it emitted.
 pub fn render_with_cost(geometry: &Geometry, options: &Options) -> (String, Cost) {
-    let graphs = Graphs::expand(geometry);
-    let cost = Cost {
-        idm: graphs.idm.dag.op_counts(),
-        ddm: graphs.ddm.dag.op_counts(),
-    };
-    let tokens = module(geometry, options, &graphs);
-    let file: syn::File = syn::parse2(tokens)
-        .unwrap_or_else(|e| unreachable!("the emitted tokens are a Rust file: {e}"));
-    let from = match &options.source {
-        Some(source) => format!(" from {source}"),
-        None => String::new(),
-    };
-    let code = format!(
-        "// @generated by hexgen {}{from}. Do not edit.\n\n{}",
-        env!("CARGO_PKG_VERSION"),
-        space_items(&prettyplease::unparse(&file))
-    );
-    (code, cost)
+    let module = Module::expand(geometry);
+    (module.render(options), module.cost())
 }
 
 /// A blank line between the module's items, which prettyplease packs
@@ -217,7 +268,7 @@ fn uses_sign(dag: &Dag) -> bool {
 }
 
 /// What the module is, where it came from, what it costs.
-fn module_doc(geometry: &Geometry, options: &Options, idm: &Dag, ddm: &Dag) -> String {
+fn module_doc(geometry: &Geometry, options: &Options, cost: &Cost) -> String {
     let source = match &options.source {
         Some(source) => format!(" (geometry file `{source}`)"),
         None => String::new(),
@@ -229,19 +280,20 @@ fn module_doc(geometry: &Geometry, options: &Options, idm: &Dag, ddm: &Dag) -> S
         }
         Math::Std => "Square roots, `atan2` and `asin` are `std`'s methods.",
     };
+    let costs: String = cost
+        .models
+        .iter()
+        .map(|(name, counts)| format!("\n - {}: {}.", name.to_uppercase(), self::cost(counts)))
+        .collect();
     format!(
         " The dynamic models of the hexapod `{name}`{source},\n \
          generated by hexgen {version}. Do not edit: change the geometry file and\n \
          generate again.\n\n \
          Straight-line code with the geometry's numbers folded in (customized\n \
          symbolic Khalil-Guegan models): no loop, no allocation, no panic.\n \
-         {math}\n\n \
-         - IDM: {idm_ops}.\n \
-         - DDM: {ddm_ops}.",
+         {math}\n{costs}",
         name = geometry.name,
         version = env!("CARGO_PKG_VERSION"),
-        idm_ops = cost(&idm.op_counts()),
-        ddm_ops = cost(&ddm.op_counts()),
     )
 }
 

@@ -1,170 +1,65 @@
 //! One model function: destructure the input, refuse a non-finite one,
-//! compute the graph, run the checks in the order of `Checks::verdict`,
-//! refuse a non-finite result, return the output struct.
+//! compute the graph, run the checks in [`limits::in_order`]'s order, refuse
+//! a non-finite result, return the output struct. Everything about the
+//! model comes from its [`Model`] description and its expanded graph.
 
-use proc_macro2::{Ident, TokenStream};
+use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::{format_ident, quote};
 
 use super::Math;
 use super::expr::{self, Builder, Expression};
 use super::float::Float;
-use super::lower::{Lowered, input_variables, lower};
-use crate::expand::{DdmGraph, IdmGraph};
+use super::lower::{Lowered, lower};
+use super::name::variables;
+use crate::expand::Expanded;
 use crate::geometry::Geometry;
-use crate::model::{Checks, Kind, Motion};
+use crate::limits::{self, Check, RefusalFields};
+use crate::model::Model;
+use crate::numbers::{Block, Numbers};
 
-/// `pub fn idm(input: &IdmInput<f64>) -> Result<IdmOutput<f64>, Error>` (or
-/// `idm_f32` over `f32`).
-pub(super) fn idm(geometry: &Geometry, graph: &IdmGraph, float: Float, math: Math) -> TokenStream {
-    let variables = input_variables(&graph.dag);
-    let v = |k: usize| &variables[k];
-    let input = &graph.inputs;
-    let motion = motion_lets(&input.motion, &v);
-    let [acceleration, angular_acceleration] =
-        [&input.acceleration, &input.angular_acceleration].map(|a| array(a, &v));
-    let pattern = quote! {
-        #motion
-        let #acceleration = input.acceleration;
-        let #angular_acceleration = input.angular_acceleration;
-    };
-    let lowered = lower(&graph.dag, &Builder { float, math });
-    let out = &graph.outputs;
-    let o = |k: usize| lowered.outputs[k].clone().into_tokens();
-    let public: Vec<usize> = [
-        &out.forces[..],
-        out.joint_positions.as_flattened(),
-        out.joint_velocities.as_flattened(),
-        out.joint_accelerations.as_flattened(),
-        out.spherical_forces.as_flattened(),
-    ]
-    .concat();
-    let (forces, positions, velocities, accelerations, spherical) = (
-        array(&out.forces, &o),
-        rows(&out.joint_positions, &o),
-        rows(&out.joint_velocities, &o),
-        rows(&out.joint_accelerations, &o),
-        rows(&out.spherical_forces, &o),
-    );
-    let result = quote! {
-        IdmOutput {
-            forces: #forces,
-            joint_positions: #positions,
-            joint_velocities: #velocities,
-            joint_accelerations: #accelerations,
-            spherical_forces: #spherical,
-        }
-    };
-    let doc = format!(
-        " The inverse dynamic model of `{}`: the actuator forces, joint motion and\n \
-         S-joint forces for a platform motion.",
-        geometry.name
-    );
-    function(Parts {
-        kind: Kind::Idm,
-        geometry,
-        float,
-        doc,
-        pattern,
-        variables: &variables,
-        lowered: &lowered,
-        checks: &out.checks,
-        public: &public,
-        result,
-    })
-}
-
-/// `pub fn ddm(input: &DdmInput<f64>) -> Result<DdmOutput<f64>, Error>` (or
-/// `ddm_f32` over `f32`).
-pub(super) fn ddm(geometry: &Geometry, graph: &DdmGraph, float: Float, math: Math) -> TokenStream {
-    let variables = input_variables(&graph.dag);
-    let v = |k: usize| &variables[k];
-    let input = &graph.inputs;
-    let motion = motion_lets(&input.motion, &v);
-    let forces = array(&input.forces, &v);
-    let pattern = quote! {
-        #motion
-        let #forces = input.forces;
-    };
-    let lowered = lower(&graph.dag, &Builder { float, math });
-    let out = &graph.outputs;
-    let o = |k: usize| lowered.outputs[k].clone().into_tokens();
-    let public: Vec<usize> = [
-        &out.acceleration[..],
-        &out.angular_acceleration,
-        out.joint_accelerations.as_flattened(),
-    ]
-    .concat();
-    let (acceleration, angular, joints) = (
-        array(&out.acceleration, &o),
-        array(&out.angular_acceleration, &o),
-        rows(&out.joint_accelerations, &o),
-    );
-    let result = quote! {
-        DdmOutput {
-            acceleration: #acceleration,
-            angular_acceleration: #angular,
-            joint_accelerations: #joints,
-        }
-    };
-    let doc = format!(
-        " The direct dynamic model of `{}`: the platform's and the joints'\n \
-         accelerations for given actuator forces.",
-        geometry.name
-    );
-    function(Parts {
-        kind: Kind::Ddm,
-        geometry,
-        float,
-        doc,
-        pattern,
-        variables: &variables,
-        lowered: &lowered,
-        checks: &out.checks,
-        public: &public,
-        result,
-    })
-}
-
-/// Everything a model function is made of.
-struct Parts<'a> {
-    kind: Kind,
-    geometry: &'a Geometry,
+/// `pub fn idm(input: &IdmInput<f64>) -> Result<IdmOutput<f64>, Error>`
+/// (or `idm_f32` over `f32`) for model `M`.
+pub(super) fn function<M: Model>(
+    geometry: &Geometry,
+    expanded: &Expanded,
     float: Float,
-    doc: String,
-    /// One `let` per input field, binding every number to its variable.
-    pattern: TokenStream,
-    variables: &'a [Ident],
-    lowered: &'a Lowered,
-    checks: &'a Checks<usize>,
-    /// The graph outputs that the output struct holds.
-    public: &'a [usize],
-    /// The output struct, built from the lowered outputs.
-    result: TokenStream,
-}
-
-fn function(parts: Parts<'_>) -> TokenStream {
-    let Parts {
-        kind,
-        geometry,
-        float,
-        doc,
-        pattern,
-        variables,
-        lowered,
-        checks,
-        public,
-        result,
-    } = parts;
+    math: Math,
+) -> TokenStream {
     let ty = float.ty();
-    let (name, input, output) = match kind {
-        Kind::Idm => ("idm", quote!(IdmInput), quote!(IdmOutput)),
-        Kind::Ddm => ("ddm", quote!(DdmInput), quote!(DdmOutput)),
-    };
-    let name = format_ident!("{name}{}", float.fn_suffix());
+    let inputs = M::Input::<f64>::block_list();
+    let names: Vec<Vec<Ident>> = inputs
+        .iter()
+        .map(|block| variables(block).iter().map(|v| ident(v)).collect())
+        .collect();
+    let pattern: Vec<TokenStream> = inputs
+        .iter()
+        .zip(&names)
+        .map(|(block, names)| {
+            let key = ident(block.key);
+            let pattern = nested(&block.shape, &mut names.iter().map(|v| quote!(#v)));
+            quote!(let #pattern = input.#key;)
+        })
+        .collect();
+    let variables: Vec<Ident> = names.into_iter().flatten().collect();
+    let lowered = lower(&expanded.dag, &variables, &Builder { float, math });
+
+    let mut values = lowered.outputs[..expanded.outputs]
+        .iter()
+        .map(|e| e.clone().into_tokens());
+    let fields = M::Output::<f64>::block_list().into_iter().map(|block| {
+        let key = ident(block.key);
+        let value = nested(&block.shape, &mut values);
+        quote!(#key: #value)
+    });
+    let output_type = format_ident!("{}Output", M::TYPES);
+    let result = quote!(#output_type { #(#fields),* });
+
+    let name = format_ident!("{}{}", M::NAME, float.fn_suffix());
+    let input_type = format_ident!("{}Input", M::TYPES);
     let finite_input = expr::all(variables.iter().map(|v| quote!(#v.is_finite())));
     let statements = &lowered.statements;
-    let checks = verdict(kind, geometry, float, lowered, checks);
-    let finite_output = finite(public.iter().map(|&k| &lowered.outputs[k]));
+    let checks = verdict(expanded, float, &lowered);
+    let finite_output = finite(lowered.outputs[..expanded.outputs].iter());
     let precision = match float {
         Float::F64 => "",
         Float::F32 => {
@@ -173,14 +68,16 @@ fn function(parts: Parts<'_>) -> TokenStream {
         }
     };
     let doc = super::doc(&format!(
-        "{doc}{precision}\n\n # Errors\n\n The first failed check, in the order of [`Error`]."
+        " {} (`{}`).{precision}\n\n # Errors\n\n The first failed check, in the order of [`Error`].",
+        M::SUMMARY,
+        geometry.name,
     ));
     let allow = lints(float);
     quote! {
         #doc
         #allow
-        pub fn #name(input: &#input<#ty>) -> Result<#output<#ty>, Error> {
-            #pattern
+        pub fn #name(input: &#input_type<#ty>) -> Result<#output_type<#ty>, Error> {
+            #(#pattern)*
             if !(#finite_input) {
                 return Err(Error::NonFiniteInput);
             }
@@ -190,6 +87,32 @@ fn function(parts: Parts<'_>) -> TokenStream {
             Ok(#result)
         }
     }
+}
+
+/// `Ident` of a Rust name we made.
+fn ident(name: &str) -> Ident {
+    Ident::new(name, Span::call_site())
+}
+
+/// The array of `shape` (nested, outermost first) filled from `items`.
+fn nested(shape: &[usize], items: &mut dyn Iterator<Item = TokenStream>) -> TokenStream {
+    match shape.split_first() {
+        None => items
+            .next()
+            .unwrap_or_else(|| unreachable!("one item per number of the block")),
+        Some((&n, inner)) => {
+            let rows: Vec<TokenStream> = (0..n).map(|_| nested(inner, items)).collect();
+            quote!([#(#rows),*])
+        }
+    }
+}
+
+/// The field type of a block over `T`: `[[T; 3]; 6]` for shape `[6, 3]`.
+pub(super) fn field_type(block: &Block) -> TokenStream {
+    block.shape.iter().rev().fold(quote!(T), |inner, &n| {
+        let n = Literal::usize_unsuffixed(n);
+        quote!([#inner; #n])
+    })
 }
 
 /// The lints that straight-line code over constants trips by nature.
@@ -211,60 +134,64 @@ fn lints(float: Float) -> TokenStream {
     }
 }
 
-/// The checks of [`Checks::verdict`], in its order: per leg its stroke
-/// then its U joint, then the conditioning. Written so that a NaN fails.
-fn verdict(
-    kind: Kind,
-    geometry: &Geometry,
-    float: Float,
-    lowered: &Lowered,
-    checks: &Checks<usize>,
-) -> TokenStream {
+/// The model's checks in [`limits::in_order`]'s order: every leg's stroke
+/// at once (the error names each leg out), then the others in the model's
+/// order. Written so that a NaN fails.
+fn verdict(expanded: &Expanded, float: Float, lowered: &Lowered) -> TokenStream {
     let builder = Builder {
         float,
         math: Math::Std,
     };
-    let is_nan = |e: &Expression| builder.method("is_nan", e, &[]).into_tokens();
-    // Each precision compares with its own thresholds (`limits::f32`).
-    let limit = |name: &str| match float {
-        Float::F64 => format_ident!("{name}"),
-        Float::F32 => format_ident!("{name}_F32"),
-    };
+    let measures: Vec<(Check, &Expression)> = expanded
+        .checks
+        .iter()
+        .copied()
+        .zip(&lowered.outputs[expanded.outputs..])
+        .collect();
+    let (strokes, others) = limits::in_order(&measures);
     let mut out = TokenStream::new();
-    for (index, spec) in geometry.legs.iter().enumerate() {
-        let leg = proc_macro2::Literal::usize_unsuffixed(index);
-        let length = &lowered.outputs[checks.leg_lengths[index]];
-        let [min, max] = spec.actuator.stroke.map(|x| float.literal(x, false).0);
-        let range = quote!((#min..=#max));
-        let length_ref = length.clone().into_tokens();
+    if !strokes.is_empty() {
+        let mut outside = vec![quote!(false); 6];
+        for (check, value) in strokes {
+            let Check::Stroke { leg, stroke, .. } = check else {
+                unreachable!("in_order puts the strokes first")
+            };
+            let [min, max] = stroke.map(|x| float.literal(x, false).0);
+            let value = (*value).clone().into_tokens();
+            outside[*leg] = quote!(!(#min..=#max).contains(&#value));
+        }
         out.extend(quote! {
-            if !#range.contains(&#length_ref) {
-                return Err(Error::OutOfStroke { leg: #leg });
-            }
-        });
-        let sine = &lowered.outputs[checks.u_joint_sines[index]];
-        let (nan, value, u_joint) = (
-            is_nan(sine),
-            sine.clone().into_tokens(),
-            limit("U_JOINT_MIN_SINE"),
-        );
-        out.extend(quote! {
-            if #nan || #value < #u_joint {
-                return Err(Error::UJointSingular { leg: #leg });
+            let outside = [#(#outside),*];
+            if outside.contains(&true) {
+                return Err(Error::OutOfStroke { legs: outside });
             }
         });
     }
-    let conditioning = &lowered.outputs[checks.conditioning];
-    let (nan, value) = (is_nan(conditioning), conditioning.clone().into_tokens());
-    let (threshold, error) = match kind {
-        Kind::Idm => (limit("PLATFORM_MIN_RCOND"), quote!(Error::PlatformSingular)),
-        Kind::Ddm => (limit("DDM_MIN_PIVOT"), quote!(Error::MassMatrixSingular)),
-    };
-    out.extend(quote! {
-        if #nan || #value < #threshold {
-            return Err(#error);
-        }
-    });
+    for (check, value) in others {
+        let threshold = check
+            .threshold()
+            .unwrap_or_else(|| unreachable!("every check but a stroke has a threshold"));
+        let limit = match float {
+            Float::F64 => format_ident!("{}", threshold.name),
+            Float::F32 => format_ident!("{}_F32", threshold.name),
+        };
+        let refusal = check.refusal();
+        let variant = format_ident!("{}", refusal.variant);
+        let error = match (refusal.fields, check.leg()) {
+            (RefusalFields::Leg, Some(leg)) => {
+                let leg = Literal::usize_unsuffixed(leg);
+                quote!(Error::#variant { leg: #leg })
+            }
+            _ => quote!(Error::#variant),
+        };
+        let nan = builder.method("is_nan", value, &[]).into_tokens();
+        let value = (*value).clone().into_tokens();
+        out.extend(quote! {
+            if #nan || #value < #limit {
+                return Err(#error);
+            }
+        });
+    }
     out
 }
 
@@ -291,37 +218,5 @@ fn finite<'a>(outputs: impl Iterator<Item = &'a Expression>) -> TokenStream {
         if !(#all) {
             return Err(Error::NonFiniteResult);
         }
-    }
-}
-
-/// `[a, b, c]` of one array field.
-fn array<'v, T: quote::ToTokens + 'v, const N: usize>(
-    indices: &[usize; N],
-    item: &impl Fn(usize) -> T,
-) -> TokenStream {
-    let items = indices.iter().map(|&k| item(k));
-    quote!([#(#items),*])
-}
-
-/// `[[…], …]` of one array-of-arrays field.
-fn rows<'v, T: quote::ToTokens + 'v, const N: usize, const M: usize>(
-    indices: &[[usize; M]; N],
-    item: &impl Fn(usize) -> T,
-) -> TokenStream {
-    let rows = indices.iter().map(|row| array(row, item));
-    quote!([#(#rows),*])
-}
-
-/// `let [p0, p1, p2] = input.position;` and so on for the motion's fields.
-fn motion_lets<'v>(motion: &Motion<usize>, v: &impl Fn(usize) -> &'v Ident) -> TokenStream {
-    let position = array(&motion.position, v);
-    let rotation = rows(&motion.rotation, v);
-    let velocity = array(&motion.velocity, v);
-    let angular = array(&motion.angular_velocity, v);
-    quote! {
-        let #position = input.position;
-        let #rotation = input.rotation;
-        let #velocity = input.velocity;
-        let #angular = input.angular_velocity;
     }
 }

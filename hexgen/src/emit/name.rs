@@ -1,5 +1,7 @@
 //! Rust names: the module of a geometry, the variables of its inputs.
 
+use crate::numbers::Block;
+
 /// The module name for a geometry called `name`: snake_case ASCII.
 ///
 /// Lower-case letters, digits and `_` are kept; an upper-case letter is
@@ -63,33 +65,19 @@ const KEYWORDS: [&str; 51] = [
     "priv", "typeof", "unsized", "virtual", "yield", "try",
 ];
 
-/// The variable of a graph input: the symbol of its field in `eval.md`
-/// with its indices (`position[2]` → `p2`, `rotation[1][2]` → `r12`,
-/// `angular_velocity[0]` → `omega0`, `angular_acceleration[1]` → `alpha1`,
-/// `forces[5]` → `tau5`); any other path with its brackets as `_`.
-pub(super) fn input_variable(path: &str) -> String {
-    let field = path.split('[').next().unwrap_or(path);
-    let indices = &path[field.len()..];
-    let symbol = SYMBOLS
-        .iter()
-        .find(|&&(name, _)| name == field)
-        .map(|&(_, symbol)| symbol);
-    match symbol {
-        Some(symbol) => format!("{symbol}{}", indices.replace(['[', ']'], "")),
-        None => path.replace(['[', '.'], "_").replace(']', ""),
+/// The variable of each number of an input block: its symbol with its
+/// indices (`position` → `p0, p1, p2`, `rotation` → `r00 … r22`,
+/// `angular_velocity` → `omega0 …`, `forces` → `tau0 … tau5`).
+pub(super) fn variables(block: &Block) -> Vec<String> {
+    let mut names = vec![block.symbol.to_string()];
+    for &n in &block.shape {
+        names = names
+            .iter()
+            .flat_map(|name| (0..n).map(move |k| format!("{name}{k}")))
+            .collect();
     }
+    names
 }
-
-/// The input fields and their symbols.
-const SYMBOLS: [(&str, &str); 7] = [
-    ("position", "p"),
-    ("rotation", "r"),
-    ("velocity", "v"),
-    ("angular_velocity", "omega"),
-    ("acceleration", "a"),
-    ("angular_acceleration", "alpha"),
-    ("forces", "tau"),
-];
 
 #[cfg(test)]
 mod tests {
@@ -128,14 +116,13 @@ mod tests {
     }
 
     #[test]
-    fn input_variables_follow_the_paths() {
-        assert_eq!(input_variable("rotation[1][2]"), "r12");
-        assert_eq!(input_variable("angular_velocity[0]"), "omega0");
-        assert_eq!(input_variable("angular_acceleration[2]"), "alpha2");
-        assert_eq!(input_variable("forces[5]"), "tau5");
-        assert_eq!(
-            input_variable("checks.leg_lengths[5]"),
-            "checks_leg_lengths_5"
-        );
+    fn input_variables_follow_the_symbols_and_indices() {
+        use crate::numbers::Numbers;
+        let blocks = crate::state::DdmInput::<f64>::block_list();
+        let names: Vec<String> = blocks.iter().flat_map(variables).collect();
+        assert_eq!(names[3], "r00");
+        assert_eq!(names[8], "r12");
+        assert_eq!(names[15], "omega0");
+        assert_eq!(names.last().map(String::as_str), Some("tau5"));
     }
 }

@@ -5,92 +5,70 @@
 
 use std::cell::RefCell;
 
-use crate::engine::Engine;
+use super::{Expanded, expand};
+use crate::engine::{Engine, check_input};
 use crate::geometry::Geometry;
-use crate::limits::{self, ModelError};
-use crate::model::{DdmIn, DdmOut, IdmIn, IdmOut, Kind, Motion, Numbers};
-use crate::state::{DdmInput, DdmOutput, IdmInput, IdmOutput, PlatformAcceleration, PlatformState};
+use crate::limits::{self, Check, ModelError};
+use crate::model::{Ddm, Idm, Model};
+use crate::numbers::Numbers;
+use crate::state::{self, DdmInput, DdmOutput, IdmInput, IdmOutput};
 use crate::symbolic::{Program, Rules};
+
+/// One model's graph, ready to run, and what its trailing outputs check.
+struct Compiled {
+    program: RefCell<Program>,
+    checks: Vec<Check>,
+    outputs: usize,
+}
+
+impl Compiled {
+    fn new(expanded: Expanded) -> Self {
+        Compiled {
+            program: RefCell::new(Program::new(&expanded.dag)),
+            checks: expanded.checks,
+            outputs: expanded.outputs,
+        }
+    }
+
+    /// Model `M` at `input`, checked as every engine checks.
+    fn answer<M: Model>(&self, input: &M::Input<f64>) -> Result<M::Output<f64>, ModelError> {
+        check_input::<M>(input)?;
+        let mut program = self.program.borrow_mut();
+        let mut values = vec![0.0; program.output_count()];
+        program.run(&input.to_numbers(), &mut values);
+        let measures = &values[self.outputs..];
+        let checks: Vec<(Check, f64)> = self.checks.iter().copied().zip(measures.iter().copied()).collect();
+        limits::verdict(&checks)?;
+        let output = M::Output::<f64>::from_numbers(values[..self.outputs].iter().copied())
+            .unwrap_or_else(|| unreachable!("one graph output per number"));
+        state::check_finite_output(&output)?;
+        Ok(output)
+    }
+}
 
 /// Both models of one geometry, expanded once and interpreted per call.
 /// Not `Sync`: the interpreter's registers are reused between calls.
 pub struct Interpreted {
-    geometry: Geometry,
-    idm: RefCell<Program>,
-    ddm: RefCell<Program>,
+    idm: Compiled,
+    ddm: Compiled,
 }
 
 impl Interpreted {
     /// Expands both models of `geometry` with every simplification rule.
     pub fn new(geometry: Geometry) -> Self {
-        let idm = Program::new(&super::idm(&geometry, Rules::all()).dag);
-        let ddm = Program::new(&super::ddm(&geometry, Rules::all()).dag);
         Interpreted {
-            geometry,
-            idm: RefCell::new(idm),
-            ddm: RefCell::new(ddm),
+            idm: Compiled::new(expand::<Idm>(&geometry, Rules::all())),
+            ddm: Compiled::new(expand::<Ddm>(&geometry, Rules::all())),
         }
-    }
-}
-
-/// Runs `program` on the numbers of `input` (declared in field order, so the
-/// layout is the identity) and rebuilds the output struct.
-fn run<Out: Numbers<f64>>(program: &RefCell<Program>, input: &impl Numbers<f64>) -> Out {
-    let inputs: Vec<f64> = input.numbers().into_iter().map(|(_, x)| x).collect();
-    let mut program = program.borrow_mut();
-    let mut outputs = vec![0.0; program.output_count()];
-    program.run(&inputs, &mut outputs);
-    Out::from_numbers(&mut outputs.into_iter()).expect("one graph output per number")
-}
-
-fn motion(state: &PlatformState) -> Motion<f64> {
-    Motion {
-        position: state.position,
-        rotation: state.rotation,
-        velocity: state.velocity,
-        angular_velocity: state.angular_velocity,
     }
 }
 
 impl Engine for Interpreted {
     fn idm(&self, input: &IdmInput) -> Result<IdmOutput, ModelError> {
-        input.check_finite()?;
-        limits::check_rotation(&input.state.rotation)?;
-        let model_input = IdmIn {
-            motion: motion(&input.state),
-            acceleration: input.accel.acceleration,
-            angular_acceleration: input.accel.angular_acceleration,
-        };
-        let out: IdmOut<f64> = run(&self.idm, &model_input);
-        out.checks.verdict(&self.geometry, Kind::Idm)?;
-        let output = IdmOutput {
-            forces: out.forces,
-            joint_positions: out.joint_positions,
-            joint_velocities: out.joint_velocities,
-            joint_accelerations: out.joint_accelerations,
-            spherical_forces: out.spherical_forces,
-        };
-        output.check_finite()?;
-        Ok(output)
+        self.idm.answer::<Idm>(input)
     }
 
     fn ddm(&self, input: &DdmInput) -> Result<DdmOutput, ModelError> {
-        input.check_finite()?;
-        limits::check_rotation(&input.state.rotation)?;
-        let model_input = DdmIn {
-            motion: motion(&input.state),
-            forces: input.forces,
-        };
-        let out: DdmOut<f64> = run(&self.ddm, &model_input);
-        out.checks.verdict(&self.geometry, Kind::Ddm)?;
-        let output = DdmOutput {
-            accel: PlatformAcceleration {
-                acceleration: out.acceleration,
-                angular_acceleration: out.angular_acceleration,
-            },
-            joint_accelerations: out.joint_accelerations,
-        };
-        output.check_finite()?;
-        Ok(output)
+        self.ddm.answer::<Ddm>(input)
     }
 }

@@ -1,72 +1,128 @@
 //! The direct dynamic model: the platform's acceleration from the actuator forces.
 
-use super::leg::{LegAccel, LegLoad, LegPose, LegRates, inertia_at_joint, to_base};
+use super::leg::{Leg, on_leg};
 use super::robot::Robot;
 use super::solve::ldlt_solve;
-use super::vector::{Vec3, add, cross};
-use super::{Checks, DdmIn, DdmOut, Scalar};
+use super::vector::{Vec3, add, cross, rotate_k};
+use super::{Answer, Model, Scalar};
+use crate::engine::Engine;
 use crate::geometry::Geometry;
+use crate::limits::{Check, ModelError};
+use crate::numbers::Number;
+use crate::state::{DdmInput, DdmOutput, PlatformAcceleration, PlatformState};
+
+/// The direct dynamic model, as [`Model`] describes it.
+pub struct Ddm;
+
+impl Model for Ddm {
+    const NAME: &'static str = "ddm";
+    const TYPES: &'static str = "Ddm";
+    const SUMMARY: &'static str =
+        "The direct dynamic model: the platform's and the joints' accelerations for given actuator forces.";
+    type Input<T: Number> = DdmInput<T>;
+    type Output<T: Number> = DdmOutput<T>;
+
+    fn on(engine: &dyn Engine, input: &DdmInput) -> Result<DdmOutput, ModelError> {
+        engine.ddm(input)
+    }
+
+    fn equations<S: Scalar + Number>(
+        geometry: &Geometry,
+        input: &DdmInput<S>,
+    ) -> Answer<DdmOutput<S>, S> {
+        ddm(geometry, input)
+    }
+}
+
+/// One leg at zero platform acceleration, and how its joints follow the
+/// platform's acceleration once it is known.
+struct LegDdm<'a, S> {
+    r: Vec3<S>,
+    /// Its force on the platform at zero platform acceleration, F0.
+    force: Vec3<S>,
+    /// `Λ`, F0.
+    inertia: [[S; 3]; 3],
+    checks: Vec<(Check, S)>,
+    /// `q̈` when the tip accelerates by `a + α × r` more.
+    joint_accelerations: Box<dyn Fn(Vec3<S>) -> [S; 3] + 'a>,
+}
+
+fn leg_ddm<'a, L: Leg, S: Scalar + 'a>(
+    leg: &'a L,
+    index: usize,
+    state: &PlatformState<S>,
+    r: Vec3<S>,
+    tau: S,
+    gravity: [f64; 3],
+) -> LegDdm<'a, S> {
+    let pose = leg.pose(state.position, r);
+    let omega = state.angular_velocity;
+    let omega_r = cross(omega, r);
+    let rates = leg.rates(&pose, add(state.velocity, omega_r));
+    let centripetal = cross(omega, omega_r);
+    let accel = leg.accel(&pose, &rates, centripetal);
+    let load = leg.load(&pose, &rates, &accel, gravity);
+    let along = leg.actuation(&pose, &load).along(tau);
+    let line = leg.line(&pose);
+    let force = add(leg.normal_force(&pose, &load), line.map(|x| x * along));
+    LegDdm {
+        r,
+        force,
+        inertia: leg.inertia_at_tip(&pose),
+        checks: leg.checks(index, &pose),
+        joint_accelerations: Box::new(move |delta| leg.shifted(&pose, &accel, delta)),
+    }
+}
 
 /// The Khalil-Guegan direct dynamic model of `geometry` at `input`.
 ///
-/// Each leg's load is affine in `J q̈ = Qᵀ a_B − J̇ q̇`, with slope its inertia
-/// `Λ` at the S joint; at zero platform acceleration it is the load of
-/// `a_B = ω × (ω × r)`. So the force of leg i on the platform is
-/// `tau u − Q (Λ Qᵀ J_v ẍ + load₀)` and the platform balance about `p` is
-/// `(A_p + Σ J_vᵀ Q Λ Qᵀ J_v) ẍ = Σ J_vᵀ (tau u − Q load₀) − h_p`, with
-/// `J_v = [1, −r̂]`.
-pub fn ddm<S: Scalar>(geometry: &Geometry, input: &DdmIn<S>) -> DdmOut<S> {
+/// Each leg's force on the platform is affine in its tip's acceleration,
+/// with slope `−Λ` (its inertia at the S joint); at zero platform
+/// acceleration it is the force of `a_B = ω × (ω × r)`. So the platform
+/// balance about `p` is `(A_p + Σ J_vᵀ Λ J_v) ẍ = Σ J_vᵀ f₀ − h_p`, with
+/// `J_v = [1, −r̂]` and `f₀` each leg's force at zero platform acceleration.
+pub fn ddm<S: Scalar>(geometry: &Geometry, input: &DdmInput<S>) -> Answer<DdmOutput<S>, S> {
     let robot = Robot::new(geometry);
-    let motion = &input.motion;
+    let state = &input.state;
 
-    let moment = robot.platform.moment(motion);
-    let mut mass = robot.platform.mass_matrix(motion, moment);
+    let moment = robot.platform.moment(state);
+    let mut mass = robot.platform.mass_matrix(state, moment);
     let mut rhs = [S::constant(0.0); 6];
 
-    let legs: [(LegPose<S>, LegAccel<S>); 6] = std::array::from_fn(|i| {
-        let leg = &robot.legs[i];
-        let pose = LegPose::new(leg, motion.position, &motion.rotation);
-        let rates = LegRates::new(&pose, motion.velocity, motion.angular_velocity);
-
-        // The leg's force on the platform at zero platform acceleration.
-        let accel = LegAccel::new(&pose, &rates, rates.centripetal);
-        let load = LegLoad::new(leg, &pose, &rates, &accel, robot.gravity);
-        let axial = input.forces[i] - load.axial;
-        let force = add(load.normal_force(&pose), pose.u.map(|x| x * axial));
-        let torque = cross(pose.r, force);
+    let legs: [LegDdm<'_, S>; 6] = std::array::from_fn(|i| {
+        let r = rotate_k(&state.rotation, geometry.legs[i].platform);
+        let tau = input.forces[i];
+        let leg = on_leg!(&robot.legs[i], leg => leg_ddm(leg, i, state, r, tau, robot.gravity));
+        let torque = cross(r, leg.force);
         for k in 0..3 {
-            rhs[k] = rhs[k] + force[k];
+            rhs[k] = rhs[k] + leg.force[k];
             rhs[3 + k] = rhs[3 + k] + torque[k];
         }
-
-        add_leg_inertia(
-            &mut mass,
-            pose.r,
-            &to_base(&pose, &inertia_at_joint(leg, &pose)),
-        );
-        (pose, accel)
+        add_leg_inertia(&mut mass, r, &leg.inertia);
+        leg
     });
 
-    let bias = robot.platform.wrench(motion, moment, None);
+    let bias = robot.platform.wrench(state, moment, None);
     let rhs = std::array::from_fn(|k| rhs[k] - bias[k]);
     let (x, conditioning) = ldlt_solve(&mass, rhs);
     let a = [x[0], x[1], x[2]];
     let alpha = [x[3], x[4], x[5]];
-    DdmOut {
-        acceleration: a,
-        angular_acceleration: alpha,
-        // a_B = ω×(ω×r) + (a + α×r): shift the zero-acceleration leg motion.
-        joint_accelerations: legs
-            .each_ref()
-            .map(|(pose, accel)| accel.shifted(pose, add(a, cross(alpha, pose.r)))),
-        checks: Checks {
-            leg_lengths: legs.each_ref().map(|(pose, _)| pose.length),
-            u_joint_sines: legs.each_ref().map(|(pose, _)| pose.sine),
-            conditioning,
+    let mut checks: Vec<(Check, S)> = legs.iter().flat_map(|leg| leg.checks.clone()).collect();
+    checks.push((Check::MassMatrix, conditioning));
+    Answer {
+        output: DdmOutput {
+            accel: PlatformAcceleration {
+                acceleration: a,
+                angular_acceleration: alpha,
+            },
+            // a_B = ω×(ω×r) + (a + α×r): shift the zero-acceleration leg motion.
+            joint_accelerations: legs
+                .each_ref()
+                .map(|leg| (leg.joint_accelerations)(add(a, cross(alpha, leg.r)))),
         },
+        checks,
     }
 }
-
 /// `A += J_vᵀ Λ J_v` (upper triangle) for `J_v = [1, −r̂]`:
 /// `[[Λ, −Λ r̂], [r̂ Λ, −r̂ Λ r̂]]`, where `−Λ r̂ = (r̂ Λ)ᵀ`.
 fn add_leg_inertia<S: Scalar>(a: &mut [[S; 6]; 6], r: Vec3<S>, lambda: &[[S; 3]; 3]) {

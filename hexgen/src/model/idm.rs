@@ -1,79 +1,126 @@
 //! The inverse dynamic model: actuator forces from the platform's motion.
 
-use super::leg::{LegAccel, LegLoad, LegPose, LegRates};
+use super::leg::{Actuation, Leg, on_leg};
 use super::robot::Robot;
 use super::solve::qr_solve;
-use super::vector::{Vec3, add, cross};
-use super::{Checks, IdmIn, IdmOut, Scalar};
+use super::vector::{Vec3, add, cross, rotate_k};
+use super::{Answer, Model, Scalar};
+use crate::engine::Engine;
 use crate::geometry::Geometry;
+use crate::limits::{Check, ModelError};
+use crate::numbers::Number;
+use crate::state::{IdmInput, IdmOutput, PlatformState};
 
-/// One leg, solved but for its axial force.
+/// The inverse dynamic model, as [`Model`] describes it.
+pub struct Idm;
+
+impl Model for Idm {
+    const NAME: &'static str = "idm";
+    const TYPES: &'static str = "Idm";
+    const SUMMARY: &'static str =
+        "The inverse dynamic model: the actuator forces, joint motion and S-joint forces for a platform motion.";
+    type Input<T: Number> = IdmInput<T>;
+    type Output<T: Number> = IdmOutput<T>;
+
+    fn on(engine: &dyn Engine, input: &IdmInput) -> Result<IdmOutput, ModelError> {
+        engine.idm(input)
+    }
+
+    fn equations<S: Scalar + Number>(
+        geometry: &Geometry,
+        input: &IdmInput<S>,
+    ) -> Answer<IdmOutput<S>, S> {
+        idm(geometry, input)
+    }
+}
+
+/// One leg, solved but for the force along its line.
 struct LegIdm<S> {
-    pose: LegPose<S>,
-    rates: LegRates<S>,
-    accel: LegAccel<S>,
-    load: LegLoad<S>,
-    /// `f_w w + f_y y`, F0.
+    r: Vec3<S>,
+    line: Vec3<S>,
+    joint_positions: [S; 3],
+    joint_velocities: [S; 3],
+    joint_accelerations: [S; 3],
+    checks: Vec<(Check, S)>,
+    /// The force on the platform normal to the line, F0.
     normal: Vec3<S>,
+    actuation: Actuation<S>,
+}
+
+/// Kinematics and dynamics of one leg at the platform's motion.
+fn leg_idm<L: Leg, S: Scalar>(
+    leg: &L,
+    index: usize,
+    state: &PlatformState<S>,
+    r: Vec3<S>,
+    (a, alpha): (Vec3<S>, Vec3<S>),
+    gravity: [f64; 3],
+) -> LegIdm<S> {
+    let pose = leg.pose(state.position, r);
+    let omega = state.angular_velocity;
+    let omega_r = cross(omega, r);
+    let rates = leg.rates(&pose, add(state.velocity, omega_r));
+    let centripetal = cross(omega, omega_r);
+    let a_b = add(add(a, cross(alpha, r)), centripetal);
+    let accel = leg.accel(&pose, &rates, a_b);
+    let load = leg.load(&pose, &rates, &accel, gravity);
+    LegIdm {
+        r,
+        line: leg.line(&pose),
+        joint_positions: leg.joint_positions(&pose),
+        joint_velocities: leg.joint_velocities(&rates),
+        joint_accelerations: leg.joint_accelerations(&accel),
+        checks: leg.checks(index, &pose),
+        normal: leg.normal_force(&pose, &load),
+        actuation: leg.actuation(&pose, &load),
+    }
 }
 
 /// The Khalil-Guegan inverse dynamic model of `geometry` at `input`.
 ///
 /// Per leg: its joint coordinates, rates and accelerations, and the load of
-/// its own motion, whose components normal to the leg the U joint fixes. The
-/// six axial forces `f_u` then balance the platform (moments about `p`);
-/// `tau = H3 + f_u`.
-pub fn idm<S: Scalar>(geometry: &Geometry, input: &IdmIn<S>) -> IdmOut<S> {
+/// its own motion, whose components normal to the leg's line its passive
+/// joints fix. The six forces along the lines then balance the platform
+/// (moments about `p`), and each actuator's force follows from its leg's.
+pub fn idm<S: Scalar>(geometry: &Geometry, input: &IdmInput<S>) -> Answer<IdmOutput<S>, S> {
     let robot = Robot::new(geometry);
-    let motion = &input.motion;
-    let (a, alpha) = (input.acceleration, input.angular_acceleration);
+    let state = &input.state;
+    let accel = (input.accel.acceleration, input.accel.angular_acceleration);
 
     let legs: [LegIdm<S>; 6] = std::array::from_fn(|i| {
-        let leg = &robot.legs[i];
-        let pose = LegPose::new(leg, motion.position, &motion.rotation);
-        let rates = LegRates::new(&pose, motion.velocity, motion.angular_velocity);
-        let a_b = add(add(a, cross(alpha, pose.r)), rates.centripetal);
-        let accel = LegAccel::new(&pose, &rates, a_b);
-        let load = LegLoad::new(leg, &pose, &rates, &accel, robot.gravity);
-        let normal = load.normal_force(&pose);
-        LegIdm {
-            pose,
-            rates,
-            accel,
-            load,
-            normal,
-        }
+        let r = rotate_k(&state.rotation, geometry.legs[i].platform);
+        on_leg!(&robot.legs[i], leg => leg_idm(leg, i, state, r, accel, robot.gravity))
     });
 
-    // Platform balance about p: Σ f_u [u; r×u] = wrench − Σ [f⊥; r×f⊥].
-    let moment = robot.platform.moment(motion);
-    let mut rhs = robot.platform.wrench(motion, moment, Some((a, alpha)));
+    // Platform balance about p: Σ f_line [line; r×line] = wrench − Σ [f⊥; r×f⊥].
+    let moment = robot.platform.moment(state);
+    let mut rhs = robot.platform.wrench(state, moment, Some(accel));
     for leg in &legs {
-        let normal_moment = cross(leg.pose.r, leg.normal);
+        let normal_moment = cross(leg.r, leg.normal);
         for k in 0..3 {
             rhs[k] = rhs[k] - leg.normal[k];
             rhs[3 + k] = rhs[3 + k] - normal_moment[k];
         }
     }
     let columns = legs.each_ref().map(|leg| {
-        let [ux, uy, uz] = leg.pose.u;
-        let [mx, my, mz] = cross(leg.pose.r, leg.pose.u);
+        let [ux, uy, uz] = leg.line;
+        let [mx, my, mz] = cross(leg.r, leg.line);
         [ux, uy, uz, mx, my, mz]
     });
-    let (axial, conditioning) = qr_solve(columns, rhs);
+    let (along, conditioning) = qr_solve(columns, rhs);
 
-    IdmOut {
-        forces: std::array::from_fn(|i| legs[i].load.axial + axial[i]),
-        joint_positions: std::array::from_fn(|i| legs[i].pose.joint_positions(&robot.legs[i])),
-        joint_velocities: legs.each_ref().map(|leg| leg.rates.qd),
-        joint_accelerations: legs.each_ref().map(|leg| leg.accel.qdd),
-        spherical_forces: std::array::from_fn(|i| {
-            add(legs[i].normal, legs[i].pose.u.map(|x| x * axial[i]))
-        }),
-        checks: Checks {
-            leg_lengths: legs.each_ref().map(|leg| leg.pose.length),
-            u_joint_sines: legs.each_ref().map(|leg| leg.pose.sine),
-            conditioning,
+    let mut checks: Vec<(Check, S)> = legs.iter().flat_map(|leg| leg.checks.clone()).collect();
+    checks.push((Check::Platform, conditioning));
+    Answer {
+        output: IdmOutput {
+            forces: std::array::from_fn(|i| legs[i].actuation.force(along[i])),
+            joint_positions: legs.each_ref().map(|leg| leg.joint_positions),
+            joint_velocities: legs.each_ref().map(|leg| leg.joint_velocities),
+            joint_accelerations: legs.each_ref().map(|leg| leg.joint_accelerations),
+            spherical_forces: std::array::from_fn(|i| {
+                add(legs[i].normal, legs[i].line.map(|x| x * along[i]))
+            }),
         },
+        checks,
     }
 }

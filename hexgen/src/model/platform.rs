@@ -6,7 +6,8 @@
 //! `M_p = R (I_o α' + ω' × I_o ω') + m c × (a − g)`, primes in Fp.
 
 use super::vector::{Vec3, add, cross, mat_k, rotate, rotate_back, rotate_k, scale_k, sub};
-use super::{Motion, Scalar};
+use super::Scalar;
+use crate::state::PlatformState;
 use crate::geometry::Geometry;
 
 /// The platform's numbers, folded once from the geometry.
@@ -38,7 +39,7 @@ impl PlatformConstants {
     }
 
     /// `m R c`, F0.
-    pub fn moment<S: Scalar>(&self, motion: &Motion<S>) -> Vec3<S> {
+    pub fn moment<S: Scalar>(&self, motion: &PlatformState<S>) -> Vec3<S> {
         rotate_k(&motion.rotation, self.moment)
     }
 
@@ -46,7 +47,7 @@ impl PlatformConstants {
     /// acceleration `[a, α]` (none: zero, the bias `h_p` of the direct model).
     pub fn wrench<S: Scalar>(
         &self,
-        motion: &Motion<S>,
+        motion: &PlatformState<S>,
         moment: Vec3<S>,
         acceleration: Option<(Vec3<S>, Vec3<S>)>,
     ) -> [S; 6] {
@@ -79,7 +80,7 @@ impl PlatformConstants {
 
     /// `A_p`, upper triangle (`i ≤ j`; the rest is zero):
     /// `[[m 1, −(m c)^], [(m c)^, R I_o Rᵀ]]`.
-    pub fn mass_matrix<S: Scalar>(&self, motion: &Motion<S>, moment: Vec3<S>) -> [[S; 6]; 6] {
+    pub fn mass_matrix<S: Scalar>(&self, motion: &PlatformState<S>, moment: Vec3<S>) -> [[S; 6]; 6] {
         let zero = S::constant(0.0);
         let mut a = [[zero; 6]; 6];
         let m = S::constant(self.mass);

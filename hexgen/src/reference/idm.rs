@@ -6,7 +6,7 @@ use super::leg::{self, LegRates};
 use super::platform::PlacedPlatform;
 use super::{Pose, Real, lift3, lower, lower3};
 use crate::geometry::Geometry;
-use crate::limits::{self, ModelError};
+use crate::limits::{self, Check, ModelError};
 use crate::state::{IdmInput, IdmOutput};
 
 /// `[f; r × f]`: the wrench about `p` of a force `f` applied at `p + r`.
@@ -45,10 +45,7 @@ pub(super) fn idm<T: Real>(
         std::array::from_fn(|i| wrench_about_p(&pose.legs[i].r, &pose.legs[i].u));
     let matrix = Matrix6::from_fn(|row, col| columns[col][row]);
     let rcond = lower(platform_rcond(&matrix));
-    let regular = rcond >= limits::PLATFORM_MIN_RCOND; // false for a NaN too
-    if !regular {
-        return Err(ModelError::PlatformSingular { rcond });
-    }
+    limits::verdict(&[(Check::Platform, rcond)])?;
 
     let mut output = IdmOutput {
         forces: [0.0; 6],

@@ -39,8 +39,8 @@ use nalgebra::{Matrix3, RealField, Vector3};
 
 use crate::engine::Engine;
 use crate::geometry::Geometry;
-use crate::limits::{self, ModelError};
-use crate::state::{DdmInput, DdmOutput, IdmInput, IdmOutput, PlatformState};
+use crate::limits::{self, Check, Coordinate, ModelError};
+use crate::state::{self, DdmInput, DdmOutput, IdmInput, IdmOutput, PlatformState};
 
 use leg::LegPose;
 
@@ -87,49 +87,45 @@ impl Reference {
     }
 
     /// The six legs at the pose of `state`, after the checks that
-    /// [`ModelError`] lists before the model's own: the rotation, then each
-    /// leg in order, its stroke and then its U joint. (The inputs' finiteness
-    /// is checked by the caller, which knows every key.)
+    /// [`ModelError`] lists before the model's own: the rotation, then the
+    /// legs' (every stroke, then each U joint), in [`limits::verdict`]'s
+    /// order. (The inputs' finiteness is checked by the caller, which knows
+    /// every key.)
     fn legs<T: Real>(&self, state: &PlatformState) -> Result<Pose<T>, ModelError> {
         limits::check_rotation(&state.rotation)?;
         let position = lift3(state.position);
         let rotation = Matrix3::from_fn(|i, j| lift(state.rotation[i][j]));
         let legs: [LegPose<T>; 6] =
             std::array::from_fn(|i| LegPose::new(&self.geometry.legs[i], &position, &rotation));
+        let mut checks = Vec::with_capacity(12);
         for (index, (leg, pose)) in self.geometry.legs.iter().zip(&legs).enumerate() {
-            let stroke = leg.actuator.stroke;
-            let length = lower(pose.length);
-            if !(stroke[0]..=stroke[1]).contains(&length) {
-                return Err(ModelError::OutOfStroke {
-                    leg: index,
-                    length,
-                    stroke,
-                });
-            }
-            let sine = lower(pose.sine);
-            let regular = sine >= limits::U_JOINT_MIN_SINE; // false for a NaN too
-            if !regular {
-                return Err(ModelError::UJointSingular { leg: index, sine });
-            }
+            let stroke = Check::Stroke {
+                leg: index,
+                stroke: leg.actuator.stroke,
+                coordinate: Coordinate::Length,
+            };
+            checks.push((stroke, lower(pose.length)));
+            checks.push((Check::UJoint { leg: index }, lower(pose.sine)));
         }
+        limits::verdict(&checks)?;
         Ok(Pose { rotation, legs })
     }
 
     /// [`Engine::idm`], computed over `T` (the engine is this over f64).
     pub fn idm_over<T: Real>(&self, input: &IdmInput) -> Result<IdmOutput, ModelError> {
-        input.check_finite()?;
+        state::check_finite_input(input)?;
         let pose = self.legs::<T>(&input.state)?;
         let output = idm::idm(&self.geometry, &pose, input)?;
-        output.check_finite()?;
+        state::check_finite_output(&output)?;
         Ok(output)
     }
 
     /// [`Engine::ddm`], computed over `T` (the engine is this over f64).
     pub fn ddm_over<T: Real>(&self, input: &DdmInput) -> Result<DdmOutput, ModelError> {
-        input.check_finite()?;
+        state::check_finite_input(input)?;
         let pose = self.legs::<T>(&input.state)?;
         let output = ddm::ddm(&self.geometry, &pose, input)?;
-        output.check_finite()?;
+        state::check_finite_output(&output)?;
         Ok(output)
     }
 }

@@ -6,7 +6,7 @@ use std::ptr;
 
 use super::graph::{Builder, Graph};
 use super::node::NodeId;
-use crate::model::Scalar;
+use crate::scalar::Scalar;
 
 /// A value of the model being expanded: a free constant, or a node of a
 /// [`Graph`].
@@ -149,6 +149,12 @@ impl<'g> Scalar for Expr<'g> {
     }
     fn asin(self) -> Self {
         self.unary(f64::asin, Builder::asin)
+    }
+    fn sin(self) -> Self {
+        self.unary(f64::sin, Builder::sin)
+    }
+    fn cos(self) -> Self {
+        self.unary(f64::cos, Builder::cos)
     }
 }
 

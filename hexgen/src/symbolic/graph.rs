@@ -209,7 +209,7 @@ impl Builder {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::Scalar;
+    use crate::scalar::Scalar;
     use crate::symbolic::Program;
 
     #[test]

@@ -2,7 +2,7 @@
 
 use super::dag::Dag;
 use super::node::Node;
-use crate::model::Scalar;
+use crate::scalar::Scalar;
 
 /// A [`Dag`] ready to evaluate many times. Each node has a register;
 /// constants are loaded once, inputs on each run, and each operation is one
@@ -43,6 +43,8 @@ enum Op {
     Max,
     Atan2,
     Asin,
+    Sin,
+    Cos,
 }
 
 impl Program {
@@ -74,6 +76,8 @@ impl Program {
                 Node::Sign(a) => (Op::Sign, a, a),
                 Node::Abs(a) => (Op::Abs, a, a),
                 Node::Asin(a) => (Op::Asin, a, a),
+                Node::Sin(a) => (Op::Sin, a, a),
+                Node::Cos(a) => (Op::Cos, a, a),
             };
             code.push(Instr {
                 op,
@@ -135,6 +139,8 @@ impl Program {
                 Op::Max => x.max(y),
                 Op::Atan2 => x.atan2(y),
                 Op::Asin => x.asin(),
+                Op::Sin => x.sin(),
+                Op::Cos => x.cos(),
             };
         }
         for (out, &slot) in outputs.iter_mut().zip(&self.outputs) {

@@ -1,6 +1,6 @@
 //! The expression graph: hash-consed nodes, simplification as they are built.
 //!
-//! The model, written over [`Scalar`](crate::model::Scalar), is run with
+//! The model, written over [`Scalar`](crate::Scalar), is run with
 //! [`Expr`] handles into a [`Graph`]: the geometry's numbers enter as free
 //! constants and fold, structurally equal nodes are shared, and the enabled
 //! [`Rules`] simplify each node as it is built (`x·0 → 0`, `x + (−y) →
@@ -26,7 +26,7 @@
 //!   model always gives the same `Dag`: no hash-map order reaches it.
 //!
 //! ```
-//! use hexgen::model::Scalar;
+//! use hexgen::Scalar;
 //! use hexgen::symbolic::{Expr, Graph, Program};
 //!
 //! let graph = Graph::new();

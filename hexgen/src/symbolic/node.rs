@@ -55,6 +55,8 @@ pub enum Node {
     /// `atan2(y, x)`.
     Atan2(NodeId, NodeId),
     Asin(NodeId),
+    Sin(NodeId),
+    Cos(NodeId),
 }
 
 impl Node {
@@ -62,7 +64,7 @@ impl Node {
     pub fn operands(&self) -> impl Iterator<Item = NodeId> {
         let (a, b) = match *self {
             Node::Const(_) | Node::Input(_) => (None, None),
-            Node::Neg(a) | Node::Sqrt(a) | Node::Sign(a) | Node::Abs(a) | Node::Asin(a) => {
+            Node::Neg(a) | Node::Sqrt(a) | Node::Sign(a) | Node::Abs(a) | Node::Asin(a) | Node::Sin(a) | Node::Cos(a) => {
                 (Some(a), None)
             }
             Node::Add(a, b)
@@ -94,6 +96,8 @@ impl Node {
             Node::Max(a, b) => Node::Max(f(a), f(b)),
             Node::Atan2(a, b) => Node::Atan2(f(a), f(b)),
             Node::Asin(a) => Node::Asin(f(a)),
+            Node::Sin(a) => Node::Sin(f(a)),
+            Node::Cos(a) => Node::Cos(f(a)),
         }
     }
 

@@ -19,7 +19,7 @@ pub struct OpCounts {
     pub divisions: usize,
     pub negations: usize,
     pub square_roots: usize,
-    /// `sign`, `abs`, `copysign`, `min`, `max`, `atan2`, `asin`.
+    /// `sign`, `abs`, `copysign`, `min`, `max`, `atan2`, `asin`, `sin`, `cos`.
     pub calls: usize,
 }
 
@@ -44,7 +44,9 @@ impl OpCounts {
                 | Node::Min(..)
                 | Node::Max(..)
                 | Node::Atan2(..)
-                | Node::Asin(_) => &mut c.calls,
+                | Node::Asin(_)
+                | Node::Sin(_)
+                | Node::Cos(_) => &mut c.calls,
             };
             *slot += 1;
         }
@@ -88,7 +90,7 @@ impl fmt::Display for OpCounts {
 
 #[cfg(test)]
 mod tests {
-    use crate::model::Scalar;
+    use crate::scalar::Scalar;
     use crate::symbolic::{Expr, Graph, OpCounts};
 
     #[test]

@@ -8,7 +8,7 @@
 use super::graph::Builder;
 use super::node::{Node, NodeId};
 use super::rules::Rule;
-use crate::model::Scalar;
+use crate::scalar::Scalar;
 
 impl Builder {
     /// Commutative operands in canonical order: a constant first, else by id.
@@ -403,11 +403,25 @@ impl Builder {
             None => self.intern(Node::Asin(a)),
         }
     }
+
+    pub(crate) fn sin(&mut self, a: NodeId) -> NodeId {
+        match self.konst(a) {
+            Some(x) => self.folded(x.sin(), Node::Sin(a)),
+            None => self.intern(Node::Sin(a)),
+        }
+    }
+
+    pub(crate) fn cos(&mut self, a: NodeId) -> NodeId {
+        match self.konst(a) {
+            Some(x) => self.folded(x.cos(), Node::Cos(a)),
+            None => self.intern(Node::Cos(a)),
+        }
+    }
 }
 
 #[cfg(test)]
 mod tests {
-    use crate::model::Scalar;
+    use crate::scalar::Scalar;
     use crate::symbolic::testing::show;
     use crate::symbolic::{Expr, Graph, Program, Rule, Rules};
 

@@ -4,7 +4,7 @@ use std::f64::consts::PI;
 
 use super::dag::Dag;
 use super::node::{Node, NodeId};
-use crate::model::Scalar;
+use crate::scalar::Scalar;
 
 /// The expression of `id` as an s-expression over the input names.
 pub(crate) fn show(dag: &Dag, id: NodeId) -> String {
@@ -25,6 +25,8 @@ pub(crate) fn show(dag: &Dag, id: NodeId) -> String {
         Node::Sign(a) => format!("(sign {})", s(a)),
         Node::Abs(a) => format!("(abs {})", s(a)),
         Node::Asin(a) => format!("(asin {})", s(a)),
+        Node::Sin(a) => format!("(sin {})", s(a)),
+        Node::Cos(a) => format!("(cos {})", s(a)),
     }
 }
 

@@ -3,7 +3,8 @@
 use std::fmt;
 
 use hexgen::ModelError;
-use hexgen::state::{DdmInput, IdmInput, PlatformAcceleration, PlatformState};
+use hexgen::model::Model;
+use hexgen::numbers::{Block, Numbers};
 use serde::Deserialize;
 use serde::de::{self, DeserializeSeed, IgnoredAny, MapAccess, Visitor};
 use serde_json::Value;
@@ -22,7 +23,7 @@ pub enum LineError {
     /// A key holds something other than its numbers (`expected`, `found`).
     WrongShape {
         key: &'static str,
-        expected: &'static str,
+        expected: String,
         found: String,
     },
     /// The model refused the state (including `NonFinite`: a number such as
@@ -53,38 +54,30 @@ impl fmt::Display for LineError {
     }
 }
 
-/// What a key holds.
+/// What a key holds: a block's shape (`eval.md`).
 #[derive(Clone, Copy)]
-enum Shape {
-    /// An array of this many numbers.
-    Numbers(usize),
-    /// Three rows of three numbers.
-    Rows3,
-}
+struct Shape<'a>(&'a [usize]);
 
-impl Shape {
-    fn describe(self) -> &'static str {
-        match self {
-            Shape::Numbers(3) => "an array of 3 numbers",
-            Shape::Numbers(6) => "an array of 6 numbers",
-            Shape::Numbers(_) => "an array of numbers",
-            Shape::Rows3 => "3 rows of 3 numbers",
+impl Shape<'_> {
+    fn describe(self) -> String {
+        match self.0 {
+            [] => "a number".to_string(),
+            [1] => "an array of 1 number".to_string(),
+            [n] => format!("an array of {n} numbers"),
+            [n, m] => format!("{n} rows of {m} numbers"),
+            dims => format!("an array of shape {dims:?}"),
         }
     }
 
     /// The numbers of `value` (row by row), if it has this shape.
     fn numbers(self, value: &Value) -> Option<Vec<f64>> {
-        let numbers = |value: &Value, n: usize| -> Option<Vec<f64>> {
-            let items = value.as_array().filter(|items| items.len() == n)?;
-            items.iter().map(Value::as_f64).collect()
-        };
-        match self {
-            Shape::Numbers(n) => numbers(value, n),
-            Shape::Rows3 => {
-                let rows = value.as_array().filter(|rows| rows.len() == 3)?;
-                let mut all = Vec::with_capacity(9);
-                for row in rows {
-                    all.extend(numbers(row, 3)?);
+        match self.0.split_first() {
+            None => value.as_f64().map(|x| vec![x]),
+            Some((&n, inner)) => {
+                let items = value.as_array().filter(|items| items.len() == n)?;
+                let mut all = Vec::new();
+                for item in items {
+                    all.extend(Shape(inner).numbers(item)?);
                 }
                 Some(all)
             }
@@ -107,87 +100,42 @@ fn kind(value: &Value) -> String {
 
 /// What was found instead of `shape`, for the message: the value, or the
 /// first item (or row) that is wrong, counted from 1.
-fn found(value: &Value, shape: Shape) -> String {
-    let Some(items) = value.as_array() else {
+fn found(value: &Value, shape: Shape<'_>) -> String {
+    let (Some(items), Some((&length, inner))) = (value.as_array(), shape.0.split_first()) else {
         return kind(value);
-    };
-    let (length, numbers) = match shape {
-        Shape::Numbers(n) => (n, true),
-        Shape::Rows3 => (3, false),
     };
     if items.len() != length {
         return kind(value);
     }
-    let wrong = |item: &Value| {
-        if numbers {
-            !item.is_number()
-        } else {
-            Shape::Numbers(3).numbers(item).is_none()
+    let inner = Shape(inner);
+    match items.iter().position(|item| inner.numbers(item).is_none()) {
+        Some(k) if inner.0.is_empty() => {
+            format!("an array whose item {} is {}", k + 1, kind(&items[k]))
         }
-    };
-    match items.iter().position(wrong) {
-        Some(k) if numbers => format!("an array whose item {} is {}", k + 1, kind(&items[k])),
         Some(k) => format!(
-            "3 rows, row {} being {}",
+            "{length} rows, row {} being {}",
             k + 1,
-            found(&items[k], Shape::Numbers(3))
+            found(&items[k], inner)
         ),
         None => kind(value),
     }
 }
 
-const STATE_KEYS: [(&str, Shape); 4] = [
-    ("position", Shape::Numbers(3)),
-    ("rotation", Shape::Rows3),
-    ("velocity", Shape::Numbers(3)),
-    ("angular_velocity", Shape::Numbers(3)),
-];
-const ACCELERATION_KEYS: [(&str, Shape); 2] = [
-    ("acceleration", Shape::Numbers(3)),
-    ("angular_acceleration", Shape::Numbers(3)),
-];
-const FORCES_KEY: (&str, Shape) = ("forces", Shape::Numbers(6));
-
-/// Parses an IDM input line (`eval.md`).
-pub fn idm(line: &str) -> Result<IdmInput, LineError> {
-    let keys = [STATE_KEYS.as_slice(), &ACCELERATION_KEYS].concat();
-    let values = parse(line, &keys)?;
-    Ok(IdmInput {
-        state: state(&values),
-        accel: PlatformAcceleration {
-            acceleration: array(&values[4]),
-            angular_acceleration: array(&values[5]),
-        },
-    })
-}
-
-/// Parses a DDM input line (`eval.md`).
-pub fn ddm(line: &str) -> Result<DdmInput, LineError> {
-    let keys = [STATE_KEYS.as_slice(), &[FORCES_KEY]].concat();
-    let values = parse(line, &keys)?;
-    Ok(DdmInput {
-        state: state(&values),
-        forces: array(&values[4]),
-    })
-}
-
-/// The first `N` numbers (the shape was checked when parsing).
-fn array<const N: usize>(numbers: &[f64]) -> [f64; N] {
-    std::array::from_fn(|k| numbers[k])
-}
-
-fn state(values: &[Vec<f64>]) -> PlatformState {
-    let r = &values[1];
-    PlatformState {
-        position: array(&values[0]),
-        rotation: [array(&r[0..3]), array(&r[3..6]), array(&r[6..9])],
-        velocity: array(&values[2]),
-        angular_velocity: array(&values[3]),
-    }
+/// Parses an input line of model `M` (`eval.md`): its keys are the blocks
+/// of `M`'s input struct.
+pub fn parse<M: Model>(line: &str) -> Result<M::Input<f64>, LineError> {
+    let blocks = M::Input::<f64>::block_list();
+    let keys: Vec<(&'static str, Shape<'_>)> = blocks
+        .iter()
+        .map(|block: &Block| (block.key, Shape(&block.shape)))
+        .collect();
+    let values = numbers(line, &keys)?;
+    Ok(M::Input::<f64>::from_numbers(values.into_iter().flatten())
+        .unwrap_or_else(|| unreachable!("every key was read with its shape")))
 }
 
 /// The numbers of each of `keys`, in their order. Other keys are ignored.
-fn parse(line: &str, keys: &[(&'static str, Shape)]) -> Result<Vec<Vec<f64>>, LineError> {
+fn numbers(line: &str, keys: &[(&'static str, Shape<'_>)]) -> Result<Vec<Vec<f64>>, LineError> {
     if line.trim().is_empty() {
         return Err(LineError::Blank);
     }
@@ -245,7 +193,7 @@ fn not_an_object(line: &str) -> LineError {
 /// its key: serde_json refuses a number that overflows `f64` while lexing,
 /// before any typed value exists, and only the key being read can name it.
 struct LineSeed<'a> {
-    keys: &'a [(&'static str, Shape)],
+    keys: &'a [(&'static str, Shape<'a>)],
     /// The first problem found in a line that parsed to its end.
     problem: &'a mut Option<LineError>,
     /// Why the visitor stopped parsing, if it did.

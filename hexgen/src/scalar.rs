@@ -1,10 +1,12 @@
 //! The arithmetic the models are written over: `f64` to run them, a graph
-//! node handle to expand them symbolically.
+//! node handle ([`crate::symbolic::Expr`]) to expand them symbolically.
 
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
 /// A number the Khalil-Guegan equations can be written in. Implemented by
 /// `f64` (run the model directly) and by `symbolic::Expr` (build its graph).
+/// It lives at the crate root because both `model` and `symbolic` build on
+/// it and neither may import the other.
 ///
 /// `constant` takes no context: an implementation for graph nodes keeps
 /// constants free-standing until they meet a node, and folds them.
@@ -28,6 +30,10 @@ pub trait Scalar:
     /// `atan2(self, x)`.
     fn atan2(self, x: Self) -> Self;
     fn asin(self) -> Self;
+    /// Rotary legs' crank angles and the rotation updates of the forward
+    /// kinematics need them.
+    fn sin(self) -> Self;
+    fn cos(self) -> Self;
 }
 
 impl Scalar for f64 {
@@ -63,5 +69,11 @@ impl Scalar for f64 {
     }
     fn asin(self) -> Self {
         f64::asin(self)
+    }
+    fn sin(self) -> Self {
+        f64::sin(self)
+    }
+    fn cos(self) -> Self {
+        f64::cos(self)
     }
 }

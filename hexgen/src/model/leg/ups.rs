@@ -1,25 +1,24 @@
-//! One U-P-S leg in its own frame `(w, y, u)`: kinematics, Newton-Euler
-//! dynamics, and its inertia seen at the S joint.
+//! The U-P-S leg of the Gough-Stewart platform, in its own frame `(w, y, u)`:
+//! kinematics, Newton-Euler dynamics, and its inertia seen at the S joint.
 //!
 //! In the leg frame `s = |n| y + σ u` (σ = u·s), so the leg Jacobian
 //! `J = [ℓ s×u, ℓ w×u, u] = Q diag(ℓ|n|, −ℓ, 1)` with `Q = [w y u]`, and
 //! `J⁻¹ = diag(1/(ℓ|n|), −1/ℓ, 1) Qᵀ`: every leg quantity below is a few
 //! products of its components along `w, y, u`.
 
-use super::Scalar;
-use super::vector::{
-    Vec3, add, affine, combo, cross, cross_k, dot, dot_k, k_cross, mat_k, rotate_k, scale, scale_k,
-    sub,
+use super::super::vector::{
+    Vec3, add, affine, combo, cross, cross_k, dot, dot_k, k_cross, mat_k, scale, scale_k, sub,
 };
-use crate::geometry::Leg;
+use super::{Actuation, Leg, Scalar};
+use crate::geometry;
+use crate::limits::{Check, Coordinate};
 
-/// The numbers of one leg that the models need, folded once from its geometry.
+/// The numbers of one U-P-S leg that the models need, folded once from its
+/// geometry.
 #[derive(Clone, Copy, Debug)]
-pub struct LegConstants {
+pub struct Ups {
     /// `A`, in F0.
     base: [f64; 3],
-    /// `b`, in Fp.
-    platform: [f64; 3],
     /// `s`, in F0.
     u_axis: [f64; 3],
     /// `u0` and `w0 = s × u0`, in F0: the zero of `q1`.
@@ -37,10 +36,11 @@ pub struct LegConstants {
     viscous: f64,
     coulomb: f64,
     u_joint_viscous: [f64; 2],
+    stroke: [f64; 2],
 }
 
-impl LegConstants {
-    pub fn new(leg: &Leg) -> Self {
+impl Ups {
+    pub fn new(leg: &geometry::Leg) -> Self {
         let s = leg.u_axis;
         let u0 = leg.zero_direction;
         let zero_normal = [
@@ -56,9 +56,8 @@ impl LegConstants {
                 leg.cylinder.inertia[i][j] + steiner + leg.rod.inertia[i][j]
             })
         });
-        LegConstants {
+        Ups {
             base: leg.base,
-            platform: leg.platform,
             u_axis: s,
             zero_direction: u0,
             zero_normal,
@@ -70,6 +69,7 @@ impl LegConstants {
             viscous: leg.actuator.viscous,
             coulomb: leg.actuator.coulomb,
             u_joint_viscous: leg.u_joint_viscous,
+            stroke: leg.actuator.stroke,
         }
     }
 }
@@ -96,8 +96,7 @@ pub struct LegPose<S> {
 }
 
 impl<S: Scalar> LegPose<S> {
-    pub fn new(leg: &LegConstants, position: Vec3<S>, rotation: &[[S; 3]; 3]) -> Self {
-        let r = rotate_k(rotation, leg.platform);
+    fn new(leg: &Ups, position: Vec3<S>, r: Vec3<S>) -> Self {
         let l = std::array::from_fn(|k| affine(-leg.base[k], 1.0, position[k] + r[k]));
         let length = dot(l, l).sqrt();
         let inv_length = S::constant(1.0) / length;
@@ -122,12 +121,12 @@ impl<S: Scalar> LegPose<S> {
     }
 
     /// A vector of F0 in the leg frame.
-    pub fn in_leg(&self, v: Vec3<S>) -> Vec3<S> {
+    fn in_leg(&self, v: Vec3<S>) -> Vec3<S> {
         [dot(self.w, v), dot(self.y, v), dot(self.u, v)]
     }
 
     /// `[q1, q2, q3]`: `q1 = atan2(u·w0, u·u0)`, `q2 = −asin(u·s)`, `q3 = ℓ`.
-    pub fn joint_positions(&self, leg: &LegConstants) -> [S; 3] {
+    fn joint_positions(&self, leg: &Ups) -> [S; 3] {
         let q1 = dot_k(leg.zero_normal, self.u).atan2(dot_k(leg.zero_direction, self.u));
         [q1, -self.sigma.asin(), self.length]
     }
@@ -144,14 +143,11 @@ pub struct LegRates<S> {
     omega: Vec3<S>,
     /// `J̇ q̇`, leg frame: `a_B = J q̈ + J̇ q̇`.
     coriolis: Vec3<S>,
-    /// `ω × (ω × r)`, F0: what `a_B` is when the platform does not accelerate.
-    pub centripetal: Vec3<S>,
 }
 
 impl<S: Scalar> LegRates<S> {
-    pub fn new(pose: &LegPose<S>, velocity: Vec3<S>, angular_velocity: Vec3<S>) -> Self {
-        let omega_r = cross(angular_velocity, pose.r);
-        let [vw, vy, vu] = pose.in_leg(add(velocity, omega_r));
+    fn new(pose: &LegPose<S>, tip_velocity: Vec3<S>) -> Self {
+        let [vw, vy, vu] = pose.in_leg(tip_velocity);
         // q̇ = J⁻¹ v_B.
         let rho = vw * pose.inv_length;
         let qd2 = -(vy * pose.inv_length);
@@ -170,7 +166,6 @@ impl<S: Scalar> LegRates<S> {
             rho,
             omega: [qd2, rho, spin],
             coriolis,
-            centripetal: cross(angular_velocity, omega_r),
         }
     }
 }
@@ -189,7 +184,7 @@ pub struct LegAccel<S> {
 }
 
 impl<S: Scalar> LegAccel<S> {
-    pub fn new(pose: &LegPose<S>, rates: &LegRates<S>, a_b: Vec3<S>) -> Self {
+    fn new(pose: &LegPose<S>, rates: &LegRates<S>, a_b: Vec3<S>) -> Self {
         let a_b = pose.in_leg(a_b);
         let x = sub(a_b, rates.coriolis);
         let (qdd, along_w) = joint_accelerations(pose, x);
@@ -209,7 +204,7 @@ impl<S: Scalar> LegAccel<S> {
     }
 
     /// `q̈` when `a_B` is larger by `delta` (F0): `J q̈` grows by `Qᵀ delta`.
-    pub fn shifted(&self, pose: &LegPose<S>, delta: Vec3<S>) -> [S; 3] {
+    fn shifted(&self, pose: &LegPose<S>, delta: Vec3<S>) -> [S; 3] {
         joint_accelerations(pose, add(self.x, pose.in_leg(delta))).0
     }
 }
@@ -234,8 +229,8 @@ pub struct LegLoad<S> {
 impl<S: Scalar> LegLoad<S> {
     /// Newton-Euler of cylinder and rod in the leg frame, plus friction and
     /// actuator inertia.
-    pub fn new(
-        leg: &LegConstants,
+    fn new(
+        leg: &Ups,
         pose: &LegPose<S>,
         rates: &LegRates<S>,
         accel: &LegAccel<S>,
@@ -287,7 +282,7 @@ impl<S: Scalar> LegLoad<S> {
     }
 
     /// `f_w w + f_y y`, F0.
-    pub fn normal_force(&self, pose: &LegPose<S>) -> Vec3<S> {
+    fn normal_force(&self, pose: &LegPose<S>) -> Vec3<S> {
         let [fw, fy] = self.normal;
         std::array::from_fn(|k| fw * pose.w[k] + fy * pose.y[k])
     }
@@ -300,7 +295,7 @@ impl<S: Scalar> LegLoad<S> {
 /// the moment about `A` is `J_A ω̇ + m_r ζ e×u` and the rod's axial force
 /// `m_r ζ + m_r (e×u)·ω̇`, where `J_A = K + m_r(|e|² − e eᵀ)` is the whole
 /// leg's inertia about `A`.
-pub fn inertia_at_joint<S: Scalar>(leg: &LegConstants, pose: &LegPose<S>) -> [[S; 3]; 3] {
+fn inertia_at_joint<S: Scalar>(leg: &Ups, pose: &LegPose<S>) -> [[S; 3]; 3] {
     let (k, m, d) = (&leg.inertia, leg.rod_mass, leg.rod_com);
     let e_u = affine(d[2], 1.0, pose.length);
     let e_uu = combo([(m, e_u * e_u)]);
@@ -323,7 +318,7 @@ pub fn inertia_at_joint<S: Scalar>(leg: &LegConstants, pose: &LegPose<S>) -> [[S
 }
 
 /// `Q Λ Qᵀ`: a leg-frame symmetric matrix in F0.
-pub fn to_base<S: Scalar>(pose: &LegPose<S>, lambda: &[[S; 3]; 3]) -> [[S; 3]; 3] {
+fn to_base<S: Scalar>(pose: &LegPose<S>, lambda: &[[S; 3]; 3]) -> [[S; 3]; 3] {
     let q = [pose.w, pose.y, pose.u];
     // p[b] = Σ_a q_a Λ_ab: the columns of Q Λ.
     let p: [Vec3<S>; 3] = std::array::from_fn(|b| {
@@ -343,6 +338,86 @@ pub fn to_base<S: Scalar>(pose: &LegPose<S>, lambda: &[[S; 3]; 3]) -> [[S; 3]; 3
     [[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]]
 }
 
+impl Leg for Ups {
+    type Pose<S: Scalar> = LegPose<S>;
+    type Rates<S: Scalar> = LegRates<S>;
+    type Accel<S: Scalar> = LegAccel<S>;
+    type Load<S: Scalar> = LegLoad<S>;
+
+    fn pose<S: Scalar>(&self, position: Vec3<S>, r: Vec3<S>) -> LegPose<S> {
+        LegPose::new(self, position, r)
+    }
+
+    fn joint_positions<S: Scalar>(&self, pose: &LegPose<S>) -> [S; 3] {
+        pose.joint_positions(self)
+    }
+
+    /// The length `q3` within the stroke, then the U joint's `|s × u|`.
+    fn checks<S: Scalar>(&self, leg: usize, pose: &LegPose<S>) -> Vec<(Check, S)> {
+        let stroke = Check::Stroke {
+            leg,
+            stroke: self.stroke,
+            coordinate: Coordinate::Length,
+        };
+        vec![(stroke, pose.length), (Check::UJoint { leg }, pose.sine)]
+    }
+
+    fn line<S: Scalar>(&self, pose: &LegPose<S>) -> Vec3<S> {
+        pose.u
+    }
+
+    fn rates<S: Scalar>(&self, pose: &LegPose<S>, tip_velocity: Vec3<S>) -> LegRates<S> {
+        LegRates::new(pose, tip_velocity)
+    }
+
+    fn joint_velocities<S: Scalar>(&self, rates: &LegRates<S>) -> [S; 3] {
+        rates.qd
+    }
+
+    fn accel<S: Scalar>(
+        &self,
+        pose: &LegPose<S>,
+        rates: &LegRates<S>,
+        tip_acceleration: Vec3<S>,
+    ) -> LegAccel<S> {
+        LegAccel::new(pose, rates, tip_acceleration)
+    }
+
+    fn joint_accelerations<S: Scalar>(&self, accel: &LegAccel<S>) -> [S; 3] {
+        accel.qdd
+    }
+
+    fn shifted<S: Scalar>(&self, pose: &LegPose<S>, accel: &LegAccel<S>, delta: Vec3<S>) -> [S; 3] {
+        accel.shifted(pose, delta)
+    }
+
+    fn load<S: Scalar>(
+        &self,
+        pose: &LegPose<S>,
+        rates: &LegRates<S>,
+        accel: &LegAccel<S>,
+        gravity: [f64; 3],
+    ) -> LegLoad<S> {
+        LegLoad::new(self, pose, rates, accel, gravity)
+    }
+
+    fn normal_force<S: Scalar>(&self, pose: &LegPose<S>, load: &LegLoad<S>) -> Vec3<S> {
+        load.normal_force(pose)
+    }
+
+    /// The line is the leg itself: `τ = H3 + f_u`.
+    fn actuation<S: Scalar>(&self, _: &LegPose<S>, load: &LegLoad<S>) -> Actuation<S> {
+        Actuation {
+            offset: load.axial,
+            gain: None,
+        }
+    }
+
+    fn inertia_at_tip<S: Scalar>(&self, pose: &LegPose<S>) -> [[S; 3]; 3] {
+        to_base(pose, &inertia_at_joint(self, pose))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -357,9 +432,10 @@ mod tests {
         let rotation = crate::state::rpy_to_rotation([0.05, -0.08, 0.1]);
         let position = [0.02, -0.01, 0.63];
         for spec in &geometry.legs {
-            let leg = LegConstants::new(spec);
-            let pose = LegPose::new(&leg, position, &rotation);
-            let rates = LegRates::new(&pose, [0.1, -0.2, 0.3], [0.4, 0.2, -0.5]);
+            let leg = Ups::new(spec);
+            let r = crate::model::vector::rotate_k(&rotation, spec.platform);
+            let pose = LegPose::new(&leg, position, r);
+            let rates = LegRates::new(&pose, [0.1, -0.2, 0.3]);
             let a0 = [0.3, -1.0, 2.0];
             let a1 = [-1.5, 0.7, 1.1];
             let load = |a| {

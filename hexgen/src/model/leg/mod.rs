@@ -1,0 +1,136 @@
+//! A leg, whatever its kind, as the platform sees it: the [`Leg`] trait,
+//! and the kinds that implement it, chosen per leg from the geometry.
+//!
+//! The method needs only that each leg is a serial chain from the base
+//! ending in a spherical joint at the platform, so that only a pure force
+//! passes there. What a model asks of a leg follows the stages of the
+//! method: where it is ([`Leg::pose`]: joint coordinates, checks, the line
+//! along which its actuator pushes), how it moves ([`Leg::rates`],
+//! [`Leg::accel`]), what its own motion costs ([`Leg::load`]: the force it
+//! puts on the platform normal to that line, and what the actuator adds
+//! along it) and its inertia seen at the S joint ([`Leg::inertia_at_tip`]).
+
+mod ups;
+
+pub use ups::Ups;
+
+use super::Scalar;
+use super::vector::Vec3;
+use crate::geometry;
+use crate::limits::Check;
+
+/// The actuator's force from the leg's force on the platform along its
+/// line: `τ = offset + gain · along` (no gain: 1).
+#[derive(Clone, Copy, Debug)]
+pub struct Actuation<S> {
+    pub offset: S,
+    pub gain: Option<S>,
+}
+
+impl<S: Scalar> Actuation<S> {
+    /// `τ` for a force `along` the line.
+    pub fn force(&self, along: S) -> S {
+        match self.gain {
+            Some(gain) => self.offset + gain * along,
+            None => self.offset + along,
+        }
+    }
+
+    /// The force along the line for an actuator force `tau`.
+    pub fn along(&self, tau: S) -> S {
+        match self.gain {
+            Some(gain) => (tau - self.offset) / gain,
+            None => tau - self.offset,
+        }
+    }
+}
+
+/// One kind of leg, over any [`Scalar`]: the constants of one leg of the
+/// geometry, and its equations stage by stage. Vectors are in F0 unless a
+/// stage says otherwise; `tip` is the S joint's centre `B = p + r`.
+pub trait Leg {
+    /// Where the leg is (everything that depends on the pose only).
+    type Pose<S: Scalar>: Copy;
+    /// How it moves, given its tip's velocity.
+    type Rates<S: Scalar>: Copy;
+    /// How it accelerates, given its tip's acceleration.
+    type Accel<S: Scalar>: Copy;
+    /// What its own motion asks of its joints.
+    type Load<S: Scalar>: Copy;
+
+    /// The leg when the platform origin is at `position` and its S joint
+    /// at `position + r`.
+    fn pose<S: Scalar>(&self, position: Vec3<S>, r: Vec3<S>) -> Self::Pose<S>;
+    /// `[q1, q2, q3]` (`eval.md`'s `joint_positions`).
+    fn joint_positions<S: Scalar>(&self, pose: &Self::Pose<S>) -> [S; 3];
+    /// What must hold before its numbers are trusted, with their measures:
+    /// its stroke first, then its singularities (leg `leg`, 0-based).
+    fn checks<S: Scalar>(&self, leg: usize, pose: &Self::Pose<S>) -> Vec<(Check, S)>;
+    /// The unit line along which its actuator's force reaches the
+    /// platform: the column `[line; r × line]` of the platform's 6x6.
+    fn line<S: Scalar>(&self, pose: &Self::Pose<S>) -> Vec3<S>;
+
+    /// Its joint rates when its tip moves at `tip_velocity`.
+    fn rates<S: Scalar>(&self, pose: &Self::Pose<S>, tip_velocity: Vec3<S>) -> Self::Rates<S>;
+    /// `[q̇1, q̇2, q̇3]`.
+    fn joint_velocities<S: Scalar>(&self, rates: &Self::Rates<S>) -> [S; 3];
+
+    /// Its joint accelerations when its tip accelerates at `tip_acceleration`.
+    fn accel<S: Scalar>(
+        &self,
+        pose: &Self::Pose<S>,
+        rates: &Self::Rates<S>,
+        tip_acceleration: Vec3<S>,
+    ) -> Self::Accel<S>;
+    /// `[q̈1, q̈2, q̈3]`.
+    fn joint_accelerations<S: Scalar>(&self, accel: &Self::Accel<S>) -> [S; 3];
+    /// `[q̈1, q̈2, q̈3]` when the tip's acceleration is larger by `delta`.
+    fn shifted<S: Scalar>(
+        &self,
+        pose: &Self::Pose<S>,
+        accel: &Self::Accel<S>,
+        delta: Vec3<S>,
+    ) -> [S; 3];
+
+    /// Newton-Euler of its bodies, friction and actuator inertia: what its
+    /// own motion asks of its joints, under `gravity`.
+    fn load<S: Scalar>(
+        &self,
+        pose: &Self::Pose<S>,
+        rates: &Self::Rates<S>,
+        accel: &Self::Accel<S>,
+        gravity: [f64; 3],
+    ) -> Self::Load<S>;
+    /// The force it puts on the platform normal to its line: fixed by its
+    /// passive joints, whatever the actuator does.
+    fn normal_force<S: Scalar>(&self, pose: &Self::Pose<S>, load: &Self::Load<S>) -> Vec3<S>;
+    /// How the actuator's force follows from the force along the line.
+    fn actuation<S: Scalar>(&self, pose: &Self::Pose<S>, load: &Self::Load<S>) -> Actuation<S>;
+
+    /// `Λ`, its inertia seen at the S joint (symmetric, F0): the slope of
+    /// its force on the platform in its tip's acceleration.
+    fn inertia_at_tip<S: Scalar>(&self, pose: &Self::Pose<S>) -> [[S; 3]; 3];
+}
+
+/// The legs a geometry can hold, each with its folded constants.
+#[derive(Clone, Copy, Debug)]
+pub enum LegConstants {
+    Ups(Ups),
+}
+
+impl LegConstants {
+    pub fn new(leg: &geometry::Leg) -> Self {
+        LegConstants::Ups(Ups::new(leg))
+    }
+}
+
+/// Runs `$body` with `$leg` bound to the concrete leg of `$constants`: the
+/// one place a model picks a leg's kind.
+macro_rules! on_leg {
+    ($constants:expr, $leg:ident => $body:expr) => {
+        match $constants {
+            $crate::model::leg::LegConstants::Ups($leg) => $body,
+        }
+    };
+}
+pub(crate) use on_leg;
