@@ -275,7 +275,7 @@ fn every_bad_line_gets_its_reason_and_the_others_are_still_answered() {
         ),
         (
             with("position", "[0, 0, 1.2]").replace(&good["rotation"].to_string(), home_rotation),
-            "leg 1 outside its stroke",
+            "legs 1, 2, 3, 4, 5, 6 outside their strokes: leg 1 at 1.245",
         ),
     ];
     let mut stdin = String::new();

@@ -302,36 +302,47 @@ fn a_rotation_that_is_not_one_is_refused_before_the_stroke() {
     ));
 }
 
+/// The legs an `OutOfStroke` names, 0-based.
+fn legs_out(result: Result<impl std::fmt::Debug, ModelError>) -> Vec<usize> {
+    match result {
+        Err(ModelError::OutOfStroke { legs }) => legs.iter().map(|m| m.leg).collect(),
+        other => panic!("{other:?}"),
+    }
+}
+
 #[test]
-fn out_of_stroke_names_the_first_leg_and_its_length() {
+fn out_of_stroke_names_every_leg_out_and_its_length() {
     let geometry = example("sample");
     let reference = Reference::new(geometry.clone());
     let mut input = home_input(&geometry);
     input.state.position[2] = 0.95; // every leg too long
     match reference.idm(&input) {
-        Err(ModelError::OutOfStroke {
-            leg: 0,
-            length,
-            stroke,
-        }) => {
-            assert!(length > stroke[1]);
-            assert_eq!(stroke, geometry.legs[0].actuator.stroke);
+        Err(ModelError::OutOfStroke { legs }) => {
+            assert_eq!(legs.len(), 6, "{legs:?}");
+            for (k, miss) in legs.iter().enumerate() {
+                assert_eq!(miss.leg, k);
+                assert!(miss.value > miss.stroke[1]);
+                assert_eq!(miss.stroke, geometry.legs[k].actuator.stroke);
+            }
         }
         other => panic!("{other:?}"),
     }
     input.state.position[2] = 0.3; // every leg too short
-    assert!(matches!(
-        reference.ddm(&ddm_input(&input, [0.0; 6])),
-        Err(ModelError::OutOfStroke { leg: 0, .. })
-    ));
-    // Only leg 4 too short: its own stroke raised above its home length.
+    assert_eq!(
+        legs_out(reference.ddm(&ddm_input(&input, [0.0; 6]))),
+        [0, 1, 2, 3, 4, 5]
+    );
+    // Only legs 2 and 4 too short: their own strokes raised above their home length.
     let mut narrow = geometry.clone();
+    narrow.legs[1].actuator.stroke = [0.8, 0.9];
     narrow.legs[3].actuator.stroke = [0.8, 0.9];
     let home = home_input(&geometry);
-    assert!(matches!(
-        Reference::new(narrow).idm(&home),
-        Err(ModelError::OutOfStroke { leg: 3, .. })
-    ));
+    let error = Reference::new(narrow).idm(&home).unwrap_err();
+    assert!(
+        error.to_string().starts_with("legs 2, 4 outside their strokes"),
+        "{error}"
+    );
+    assert_eq!(legs_out(Err::<(), _>(error)), [1, 3]);
 }
 
 /// The sample geometry with leg `index`'s first U-joint axis along that
@@ -350,7 +361,7 @@ fn singular_u_joint(index: usize) -> Geometry {
 }
 
 #[test]
-fn a_singular_u_joint_is_refused_in_leg_order_after_that_legs_stroke() {
+fn a_singular_u_joint_is_refused_in_leg_order_after_every_stroke() {
     let home = home_input(&example("sample"));
     let geometry = singular_u_joint(1);
     match Reference::new(geometry.clone()).idm(&home) {
@@ -361,20 +372,14 @@ fn a_singular_u_joint_is_refused_in_leg_order_after_that_legs_stroke() {
         Reference::new(geometry.clone()).ddm(&ddm_input(&home, [0.0; 6])),
         Err(ModelError::UJointSingular { leg: 1, .. })
     ));
-    // Leg 1's stroke is checked before leg 2's U joint ...
+    // Every stroke is checked before any U joint: leg 1's ...
     let mut stroke_first = geometry.clone();
     stroke_first.legs[0].actuator.stroke = [0.8, 0.9];
-    assert!(matches!(
-        Reference::new(stroke_first).idm(&home),
-        Err(ModelError::OutOfStroke { leg: 0, .. })
-    ));
-    // ... and leg 2's U joint before leg 3's stroke.
-    let mut joint_first = geometry;
-    joint_first.legs[2].actuator.stroke = [0.8, 0.9];
-    assert!(matches!(
-        Reference::new(joint_first).idm(&home),
-        Err(ModelError::UJointSingular { leg: 1, .. })
-    ));
+    assert_eq!(legs_out(Reference::new(stroke_first).idm(&home)), [0]);
+    // ... and leg 3's, after leg 2's singular U joint.
+    let mut later_stroke = geometry;
+    later_stroke.legs[2].actuator.stroke = [0.8, 0.9];
+    assert_eq!(legs_out(Reference::new(later_stroke).idm(&home)), [2]);
 }
 
 #[test]
