@@ -1,77 +1,172 @@
-//! The generated example modules (`hexgen-generated`) as [`Engine`]s, so
-//! the physics checks run on generated code too.
+//! Generated modules as [`Engine`]s, so every check runs on generated code
+//! too: one adapter for every module, whatever its models.
 //!
-//! Each adapter converts the state types to the module's plain structs and
-//! back, and plays the caller the generated functions expect: it checks
-//! the rotation (which they trust) between their non-finite check and the
-//! rest, as the reference does. Their errors carry no numbers, so the
-//! adapter recomputes the ones [`ModelError`] shows (the non-finite key,
-//! the leg length, the U-joint sine, the platform conditioning) from the
-//! state, for the message only.
+//! The adapter knows nothing of a model's fields: it passes numbers in
+//! field order, through the module structs' `from_array` / `to_array` and
+//! hexgen's [`Numbers`] on the state types, both following the model's one
+//! description. It plays the caller the generated functions expect: it
+//! checks the rotation (which they trust) when every input is finite, as
+//! the reference does. Their errors carry no numbers, so for a message the
+//! adapter takes them from the symbolic model's own checks over f64.
 
-use hexgen::limits::{self, ModelError};
-use hexgen::state::{
-    DdmInput, DdmOutput, IdmInput, IdmOutput, PlatformAcceleration, PlatformState,
-};
+use hexgen::limits::{self, Check, ModelError};
+use hexgen::model::{Ddm, Idm, Model};
+use hexgen::numbers::Numbers;
+use hexgen::state::{DdmInput, DdmOutput, IdmInput, IdmOutput};
 use hexgen::{Engine, Geometry};
-use nalgebra::{Matrix3, Vector3};
 
-/// The generated error kinds, common to every module.
+/// A generated refusal, without numbers: the variant and its legs.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Refusal {
     NonFiniteInput,
-    OutOfStroke(usize),
+    /// Which legs are out, in leg order.
+    OutOfStroke([bool; 6]),
     UJointSingular(usize),
     PlatformSingular,
     MassMatrixSingular,
     NonFiniteResult,
 }
 
-/// A generated module's four functions over the state types: inputs
-/// converted (rounded to `f32` for the `f32` pair), outputs widened back to
-/// `f64`, no check added (the rotation is trusted, as the functions do).
+impl Refusal {
+    /// The refusal a [`ModelError`] is, for comparing engines.
+    pub fn of(error: &ModelError) -> Option<Refusal> {
+        Some(match error {
+            ModelError::NonFinite { .. } => Refusal::NonFiniteInput,
+            ModelError::NotARotation { .. } => return None,
+            ModelError::OutOfStroke { legs } => {
+                let mut out = [false; 6];
+                for miss in legs {
+                    out[miss.leg] = true;
+                }
+                Refusal::OutOfStroke(out)
+            }
+            ModelError::UJointSingular { leg, .. } => Refusal::UJointSingular(*leg),
+            ModelError::PlatformSingular { .. } => Refusal::PlatformSingular,
+            ModelError::MassMatrixSingular => Refusal::MassMatrixSingular,
+            ModelError::NonFiniteResult => Refusal::NonFiniteResult,
+        })
+    }
+}
+
+/// Which of a module's two precisions.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Precision {
+    F64,
+    /// Inputs rounded to `f32`, outputs widened back.
+    F32,
+}
+
+/// A generated module's functions, over numbers in field order; as an
+/// [`Engine`], its f64 functions called as [`engine_answer`] says.
 pub trait Generated: Engine {
     /// This as an [`Engine`] (without trait upcasting, for Rust 1.85).
     fn as_engine(&self) -> &dyn Engine;
-    fn idm_f64(&self, input: &IdmInput) -> Result<IdmOutput, Refusal>;
-    fn ddm_f64(&self, input: &DdmInput) -> Result<DdmOutput, Refusal>;
-    fn idm_f32(&self, input: &IdmInput) -> Result<IdmOutput, Refusal>;
-    fn ddm_f32(&self, input: &DdmInput) -> Result<DdmOutput, Refusal>;
+
+    /// Model `model` (its [`Model::NAME`]) in `precision` on `input`;
+    /// `None` if the module has no such function.
+    fn call(
+        &self,
+        model: &str,
+        precision: Precision,
+        input: &[f64],
+    ) -> Option<Result<Vec<f64>, Refusal>>;
+
+    /// The geometry the module was generated from.
+    fn geometry(&self) -> &Geometry;
+
+    fn idm_f64(&self, input: &IdmInput) -> Result<IdmOutput, Refusal> {
+        answer::<Idm, Self>(self, Precision::F64, input)
+    }
+    fn ddm_f64(&self, input: &DdmInput) -> Result<DdmOutput, Refusal> {
+        answer::<Ddm, Self>(self, Precision::F64, input)
+    }
+    fn idm_f32(&self, input: &IdmInput) -> Result<IdmOutput, Refusal> {
+        answer::<Idm, Self>(self, Precision::F32, input)
+    }
+    fn ddm_f32(&self, input: &DdmInput) -> Result<DdmOutput, Refusal> {
+        answer::<Ddm, Self>(self, Precision::F32, input)
+    }
 }
 
-fn narrow<const N: usize>(x: [f64; N]) -> [f32; N] {
-    // Rounding to the nearest f32 is the point.
-    #[allow(clippy::cast_possible_truncation)]
-    x.map(|v| v as f32)
+/// Model `M` of a generated module, over hexgen's state types, with no
+/// check added (the rotation is trusted, as the functions do).
+pub fn answer<M: Model, G: Generated + ?Sized>(
+    generated: &G,
+    precision: Precision,
+    input: &M::Input<f64>,
+) -> Result<M::Output<f64>, Refusal> {
+    let numbers = generated
+        .call(M::NAME, precision, &input.to_numbers())
+        .unwrap_or_else(|| panic!("the module has no `{}`", M::NAME))?;
+    Ok(M::Output::<f64>::from_numbers(numbers)
+        .unwrap_or_else(|| panic!("`{}` gives one number per output", M::NAME)))
 }
 
-fn widen<const N: usize>(x: [f32; N]) -> [f64; N] {
-    x.map(f64::from)
-}
-
-/// Declares a `Refusal` conversion, an [`Engine`] and [`Generated`] over one
-/// generated module.
-macro_rules! adapter {
-    ($engine:ident, $($module:ident)::+) => {
-        #[doc = concat!("`", stringify!($($module)::+), "`'s functions as an [`Engine`] (f64) and [`Generated`].")]
-        pub struct $engine {
-            geometry: Geometry,
-        }
-
-        impl $engine {
-            /// `geometry` must be the one the module was generated from; it
-            /// only serves the numbers of error messages.
-            pub fn new(geometry: Geometry) -> Self {
-                $engine { geometry }
+/// Model `M` of a generated module as an [`Engine`] answers it: the
+/// rotation checked first when every input is finite, a refusal given the
+/// numbers of the symbolic model's checks.
+pub fn engine_answer<M: Model, G: Generated + ?Sized>(
+    generated: &G,
+    input: &M::Input<f64>,
+) -> Result<M::Output<f64>, ModelError> {
+    let finite = hexgen::state::check_finite_input(input);
+    if finite.is_ok() {
+        hexgen::engine::check_input::<M>(input)?;
+    }
+    answer::<M, G>(generated, Precision::F64, input).map_err(|refusal| match refusal {
+        Refusal::NonFiniteInput => finite
+            .err()
+            .unwrap_or(ModelError::NonFinite { what: "input" }),
+        Refusal::NonFiniteResult => ModelError::NonFiniteResult,
+        refusal => {
+            let answer = M::equations(generated.geometry(), input);
+            let checks: Vec<(Check, f64)> = answer.checks;
+            match limits::verdict(&checks) {
+                Err(error) if Refusal::of(&error) == Some(refusal) => error,
+                // The symbolic model over f64 passes where the code refused:
+                // the kind is the code's, the numbers unknown.
+                _ => unknown_numbers(refusal),
             }
         }
+    })
+}
 
-        impl From<$($module)::+::Error> for Refusal {
+/// The error of `refusal` with its numbers unknown (NaN).
+fn unknown_numbers(refusal: Refusal) -> ModelError {
+    match refusal {
+        Refusal::NonFiniteInput => ModelError::NonFinite { what: "input" },
+        Refusal::OutOfStroke(_) => ModelError::OutOfStroke { legs: Vec::new() },
+        Refusal::UJointSingular(leg) => ModelError::UJointSingular {
+            leg,
+            sine: f64::NAN,
+        },
+        Refusal::PlatformSingular => ModelError::PlatformSingular { rcond: f64::NAN },
+        Refusal::MassMatrixSingular => ModelError::MassMatrixSingular,
+        Refusal::NonFiniteResult => ModelError::NonFiniteResult,
+    }
+}
+
+/// Rounds to the nearest `f32`: the point of the f32 functions.
+#[allow(clippy::cast_possible_truncation)]
+pub fn narrow(x: f64) -> f32 {
+    x as f32
+}
+
+/// Declares `$name`, a [`Generated`] over the generated module `$module`:
+/// one line per model it has (`idm`, `ddm`), in f64 and f32.
+#[macro_export]
+macro_rules! adapter {
+    ($name:ident, $($module:ident)::+) => {
+        #[doc = concat!("`", stringify!($($module)::+), "` as a [`Generated`]($crate::generated::Generated).")]
+        pub struct $name(pub hexgen::Geometry);
+
+        impl From<$($module)::+::Error> for $crate::generated::Refusal {
             fn from(error: $($module)::+::Error) -> Self {
                 use $($module)::+::Error;
+                use $crate::generated::Refusal;
                 match error {
                     Error::NonFiniteInput => Refusal::NonFiniteInput,
-                    Error::OutOfStroke { leg } => Refusal::OutOfStroke(leg),
+                    Error::OutOfStroke { legs } => Refusal::OutOfStroke(legs),
                     Error::UJointSingular { leg } => Refusal::UJointSingular(leg),
                     Error::PlatformSingular => Refusal::PlatformSingular,
                     Error::MassMatrixSingular => Refusal::MassMatrixSingular,
@@ -80,103 +175,56 @@ macro_rules! adapter {
             }
         }
 
-        impl Generated for $engine {
-            fn as_engine(&self) -> &dyn Engine {
-                self
+        impl hexgen::Engine for $name {
+            fn idm(
+                &self,
+                input: &hexgen::state::IdmInput,
+            ) -> Result<hexgen::state::IdmOutput, hexgen::ModelError> {
+                $crate::generated::engine_answer::<hexgen::model::Idm, Self>(self, input)
             }
-
-            fn idm_f64(&self, input: &IdmInput) -> Result<IdmOutput, Refusal> {
-                use $($module)::+ as m;
-                let s = &input.state;
-                let out = m::idm(&m::IdmInput {
-                    position: s.position,
-                    rotation: s.rotation,
-                    velocity: s.velocity,
-                    angular_velocity: s.angular_velocity,
-                    acceleration: input.accel.acceleration,
-                    angular_acceleration: input.accel.angular_acceleration,
-                })?;
-                Ok(IdmOutput {
-                    forces: out.forces,
-                    joint_positions: out.joint_positions,
-                    joint_velocities: out.joint_velocities,
-                    joint_accelerations: out.joint_accelerations,
-                    spherical_forces: out.spherical_forces,
-                })
-            }
-
-            fn ddm_f64(&self, input: &DdmInput) -> Result<DdmOutput, Refusal> {
-                use $($module)::+ as m;
-                let s = &input.state;
-                let out = m::ddm(&m::DdmInput {
-                    position: s.position,
-                    rotation: s.rotation,
-                    velocity: s.velocity,
-                    angular_velocity: s.angular_velocity,
-                    forces: input.forces,
-                })?;
-                Ok(DdmOutput {
-                    accel: PlatformAcceleration {
-                        acceleration: out.acceleration,
-                        angular_acceleration: out.angular_acceleration,
-                    },
-                    joint_accelerations: out.joint_accelerations,
-                })
-            }
-
-            fn idm_f32(&self, input: &IdmInput) -> Result<IdmOutput, Refusal> {
-                use $($module)::+ as m;
-                let s = &input.state;
-                let out = m::idm_f32(&m::IdmInput {
-                    position: narrow(s.position),
-                    rotation: s.rotation.map(narrow),
-                    velocity: narrow(s.velocity),
-                    angular_velocity: narrow(s.angular_velocity),
-                    acceleration: narrow(input.accel.acceleration),
-                    angular_acceleration: narrow(input.accel.angular_acceleration),
-                })?;
-                Ok(IdmOutput {
-                    forces: widen(out.forces),
-                    joint_positions: out.joint_positions.map(widen),
-                    joint_velocities: out.joint_velocities.map(widen),
-                    joint_accelerations: out.joint_accelerations.map(widen),
-                    spherical_forces: out.spherical_forces.map(widen),
-                })
-            }
-
-            fn ddm_f32(&self, input: &DdmInput) -> Result<DdmOutput, Refusal> {
-                use $($module)::+ as m;
-                let s = &input.state;
-                let out = m::ddm_f32(&m::DdmInput {
-                    position: narrow(s.position),
-                    rotation: s.rotation.map(narrow),
-                    velocity: narrow(s.velocity),
-                    angular_velocity: narrow(s.angular_velocity),
-                    forces: narrow(input.forces),
-                })?;
-                Ok(DdmOutput {
-                    accel: PlatformAcceleration {
-                        acceleration: widen(out.acceleration),
-                        angular_acceleration: widen(out.angular_acceleration),
-                    },
-                    joint_accelerations: out.joint_accelerations.map(widen),
-                })
+            fn ddm(
+                &self,
+                input: &hexgen::state::DdmInput,
+            ) -> Result<hexgen::state::DdmOutput, hexgen::ModelError> {
+                $crate::generated::engine_answer::<hexgen::model::Ddm, Self>(self, input)
             }
         }
 
-        impl Engine for $engine {
-            fn idm(&self, input: &IdmInput) -> Result<IdmOutput, ModelError> {
-                let keys = idm_keys(input);
-                caller_checks(&keys, &input.state)?;
-                self.idm_f64(input)
-                    .map_err(|e| model_error(e, &self.geometry, &keys, &input.state))
+        impl $crate::generated::Generated for $name {
+            fn as_engine(&self) -> &dyn hexgen::Engine {
+                self
             }
 
-            fn ddm(&self, input: &DdmInput) -> Result<DdmOutput, ModelError> {
-                let keys = ddm_keys(input);
-                caller_checks(&keys, &input.state)?;
-                self.ddm_f64(input)
-                    .map_err(|e| model_error(e, &self.geometry, &keys, &input.state))
+            fn geometry(&self) -> &hexgen::Geometry {
+                &self.0
+            }
+
+            fn call(
+                &self,
+                model: &str,
+                precision: $crate::generated::Precision,
+                input: &[f64],
+            ) -> Option<Result<Vec<f64>, $crate::generated::Refusal>> {
+                use $($module)::+ as m;
+                use $crate::generated::{Precision, narrow};
+                macro_rules! call {
+                    ($function:path, $input:ident, $float:ty, $to:expr, $from:expr) => {{
+                        let numbers: Vec<$float> = input.iter().copied().map($to).collect();
+                        let numbers = numbers.try_into().unwrap_or_else(|_| {
+                            panic!("{} numbers for {}", input.len(), stringify!($input))
+                        });
+                        $function(&m::$input::from_array(numbers))
+                            .map(|out| out.to_array().into_iter().map($from).collect())
+                            .map_err(Into::into)
+                    }};
+                }
+                Some(match (model, precision) {
+                    ("idm", Precision::F64) => call!(m::idm, IdmInput, f64, |x| x, |x| x),
+                    ("idm", Precision::F32) => call!(m::idm_f32, IdmInput, f32, narrow, f64::from),
+                    ("ddm", Precision::F64) => call!(m::ddm, DdmInput, f64, |x| x, |x| x),
+                    ("ddm", Precision::F32) => call!(m::ddm_f32, DdmInput, f32, narrow, f64::from),
+                    _ => return None,
+                })
             }
         }
     };
@@ -197,8 +245,8 @@ adapter!(GeneratedAsymmetricMassless, asymmetric_massless);
 /// in `hexgen-generated`, for `geometry` (that example's).
 pub fn example(name: &str, geometry: &Geometry) -> Option<Box<dyn Generated>> {
     match name {
-        "sample" => Some(Box::new(GeneratedSample::new(geometry.clone()))),
-        "asymmetric" => Some(Box::new(GeneratedAsymmetric::new(geometry.clone()))),
+        "sample" => Some(Box::new(GeneratedSample(geometry.clone()))),
+        "asymmetric" => Some(Box::new(GeneratedAsymmetric(geometry.clone()))),
         _ => None,
     }
 }
@@ -211,19 +259,19 @@ pub fn engines(geometry: &Geometry) -> Vec<(&'static str, Box<dyn Engine>)> {
     type Make = fn(Geometry) -> Box<dyn Engine>;
     let candidates: [(&'static str, std::path::PathBuf, Make); 5] = [
         ("generated", crate::geometry_path("sample"), |g| {
-            Box::new(GeneratedSample::new(g))
+            Box::new(GeneratedSample(g))
         }),
         ("generated", crate::geometry_path("asymmetric"), |g| {
-            Box::new(GeneratedAsymmetric::new(g))
+            Box::new(GeneratedAsymmetric(g))
         }),
         ("generated", crate::geometry_path("sample-payload"), |g| {
-            Box::new(GeneratedSamplePayload::new(g))
+            Box::new(GeneratedSamplePayload(g))
         }),
         ("generated (macro)", massless("sample"), |g| {
-            Box::new(GeneratedSampleMassless::new(g))
+            Box::new(GeneratedSampleMassless(g))
         }),
         ("generated (macro)", massless("asymmetric"), |g| {
-            Box::new(GeneratedAsymmetricMassless::new(g))
+            Box::new(GeneratedAsymmetricMassless(g))
         }),
     ];
     candidates
@@ -244,99 +292,4 @@ pub fn same_models(a: &Geometry, b: &Geometry) -> bool {
     b.home = a.home;
     b.workspace = a.workspace;
     *a == b
-}
-
-type Keys<'a> = Vec<(&'static str, &'a [f64])>;
-
-fn state_keys(s: &PlatformState) -> Keys<'_> {
-    vec![
-        ("position", &s.position[..]),
-        ("rotation", s.rotation.as_flattened()),
-        ("velocity", &s.velocity[..]),
-        ("angular_velocity", &s.angular_velocity[..]),
-    ]
-}
-
-fn idm_keys(input: &IdmInput) -> Keys<'_> {
-    let mut keys = state_keys(&input.state);
-    keys.push(("acceleration", &input.accel.acceleration[..]));
-    keys.push((
-        "angular_acceleration",
-        &input.accel.angular_acceleration[..],
-    ));
-    keys
-}
-
-fn ddm_keys(input: &DdmInput) -> Keys<'_> {
-    let mut keys = state_keys(&input.state);
-    keys.push(("forces", &input.forces[..]));
-    keys
-}
-
-/// The first key (in `eval.md`'s order) holding a non-finite number.
-fn non_finite(keys: &Keys<'_>) -> Option<&'static str> {
-    keys.iter()
-        .find(|(_, numbers)| numbers.iter().any(|x| !x.is_finite()))
-        .map(|&(what, _)| what)
-}
-
-/// What the caller of a generated function checks: the rotation, once
-/// every input is finite (a non-finite input is the function's to report).
-fn caller_checks(keys: &Keys<'_>, state: &PlatformState) -> Result<(), ModelError> {
-    match non_finite(keys) {
-        Some(_) => Ok(()),
-        None => limits::check_rotation(&state.rotation),
-    }
-}
-
-/// The [`ModelError`] of a generated refusal, its numbers recomputed.
-fn model_error(
-    refusal: Refusal,
-    geometry: &Geometry,
-    keys: &Keys<'_>,
-    state: &PlatformState,
-) -> ModelError {
-    match refusal {
-        Refusal::NonFiniteInput => ModelError::NonFinite {
-            what: non_finite(keys).unwrap_or("input"),
-        },
-        Refusal::OutOfStroke(leg) => ModelError::OutOfStroke {
-            leg,
-            length: leg_vector(geometry, state, leg).norm(),
-            stroke: geometry.legs[leg].actuator.stroke,
-        },
-        Refusal::UJointSingular(leg) => {
-            let u = leg_vector(geometry, state, leg).normalize();
-            let s = Vector3::from(geometry.legs[leg].u_axis);
-            ModelError::UJointSingular {
-                leg,
-                sine: s.cross(&u).norm(),
-            }
-        }
-        Refusal::PlatformSingular => {
-            let rotation = rotation(state);
-            let columns = std::array::from_fn(|i| {
-                let u = leg_vector(geometry, state, i).normalize();
-                let r = rotation * Vector3::from(geometry.legs[i].platform);
-                let m = r.cross(&u);
-                [u[0], u[1], u[2], m[0], m[1], m[2]]
-            });
-            ModelError::PlatformSingular {
-                rcond: limits::platform_rcond(&columns),
-            }
-        }
-        Refusal::MassMatrixSingular => ModelError::MassMatrixSingular,
-        Refusal::NonFiniteResult => ModelError::NonFiniteResult,
-    }
-}
-
-fn rotation(state: &PlatformState) -> Matrix3<f64> {
-    Matrix3::from_fn(|i, j| state.rotation[i][j])
-}
-
-/// `L = p + R b − A` of leg `leg`.
-fn leg_vector(geometry: &Geometry, state: &PlatformState, leg: usize) -> Vector3<f64> {
-    let spec = &geometry.legs[leg];
-    Vector3::from(state.position) + rotation(state) * Vector3::from(spec.platform)
-        - Vector3::from(spec.base)
 }

@@ -336,51 +336,26 @@ fn f32_functions_refuse_what_f64_refuses_up_to_rounding_at_the_threshold() {
                 continue;
             }
             borderline += 1;
-            let checks = model::idm(&geometry, &model_input(&input)).checks;
+            let checks = model::idm(&geometry, &input).checks;
             let near = |x: f64, limit: f64| (x - limit).abs() <= idm_depth * U * limit.abs();
-            let at_stroke_bound = geometry.legs.iter().enumerate().any(|(leg, spec)| {
-                let [min, max] = spec.actuator.stroke;
-                let length = checks.leg_lengths[leg];
-                near(length, min) || near(length, max)
-            });
             // f32 has thresholds of its own, above the f64 ones.
             let between = |x: f64, f64_limit: f64, f32_limit: f64| f64_limit <= x && x < f32_limit;
-            let f32_stricter = checks.u_joint_sines.iter().any(|&sine| {
-                between(
-                    sine,
-                    limits::U_JOINT_MIN_SINE,
-                    limits::f32::U_JOINT_MIN_SINE,
-                )
-            }) || between(
-                checks.conditioning,
-                limits::PLATFORM_MIN_RCOND,
-                limits::f32::PLATFORM_MIN_RCOND,
-            );
-            let explained = at_stroke_bound || f32_stricter;
+            let explained = checks.iter().any(|&(check, x)| match (check, check.threshold()) {
+                (limits::Check::Stroke { stroke, .. }, _) => {
+                    near(x, stroke[0]) || near(x, stroke[1])
+                }
+                (_, Some(threshold)) => between(x, threshold.f64, threshold.f32),
+                (_, None) => false,
+            });
             assert!(
                 explained,
-                "{name} wide #{k}: f64 {f64_verdict:?} vs f32 {f32_verdict:?}, no leg length at a stroke bound, no check between the f64 and f32 thresholds: {:?}",
-                checks.leg_lengths
+                "{name} wide #{k}: f64 {f64_verdict:?} vs f32 {f32_verdict:?}, no leg length at a stroke bound, no check between the f64 and f32 thresholds: {checks:?}"
             );
         }
         eprintln!(
             "{name}: f32 and f64 verdicts on {STATES} wide states: {refused} refused, {borderline} differ (at a stroke bound or between the thresholds)"
         );
         assert!(refused > STATES / 10);
-    }
-}
-
-fn model_input(input: &IdmInput) -> model::IdmIn<f64> {
-    let s = &input.state;
-    model::IdmIn {
-        motion: model::Motion {
-            position: s.position,
-            rotation: s.rotation,
-            velocity: s.velocity,
-            angular_velocity: s.angular_velocity,
-        },
-        acceleration: input.accel.acceleration,
-        angular_acceleration: input.accel.angular_acceleration,
     }
 }
 
@@ -417,7 +392,10 @@ fn a_non_finite_input_is_refused_first() {
                     generated.idm_f32(&input).err(),
                     Some(Refusal::NonFiniteInput)
                 );
-                assert_eq!(generated.idm(&input).err(), reference.idm(&input).err());
+                assert_eq!(
+                    generated.as_engine().idm(&input).err(),
+                    reference.idm(&input).err()
+                );
                 let mut ddm = DdmInput {
                     state: input.state,
                     forces: [0.0; 6],
@@ -428,7 +406,10 @@ fn a_non_finite_input_is_refused_first() {
                 }
                 assert_eq!(generated.ddm_f64(&ddm).err(), Some(Refusal::NonFiniteInput));
                 assert_eq!(generated.ddm_f32(&ddm).err(), Some(Refusal::NonFiniteInput));
-                assert_eq!(generated.ddm(&ddm).err(), reference.ddm(&ddm).err());
+                assert_eq!(
+                    generated.as_engine().ddm(&ddm).err(),
+                    reference.ddm(&ddm).err()
+                );
             }
         }
     }

@@ -4,34 +4,22 @@
 use std::cell::RefCell;
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
-use hexgen::model::{self, DdmIn, IdmIn, Kind, Motion, Scalar};
-use hexgen::state::{DdmInput, DdmOutput, IdmInput, IdmOutput, PlatformState};
+use hexgen::limits::{self, Check};
+use hexgen::model::{self, Scalar};
+use hexgen::state::{
+    DdmInput, DdmOutput, IdmInput, IdmOutput, PlatformAcceleration, PlatformState,
+};
 use hexgen_tests::{EXAMPLES, assert_close, example, flat, golden};
 
 const TOL: f64 = 1e-9;
 
-fn motion(state: &PlatformState) -> Motion<f64> {
-    Motion {
-        position: state.position,
-        rotation: state.rotation,
-        velocity: state.velocity,
-        angular_velocity: state.angular_velocity,
-    }
-}
-
-fn idm_in(input: &IdmInput) -> IdmIn<f64> {
-    IdmIn {
-        motion: motion(&input.state),
-        acceleration: input.accel.acceleration,
-        angular_acceleration: input.accel.angular_acceleration,
-    }
-}
-
-fn ddm_in(input: &DdmInput) -> DdmIn<f64> {
-    DdmIn {
-        motion: motion(&input.state),
-        forces: input.forces,
-    }
+/// The measure of the one check `which` picks.
+fn measure(checks: &[(Check, f64)], which: impl Fn(&Check) -> bool) -> Vec<f64> {
+    checks
+        .iter()
+        .filter(|(check, _)| which(check))
+        .map(|&(_, x)| x)
+        .collect()
 }
 
 /// `max |actual − expected| / max |expected|`, what [`assert_close`] bounds.
@@ -91,7 +79,7 @@ fn idm_agrees_with_the_golden_files() {
             .iter()
             .enumerate()
         {
-            let out = model::idm(&geometry, &idm_in(input));
+            let out = model::idm(&geometry, input).output;
             agreement.check(line, "forces", &out.forces, &expected.forces);
             agreement.check(
                 line,
@@ -131,17 +119,17 @@ fn ddm_agrees_with_the_golden_files() {
             .iter()
             .enumerate()
         {
-            let out = model::ddm(&geometry, &ddm_in(input));
+            let out = model::ddm(&geometry, input).output;
             agreement.check(
                 line,
                 "acceleration",
-                &out.acceleration,
+                &out.accel.acceleration,
                 &expected.accel.acceleration,
             );
             agreement.check(
                 line,
                 "angular_acceleration",
-                &out.angular_acceleration,
+                &out.accel.angular_acceleration,
                 &expected.accel.angular_acceleration,
             );
             agreement.check(
@@ -180,26 +168,30 @@ fn checks_pass_on_every_golden_state_and_measure_what_limits_defines() {
     for name in EXAMPLES {
         let geometry = example(name);
         for (input, expected) in golden::<IdmInput, IdmOutput>(name, "idm") {
-            let out = model::idm(&geometry, &idm_in(&input));
-            assert_eq!(out.checks.verdict(&geometry, Kind::Idm), Ok(()));
-            let rcond = hexgen::limits::platform_rcond(&platform_columns(&geometry, &input.state));
+            let checks = model::idm(&geometry, &input).checks;
+            assert_eq!(limits::verdict(&checks), Ok(()));
+            let rcond = limits::platform_rcond(&platform_columns(&geometry, &input.state));
+            let conditioning = measure(&checks, |c| *c == Check::Platform);
             assert!(
-                (out.checks.conditioning - rcond).abs() <= 1e-10 * rcond,
-                "{name}: conditioning {} vs {rcond}",
-                out.checks.conditioning
+                conditioning.len() == 1 && (conditioning[0] - rcond).abs() <= 1e-10 * rcond,
+                "{name}: conditioning {conditioning:?} vs {rcond}"
             );
+            let lengths = measure(&checks, |c| matches!(c, Check::Stroke { .. }));
+            let sines = measure(&checks, |c| matches!(c, Check::UJoint { .. }));
+            assert_eq!((lengths.len(), sines.len()), (6, 6));
             for leg in 0..6 {
                 let length = expected.joint_positions[leg][2];
-                assert!((out.checks.leg_lengths[leg] - length).abs() <= 1e-12 * length);
+                assert!((lengths[leg] - length).abs() <= 1e-12 * length);
                 // |s × u| = cos q2.
                 let sine = expected.joint_positions[leg][1].cos();
-                assert!((out.checks.u_joint_sines[leg] - sine).abs() <= 1e-12);
+                assert!((sines[leg] - sine).abs() <= 1e-12);
             }
         }
         for (input, _) in golden::<DdmInput, DdmOutput>(name, "ddm") {
-            let out = model::ddm(&geometry, &ddm_in(&input));
-            assert_eq!(out.checks.verdict(&geometry, Kind::Ddm), Ok(()));
-            assert!(out.checks.conditioning > 0.0 && out.checks.conditioning <= 1.0);
+            let checks = model::ddm(&geometry, &input).checks;
+            assert_eq!(limits::verdict(&checks), Ok(()));
+            let pivot = measure(&checks, |c| *c == Check::MassMatrix);
+            assert!(pivot.len() == 1 && pivot[0] > 0.0 && pivot[0] <= 1.0, "{pivot:?}");
         }
     }
 }
@@ -212,24 +204,25 @@ fn ddm_inverts_idm() {
             .iter()
             .enumerate()
         {
-            let idm = model::idm(&geometry, &idm_in(input));
+            let idm = model::idm(&geometry, input).output;
             let ddm = model::ddm(
                 &geometry,
-                &DdmIn {
-                    motion: motion(&input.state),
+                &DdmInput {
+                    state: input.state,
                     forces: idm.forces,
                 },
-            );
+            )
+            .output;
             let what = |w: &str| format!("{name} line {}: round trip {w}", line + 1);
             assert_close(
                 &what("acceleration"),
-                &ddm.acceleration,
+                &ddm.accel.acceleration,
                 &input.accel.acceleration,
                 TOL,
             );
             assert_close(
                 &what("angular acceleration"),
-                &ddm.angular_acceleration,
+                &ddm.accel.angular_acceleration,
                 &input.accel.angular_acceleration,
                 TOL,
             );
@@ -413,6 +406,12 @@ impl Scalar for Counted {
     fn asin(self) -> Self {
         self.unary(f64::asin, Op::Trig)
     }
+    fn sin(self) -> Self {
+        self.unary(f64::sin, Op::Trig)
+    }
+    fn cos(self) -> Self {
+        self.unary(f64::cos, Op::Trig)
+    }
 }
 
 fn counted<R>(f: impl FnOnce() -> R) -> Ops {
@@ -421,8 +420,8 @@ fn counted<R>(f: impl FnOnce() -> R) -> Ops {
     OPS.with(|ops| *ops.borrow())
 }
 
-fn symbolic_motion() -> Motion<Counted> {
-    Motion {
+fn symbolic_motion() -> PlatformState<Counted> {
+    PlatformState {
         position: [Var; 3],
         rotation: [[Var; 3]; 3],
         velocity: [Var; 3],
@@ -438,18 +437,20 @@ fn zero_terms_of_the_geometry_cost_nothing() {
         let idm = counted(|| {
             model::idm(
                 &geometry,
-                &IdmIn {
-                    motion: symbolic_motion(),
-                    acceleration: [Var; 3],
-                    angular_acceleration: [Var; 3],
+                &IdmInput {
+                    state: symbolic_motion(),
+                    accel: PlatformAcceleration {
+                        acceleration: [Var; 3],
+                        angular_acceleration: [Var; 3],
+                    },
                 },
             )
         });
         let ddm = counted(|| {
             model::ddm(
                 &geometry,
-                &DdmIn {
-                    motion: symbolic_motion(),
+                &DdmInput {
+                    state: symbolic_motion(),
                     forces: [Var; 6],
                 },
             )

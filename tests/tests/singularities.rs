@@ -24,11 +24,25 @@ use hexgen::limits::{self, DDM_MIN_PIVOT, PLATFORM_MIN_RCOND, U_JOINT_MIN_SINE};
 use hexgen::state::{IdmInput, PlatformAcceleration, PlatformState, rpy_to_rotation};
 use nalgebra::{Matrix3, Matrix6, Vector3};
 
-use subjects::{GeneratedModule, Status, generated_module};
+use hexgen_tests::generated::{Generated, Precision, Refusal};
+use subjects::{GeneratedModule, Status};
 use walk::{Engine, Exact, Walk};
 
 hexgen_macros::hexapod!("geometries/sample-wide-stroke.toml");
 hexgen_macros::hexapod!("geometries/sample-aligned-u-axis.toml");
+hexgen_tests::adapter!(WideStroke, sample_wide_stroke);
+hexgen_tests::adapter!(AlignedUAxis, sample_aligned_u_axis);
+
+/// The `hexapod!` code of a walk's geometry, in `precision`.
+fn generated(name: &str, precision: Precision) -> GeneratedModule {
+    let geometry = test_geometry(name);
+    let module: Box<dyn Generated> = match name {
+        "sample-wide-stroke" => Box::new(WideStroke(geometry)),
+        "sample-aligned-u-axis" => Box::new(AlignedUAxis(geometry)),
+        _ => panic!("no generated module for {name}"),
+    };
+    GeneratedModule { module, precision }
+}
 
 /// A walk's distances: 1e-1 down to 1e-12, then the singularity itself.
 fn distances() -> impl Iterator<Item = f64> {
@@ -217,13 +231,12 @@ fn assert_crosses_once(walk: &Walk, threshold: f64, measure: impl Fn(&Exact) -> 
 fn toward_the_platform_torsion_singularity() {
     let walk = platform_walk();
     assert_crosses_once(&walk, PLATFORM_MIN_RCOND, |e| e.idm_checks.conditioning);
-    let report = walk.check(&|g| f64_engines(g, Some(generated_module!(sample_wide_stroke).0)));
+    let report = walk.check(&|g| f64_engines(g, Some(generated("sample-wide-stroke", Precision::F64))));
     println!("platform walk (distance: yaw to go, rad)\n{}", report.table);
     // The DDM has no platform singularity: it answers at every step.
     let exact = walk.exact();
-    let last = walk.steps.last().expect("steps");
     assert_eq!(
-        exact.last().unwrap().expected(&last.geometry).1,
+        exact.last().unwrap().expected().1,
         Status::Answered
     );
     // PLATFORM_MIN_RCOND refuses before the numbers go bad (the round trip
@@ -240,7 +253,7 @@ fn toward_the_platform_torsion_singularity() {
 fn toward_a_u_joint_singularity() {
     let walk = u_joint_walk();
     assert_crosses_once(&walk, U_JOINT_MIN_SINE, Exact::sine);
-    let report = walk.check(&|g| f64_engines(g, Some(generated_module!(sample_aligned_u_axis).0)));
+    let report = walk.check(&|g| f64_engines(g, Some(generated("sample-aligned-u-axis", Precision::F64))));
     println!(
         "U-joint walk (distance: platform offset across s, m)\n{}",
         report.table
@@ -307,8 +320,8 @@ fn the_generated_code_checks_the_thresholds_of_limits() {
 /// Runs `check` on what the f32 functions say along the platform and the
 /// U-joint walks, after printing their table.
 fn on_f32_walks(check: impl Fn(&Walk, &[Exact], &[walk::Seen])) {
-    let (_, wide) = generated_module!(sample_wide_stroke);
-    let (_, aligned) = generated_module!(sample_aligned_u_axis);
+    let wide = generated("sample-wide-stroke", Precision::F32);
+    let aligned = generated("sample-aligned-u-axis", Precision::F32);
     for (walk, code) in [(platform_walk(), wide), (u_joint_walk(), aligned)] {
         let exact = walk.exact();
         let seen = walk.observe(&code, &exact);
@@ -340,10 +353,11 @@ fn the_f32_code_never_answers_a_non_finite_number() {
 fn the_f32_code_refuses_a_singular_platform() {
     on_f32_walks(|walk, exact, seen| {
         for ((step, exact), seen) in walk.steps.iter().zip(exact).zip(seen) {
-            if exact.expected(&step.geometry).0 == Status::PlatformSingular {
+            let singular = Status::Refused(Refusal::PlatformSingular);
+            if exact.expected().0 == singular {
                 assert_eq!(
                     seen.idm,
-                    Status::PlatformSingular,
+                    singular,
                     "{} at distance {:e}: idm_f32 answered, relative error {:?}",
                     step.geometry.name,
                     step.distance,

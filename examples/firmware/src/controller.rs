@@ -137,7 +137,11 @@ mod tests {
         assert_eq!(controller.step(&nan), good);
         assert_eq!(controller.last_fault(), Some(Error::NonFiniteInput));
         assert_eq!(controller.step(&far), good);
-        assert_eq!(controller.last_fault(), Some(Error::OutOfStroke { leg: 0 }));
+        let every_leg = [true; 6];
+        assert_eq!(
+            controller.last_fault(),
+            Some(Error::OutOfStroke { legs: every_leg })
+        );
         assert_eq!(controller.faults(), 2);
         assert!(!controller.tripped(), "two in a row");
         assert_eq!(controller.step(&far), good);

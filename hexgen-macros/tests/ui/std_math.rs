@@ -14,7 +14,8 @@ fn main() {
         position: [0.0, 0.0, 2.0],
         ..input
     };
-    assert_eq!(sample::idm(&outside).err(), Some(sample::Error::OutOfStroke { leg: 0 }));
+    let every_leg = [true; 6];
+    assert_eq!(sample::idm(&outside).err(), Some(sample::Error::OutOfStroke { legs: every_leg }));
     let ddm = sample::DdmInput {
         position: input.position,
         rotation: input.rotation,

@@ -1,12 +1,12 @@
 //! The items around the model functions: the thresholds, each model's input
 //! and output structs, the error, and the `sign` helper.
 
-use proc_macro2::{Ident, TokenStream};
+use proc_macro2::{Ident, Literal, TokenStream};
 use quote::{format_ident, quote};
 
 use super::float::Float;
-use super::model::field_type;
-use crate::limits::{self, Refusal, RefusalFields};
+use super::model::{field_type, nested};
+use crate::limits::{self, RefusalFields};
 use crate::model::Model;
 use crate::numbers::{Block, Numbers};
 
@@ -39,7 +39,8 @@ pub(super) fn thresholds() -> TokenStream {
 }
 
 /// A model's two plain structs, generic over the float type, from its
-/// description.
+/// description; each with its numbers as one flat array in field order
+/// (`eval.md`'s order), for logging, a foreign caller or a test harness.
 pub(super) fn structs<M: Model>() -> TokenStream {
     let one = |name: Ident, doc: &str, blocks: Vec<Block>| {
         let doc = super::doc(doc.trim_end());
@@ -52,11 +53,47 @@ pub(super) fn structs<M: Model>() -> TokenStream {
                 pub #key: #ty,
             }
         });
+        let len: usize = blocks.iter().map(Block::len).sum();
+        let len = Literal::usize_unsuffixed(len);
+        // One name per number, in order, and the fields filled from them.
+        let mut k = 0;
+        let mut names = Vec::new();
+        let filled: Vec<TokenStream> = blocks
+            .iter()
+            .map(|block| {
+                let key = format_ident!("{}", block.key);
+                let mut items = (0..block.len()).map(|_| {
+                    let name = format_ident!("n{k}");
+                    k += 1;
+                    names.push(name.clone());
+                    quote!(#name)
+                });
+                let value = nested(&block.shape, &mut items);
+                quote!(#key: #value)
+            })
+            .collect();
         quote! {
             #doc
             #[derive(Clone, Copy, Debug, Default, PartialEq)]
             pub struct #name<T> {
                 #(#fields)*
+            }
+
+            impl<T: Copy> #name<T> {
+                /// How many numbers it holds.
+                pub const LEN: usize = #len;
+
+                /// It from its numbers in field order.
+                pub fn from_array(numbers: [T; #len]) -> Self {
+                    let [#(#names),*] = numbers;
+                    #name { #(#filled),* }
+                }
+
+                /// Its numbers in field order.
+                pub fn to_array(&self) -> [T; #len] {
+                    let #name { #(#filled),* } = *self;
+                    [#(#names),*]
+                }
             }
         }
     };
@@ -73,18 +110,12 @@ pub(super) fn structs<M: Model>() -> TokenStream {
     quote!(#input #output)
 }
 
-/// The error enum of the refusals `used` (and the two every function
-/// makes), in [`limits::REFUSALS`]' order, and its `Display` (legs counted
-/// from 1 there, as in the geometry file; `leg` itself is 0-based).
-pub(super) fn error(used: &[&Refusal]) -> TokenStream {
-    let refusals: Vec<&Refusal> = limits::REFUSALS
-        .iter()
-        .filter(|r| {
-            r.variant == "NonFiniteInput"
-                || r.variant == "NonFiniteResult"
-                || used.iter().any(|u| u.variant == r.variant)
-        })
-        .collect();
+/// The error enum, every one of [`limits::REFUSALS`] in its order (the
+/// same enum in every generated module, whatever its legs and models), and
+/// its `Display` (legs counted from 1 there, as in the geometry file; `leg`
+/// itself is 0-based).
+pub(super) fn error() -> TokenStream {
+    let refusals = &limits::REFUSALS;
     let variants = refusals.iter().map(|r| {
         let variant = format_ident!("{}", r.variant);
         let doc = format!(" {}", r.doc);
@@ -113,14 +144,15 @@ pub(super) fn error(used: &[&Refusal]) -> TokenStream {
                     Error::#variant { legs } => {
                         let count = legs.iter().filter(|&&out| out).count();
                         f.write_str(if count == 1 { "leg" } else { "legs" })?;
-                        let mut first = true;
-                        for (leg, &out) in legs.iter().enumerate() {
-                            if out {
-                                let separator = if first { " " } else { ", " };
+                        let mut separator = " ";
+                        legs.iter()
+                            .enumerate()
+                            .filter(|&(_, &out)| out)
+                            .try_for_each(|(leg, _)| {
                                 write!(f, "{separator}{}", leg + 1)?;
-                                first = false;
-                            }
-                        }
+                                separator = ", ";
+                                Ok(())
+                            })?;
                         f.write_str(if count == 1 { #one } else { #many })
                     }
                 }

@@ -38,7 +38,6 @@ use quote::{format_ident, quote};
 
 use crate::expand::{self, Expanded};
 use crate::geometry::Geometry;
-use crate::limits::{Check, Refusal};
 use crate::model::{Ddm, Idm, Model};
 use crate::symbolic::{Dag, Node, OpCounts, Rules};
 use float::Float;
@@ -181,12 +180,7 @@ impl<'g> Module<'g> {
         });
         let thresholds = items::thresholds();
         let structs = self.models.iter().map(|m| &m.structs);
-        let used: Vec<&Refusal> = self
-            .models
-            .iter()
-            .flat_map(|m| m.expanded.checks.iter().map(Check::refusal))
-            .collect();
-        let error = items::error(&used);
+        let error = items::error();
         let uses_sign = self.models.iter().any(|m| uses_sign(&m.expanded.dag));
         let mut functions = TokenStream::new();
         for &float in options.precision.floats() {

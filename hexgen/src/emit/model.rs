@@ -95,7 +95,7 @@ fn ident(name: &str) -> Ident {
 }
 
 /// The array of `shape` (nested, outermost first) filled from `items`.
-fn nested(shape: &[usize], items: &mut dyn Iterator<Item = TokenStream>) -> TokenStream {
+pub(super) fn nested(shape: &[usize], items: &mut dyn Iterator<Item = TokenStream>) -> TokenStream {
     match shape.split_first() {
         None => items
             .next()

@@ -5,6 +5,7 @@ use hexgen::{Engine, Geometry, ModelError};
 
 use super::Worst;
 use crate::flat;
+use crate::generated::Refusal;
 
 /// `engine` against `oracle` on `count` random states: the IDM's forces,
 /// spherical forces and joint positions, velocities and accelerations, then
@@ -81,19 +82,10 @@ pub fn agree(
     worst
 }
 
-/// Which refusal, without its measured numbers (they may differ in the last bits).
-fn refusal(
-    result: Result<(), ModelError>,
-) -> Option<(std::mem::Discriminant<ModelError>, Option<usize>)> {
-    result.err().map(|e| {
-        let leg = match e {
-            ModelError::OutOfStroke { leg, .. } | ModelError::UJointSingular { leg, .. } => {
-                Some(leg)
-            }
-            _ => None,
-        };
-        (std::mem::discriminant(&e), leg)
-    })
+/// Which refusal, without its measured numbers (they may differ in the last
+/// bits); a rotation refusal as `None` inside.
+fn refusal(result: Result<(), ModelError>) -> Option<Option<Refusal>> {
+    result.err().map(|e| Refusal::of(&e))
 }
 
 /// On `count` states from `geometry`'s workspace box blown up `scale` times

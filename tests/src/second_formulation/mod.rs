@@ -41,10 +41,10 @@ mod velocity;
 pub use leg_chain::{partials, placement};
 pub use velocity::{BodyVelocity, LegVelocity, Pose, Twist, Velocities, along_curve, velocities};
 
-use hexgen::model::{Checks, Kind};
 use hexgen::state::{
     DdmInput, DdmOutput, IdmInput, IdmOutput, PlatformAcceleration, PlatformState,
 };
+use hexgen::limits::{Check, Coordinate};
 use hexgen::{Engine, Geometry, ModelError, limits};
 use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 
@@ -114,13 +114,26 @@ impl SecondFormulation {
         })
     }
 
-    fn checks(&self, config: &Configuration, conditioning: f64) -> Checks<f64> {
+    /// Every engine's checks, in [`limits::verdict`]'s terms: each leg's
+    /// length and U-joint sine, then the model's `conditioning`.
+    fn verdict(
+        &self,
+        config: &Configuration,
+        conditioning: (Check, f64),
+    ) -> Result<(), ModelError> {
         let at_pose = velocities(&self.geometry, &config.pose, &config.twist);
-        Checks {
-            leg_lengths: at_pose.legs.map(|l| l.positions[2]),
-            u_joint_sines: at_pose.legs.map(|l| l.u_joint_sine),
-            conditioning,
+        let mut checks = Vec::new();
+        for (leg, (spec, at)) in self.geometry.legs.iter().zip(&at_pose.legs).enumerate() {
+            let stroke = Check::Stroke {
+                leg,
+                stroke: spec.actuator.stroke,
+                coordinate: Coordinate::Length,
+            };
+            checks.push((stroke, at.positions[2]));
+            checks.push((Check::UJoint { leg }, at.u_joint_sine));
         }
+        checks.push(conditioning);
+        limits::verdict(&checks)
     }
 
     /// The motion at acceleration `ẍ = [a; α]`, its efforts, and `Q`.
@@ -195,8 +208,7 @@ impl Engine for SecondFormulation {
         )?;
         let columns = std::array::from_fn(|i| std::array::from_fn(|k| config.jacobian[(i, k)]));
         let rcond = limits::platform_rcond(&columns);
-        self.checks(&config, rcond)
-            .verdict(&self.geometry, Kind::Idm)?;
+        self.verdict(&config, (Check::Platform, rcond))?;
 
         let a = &input.accel;
         let accel = [
@@ -245,8 +257,7 @@ impl Engine for SecondFormulation {
             .cholesky()
             .map(|c| c.l().diagonal().map(|d| d * d).min() / largest)
             .unwrap_or(0.0);
-        self.checks(&config, pivot)
-            .verdict(&self.geometry, Kind::Ddm)?;
+        self.verdict(&config, (Check::MassMatrix, pivot))?;
 
         let tau = Vector6::from_column_slice(&input.forces);
         let rhs = config.jacobian.transpose() * tau - offset;

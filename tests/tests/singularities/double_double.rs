@@ -171,6 +171,16 @@ impl Scalar for DoubleDouble {
         let cosine = ((one - self) * (one + self)).sqrt();
         self.atan2(cosine)
     }
+
+    // The walks' legs have no trigonometry in their dynamics: f64 accuracy
+    // is as good as atan2's above.
+    fn sin(self) -> Self {
+        self.to_f64().sin().into()
+    }
+
+    fn cos(self) -> Self {
+        self.to_f64().cos().into()
+    }
 }
 
 #[cfg(test)]

@@ -4,7 +4,8 @@
 //! refuse.
 
 use hexgen::Geometry;
-use hexgen::model::{self, Checks, DdmIn, IdmIn, Motion, Scalar};
+use hexgen::limits::{self, Check};
+use hexgen::model::{self, Scalar};
 use hexgen::state::{
     DdmInput, DdmOutput, IdmInput, IdmOutput, PlatformAcceleration, PlatformState,
 };
@@ -43,12 +44,82 @@ fn back<N: Number, const K: usize>(x: [N; K]) -> [f64; K] {
     x.map(N::to_f64)
 }
 
-fn back_rows<N: Number, const K: usize>(x: [[N; 3]; K]) -> [[f64; 3]; K] {
-    x.map(back)
+/// An input struct over `N`, from one over f64.
+fn lift<N: Number + Copy, I>(input: &I) -> I::Over<N>
+where
+    I: Lift,
+{
+    I::lift(input)
 }
 
-fn motion<N: Number>(state: &PlatformState) -> Motion<N> {
-    Motion {
+/// The models' checks with their measures, and the ones the walks watch.
+#[derive(Clone, Debug)]
+pub struct Checks {
+    pub list: Vec<(Check, f64)>,
+    /// The platform's rcond (IDM) or the mass matrix's pivot ratio (DDM).
+    pub conditioning: f64,
+    /// `|s × u|` per leg.
+    pub u_joint_sines: [f64; 6],
+}
+
+impl Checks {
+    fn new<N: Number>(list: Vec<(Check, N)>) -> Self {
+        let list: Vec<(Check, f64)> = list.into_iter().map(|(c, x)| (c, x.to_f64())).collect();
+        let conditioning = list
+            .iter()
+            .find(|(c, _)| matches!(c, Check::Platform | Check::MassMatrix))
+            .map(|&(_, x)| x)
+            .expect("a platform or mass matrix check");
+        let mut u_joint_sines = [f64::NAN; 6];
+        for &(check, x) in &list {
+            if let Check::UJoint { leg } = check {
+                u_joint_sines[leg] = x;
+            }
+        }
+        Checks {
+            list,
+            conditioning,
+            u_joint_sines,
+        }
+    }
+
+    /// What every engine must answer, from these measures.
+    pub fn verdict(&self) -> Result<(), hexgen::ModelError> {
+        limits::verdict(&self.list)
+    }
+}
+
+/// The state types over another number type.
+trait Lift {
+    type Over<N: Copy>;
+    fn lift<N: Number + Copy>(&self) -> Self::Over<N>;
+}
+
+impl Lift for IdmInput {
+    type Over<N: Copy> = IdmInput<N>;
+    fn lift<N: Number + Copy>(&self) -> IdmInput<N> {
+        IdmInput {
+            state: state(&self.state),
+            accel: PlatformAcceleration {
+                acceleration: into(self.accel.acceleration),
+                angular_acceleration: into(self.accel.angular_acceleration),
+            },
+        }
+    }
+}
+
+impl Lift for DdmInput {
+    type Over<N: Copy> = DdmInput<N>;
+    fn lift<N: Number + Copy>(&self) -> DdmInput<N> {
+        DdmInput {
+            state: state(&self.state),
+            forces: into(self.forces),
+        }
+    }
+}
+
+fn state<N: Number>(state: &PlatformState) -> PlatformState<N> {
+    PlatformState {
         position: into(state.position),
         rotation: state.rotation.map(into),
         velocity: into(state.velocity),
@@ -56,49 +127,30 @@ fn motion<N: Number>(state: &PlatformState) -> Motion<N> {
     }
 }
 
-fn checks<N: Number>(checks: Checks<N>) -> Checks<f64> {
-    Checks {
-        leg_lengths: back(checks.leg_lengths),
-        u_joint_sines: back(checks.u_joint_sines),
-        conditioning: checks.conditioning.to_f64(),
-    }
-}
-
 /// The IDM's answer and checks (`conditioning` is the platform's rcond).
-pub fn idm<N: Number>(geometry: &Geometry, input: &IdmInput) -> (IdmOutput, Checks<f64>) {
-    let out = model::idm(
-        geometry,
-        &IdmIn::<N> {
-            motion: motion(&input.state),
-            acceleration: into(input.accel.acceleration),
-            angular_acceleration: into(input.accel.angular_acceleration),
-        },
-    );
-    let answer = IdmOutput {
+pub fn idm<N: Number + Copy>(geometry: &Geometry, input: &IdmInput) -> (IdmOutput, Checks) {
+    let answer = model::idm(geometry, &lift::<N, _>(input));
+    let out = answer.output;
+    let output = IdmOutput {
         forces: back(out.forces),
-        joint_positions: back_rows(out.joint_positions),
-        joint_velocities: back_rows(out.joint_velocities),
-        joint_accelerations: back_rows(out.joint_accelerations),
-        spherical_forces: back_rows(out.spherical_forces),
+        joint_positions: out.joint_positions.map(back),
+        joint_velocities: out.joint_velocities.map(back),
+        joint_accelerations: out.joint_accelerations.map(back),
+        spherical_forces: out.spherical_forces.map(back),
     };
-    (answer, checks(out.checks))
+    (output, Checks::new(answer.checks))
 }
 
 /// The DDM's answer and checks (`conditioning` is its pivot ratio).
-pub fn ddm<N: Number>(geometry: &Geometry, input: &DdmInput) -> (DdmOutput, Checks<f64>) {
-    let out = model::ddm(
-        geometry,
-        &DdmIn::<N> {
-            motion: motion(&input.state),
-            forces: into(input.forces),
-        },
-    );
-    let answer = DdmOutput {
+pub fn ddm<N: Number + Copy>(geometry: &Geometry, input: &DdmInput) -> (DdmOutput, Checks) {
+    let answer = model::ddm(geometry, &lift::<N, _>(input));
+    let out = answer.output;
+    let output = DdmOutput {
         accel: PlatformAcceleration {
-            acceleration: back(out.acceleration),
-            angular_acceleration: back(out.angular_acceleration),
+            acceleration: back(out.accel.acceleration),
+            angular_acceleration: back(out.accel.angular_acceleration),
         },
-        joint_accelerations: back_rows(out.joint_accelerations),
+        joint_accelerations: out.joint_accelerations.map(back),
     };
-    (answer, checks(out.checks))
+    (output, Checks::new(answer.checks))
 }

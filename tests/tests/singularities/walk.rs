@@ -4,7 +4,7 @@
 use std::fmt::Write as _;
 
 use hexgen::Geometry;
-use hexgen::model::{Checks, Kind};
+use crate::truth::Checks;
 use hexgen::state::{DdmInput, DdmOutput, IdmInput, IdmOutput};
 
 use crate::double_double::DoubleDouble;
@@ -24,10 +24,10 @@ pub const C: f64 = 64.0;
 /// The exact answers at one step of a walk.
 pub struct Exact {
     pub idm: IdmOutput,
-    pub idm_checks: Checks<f64>,
+    pub idm_checks: Checks,
     /// The DDM's answer for the walk's moderate forces.
     pub ddm: DdmOutput,
-    pub ddm_checks: Checks<f64>,
+    pub ddm_checks: Checks,
 }
 
 impl Exact {
@@ -51,14 +51,14 @@ impl Exact {
     }
 
     /// What every engine must say, from the exact checks.
-    pub fn expected(&self, geometry: &Geometry) -> (Status, Status) {
+    pub fn expected(&self) -> (Status, Status) {
         let status = |r: Result<(), hexgen::ModelError>| match r {
             Ok(()) => Status::Answered,
             Err(e) => Status::from(&e),
         };
         (
-            status(self.idm_checks.verdict(geometry, Kind::Idm)),
-            status(self.ddm_checks.verdict(geometry, Kind::Ddm)),
+            status(self.idm_checks.verdict()),
+            status(self.ddm_checks.verdict()),
         )
     }
 
@@ -339,7 +339,7 @@ impl Walk {
             let (_, engines) = built.as_ref().expect("built");
             names = engines.iter().map(|e| e.name).collect();
             seen.resize_with(engines.len(), Vec::new);
-            let (idm_expected, ddm_expected) = exact.expected(&step.geometry);
+            let (idm_expected, ddm_expected) = exact.expected();
             for (engine, record) in engines.iter().zip(&mut seen) {
                 let at = format!("{} at distance {:e}", engine.name, step.distance);
                 let seen = observe(engine.subject.as_ref(), &step.input, self.forces, exact);
@@ -408,7 +408,7 @@ impl Walk {
         let unchecked = self.unchecked(exact);
         let show = |e: Option<f64>| e.map_or("-".to_string(), |e| format!("{e:.1e}"));
         for (k, (step, exact)) in self.steps.iter().zip(exact).enumerate() {
-            let (idm, ddm) = exact.expected(&step.geometry);
+            let (idm, ddm) = exact.expected();
             let model = &unchecked[k];
             let _ = write!(
                 table,
