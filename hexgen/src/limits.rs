@@ -39,10 +39,14 @@ pub mod f32 {
     pub const PLATFORM_MIN_RCOND: f64 = 1e-4;
     /// [`super::DDM_MIN_PIVOT`] for f32.
     pub const DDM_MIN_PIVOT: f64 = 1e-3;
+    /// [`super::ROTATION_TOLERANCE`] for f32: a rotation computed in f32
+    /// (from roll, pitch and yaw, say) is orthonormal to about 1e-7.
+    pub const ROTATION_TOLERANCE: f64 = 1e-5;
 }
 
 /// A rotation is refused when `max |RᵀR − I| >` this, or when `det R < 0`
-/// (`eval.md`). The generated functions trust their caller on this.
+/// (`eval.md`). The generated model functions trust their caller on this;
+/// the generated `check_rotation` is there for the caller to run.
 pub const ROTATION_TOLERANCE: f64 = 1e-9;
 
 /// A threshold as the generated code names it: its constant, its values
@@ -183,11 +187,18 @@ pub enum RefusalFields {
 }
 
 /// Every refusal, in the order generated code declares (and checks) them.
-pub const REFUSALS: [Refusal; 6] = [
+pub const REFUSALS: [Refusal; 7] = [
     Refusal {
         variant: "NonFiniteInput",
         doc: "An input number is NaN or infinite.",
         message: "non-finite number in the input",
+        plural: "",
+        fields: RefusalFields::None,
+    },
+    Refusal {
+        variant: "NotARotation",
+        doc: "The rotation is not a proper rotation (`max |RᵀR − I|` above [`ROTATION_TOLERANCE`], or `det R < 0`). Only `check_rotation` reports it: the models trust their caller.",
+        message: "the rotation is not a rotation",
         plural: "",
         fields: RefusalFields::None,
     },
@@ -232,18 +243,21 @@ impl Check {
     /// The refusal a failure of this check is.
     pub fn refusal(&self) -> &'static Refusal {
         match self {
-            Check::Stroke { .. } => &REFUSALS[1],
-            Check::UJoint { .. } => &REFUSALS[2],
-            Check::Platform => &REFUSALS[3],
-            Check::MassMatrix => &REFUSALS[4],
+            Check::Stroke { .. } => &REFUSALS[2],
+            Check::UJoint { .. } => &REFUSALS[3],
+            Check::Platform => &REFUSALS[4],
+            Check::MassMatrix => &REFUSALS[5],
         }
     }
 }
 
+/// Checks with their measures, in the order they are made.
+pub type Ordered<'a, T> = Vec<&'a (Check, T)>;
+
 /// The order every engine checks in: every stroke first (one error names
 /// every leg out of its stroke), then the other checks in the order the
 /// model listed them. Generated code runs the same two groups.
-pub fn in_order<T>(checks: &[(Check, T)]) -> (Vec<&(Check, T)>, Vec<&(Check, T)>) {
+pub fn in_order<T>(checks: &[(Check, T)]) -> (Ordered<'_, T>, Ordered<'_, T>) {
     checks
         .iter()
         .partition(|(check, _)| matches!(check, Check::Stroke { .. }))
@@ -272,7 +286,10 @@ pub fn verdict(checks: &[(Check, f64)]) -> Result<(), ModelError> {
     if !out.is_empty() {
         return Err(ModelError::OutOfStroke { legs: out });
     }
-    match others.into_iter().find(|(check, value)| !check.passes(*value)) {
+    match others
+        .into_iter()
+        .find(|(check, value)| !check.passes(*value))
+    {
         Some(&(check, value)) => Err(check.error(value)),
         None => Ok(()),
     }
@@ -389,13 +406,19 @@ pub fn check_rotation(rotation: &[[f64; 3]; 3]) -> Result<(), ModelError> {
         for j in 0..3 {
             let rtr: f64 = (0..3).map(|k| r[k][i] * r[k][j]).sum();
             let identity = if i == j { 1.0 } else { 0.0 };
-            deviation = deviation.max((rtr - identity).abs());
+            let d = (rtr - identity).abs();
+            // Not `f64::max`, which would drop a NaN.
+            if d.is_nan() || d > deviation {
+                deviation = if deviation.is_nan() { deviation } else { d };
+            }
         }
     }
     let determinant = r[0][0] * (r[1][1] * r[2][2] - r[1][2] * r[2][1])
         - r[0][1] * (r[1][0] * r[2][2] - r[1][2] * r[2][0])
         + r[0][2] * (r[1][0] * r[2][1] - r[1][1] * r[2][0]);
-    if deviation > ROTATION_TOLERANCE || determinant < 0.0 || deviation.is_nan() {
+    // Written so that a NaN fails.
+    let proper = deviation <= ROTATION_TOLERANCE && determinant >= 0.0;
+    if !proper {
         return Err(ModelError::NotARotation {
             deviation,
             determinant,
@@ -445,5 +468,14 @@ mod tests {
             check_rotation(&stretch),
             Err(ModelError::NotARotation { .. })
         ));
+        // A NaN anywhere is refused, wherever it sits among the entries.
+        for k in 0..9 {
+            let mut nan = identity;
+            nan[k / 3][k % 3] = f64::NAN;
+            assert!(
+                matches!(check_rotation(&nan), Err(ModelError::NotARotation { .. })),
+                "NaN at {k}"
+            );
+        }
     }
 }

@@ -292,7 +292,10 @@ mod tests {
         assert_eq!(numbers, [1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0]);
         assert_eq!(Outer::from_numbers(numbers.clone()), Some(outer));
         assert_eq!(Outer::<f64>::from_numbers(numbers[..8].to_vec()), None);
-        assert_eq!(Outer::<f64>::from_numbers([numbers, vec![0.0]].concat()), None);
+        assert_eq!(
+            Outer::<f64>::from_numbers([numbers, vec![0.0]].concat()),
+            None
+        );
         let layout = Outer::<usize>::layout();
         assert_eq!(layout.rows[1], [5, 6, 7]);
         assert_eq!(layout.one, 8);
@@ -306,7 +309,12 @@ mod tests {
             one: 9.0,
         };
         let json = serde_json::to_value(outer).unwrap();
-        let keys: Vec<&str> = json.as_object().unwrap().keys().map(String::as_str).collect();
+        let keys: Vec<&str> = json
+            .as_object()
+            .unwrap()
+            .keys()
+            .map(String::as_str)
+            .collect();
         let blocks: Vec<&str> = Outer::<f64>::block_list().iter().map(|b| b.key).collect();
         let (mut keys, mut blocks) = (keys, blocks);
         keys.sort_unstable();

@@ -1,12 +1,12 @@
 //! The platform's motion and the models' answers, with the names and
 //! meanings of `eval.md` (all vectors in the base frame F0).
 
-use rand::{RngExt, SeedableRng};
-use rand_chacha::ChaCha8Rng;
 use crate::geometry::Geometry;
 use crate::limits::ModelError;
 use crate::numbers;
 use crate::numbers::Numbers;
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
 
 numbers! {
     /// Pose and twist of the platform: what both models take.

@@ -78,8 +78,14 @@ fn output_file_and_math_std() {
         )),
         "{stderr}"
     );
-    let idm = format!("idm  {:>5} operations per call", cost.of("idm").unwrap().operations());
-    let ddm = format!("ddm  {:>5} operations per call", cost.of("ddm").unwrap().operations());
+    let idm = format!(
+        "idm  {:>5} operations per call",
+        cost.of("idm").unwrap().operations()
+    );
+    let ddm = format!(
+        "ddm  {:>5} operations per call",
+        cost.of("ddm").unwrap().operations()
+    );
     assert!(stderr.contains(&idm) && stderr.contains(&ddm), "{stderr}");
     std::fs::remove_dir_all(&dir).expect("cleaned up");
 }

@@ -19,6 +19,7 @@ use hexgen::{Engine, Geometry};
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Refusal {
     NonFiniteInput,
+    NotARotation,
     /// Which legs are out, in leg order.
     OutOfStroke([bool; 6]),
     UJointSingular(usize),
@@ -29,10 +30,10 @@ pub enum Refusal {
 
 impl Refusal {
     /// The refusal a [`ModelError`] is, for comparing engines.
-    pub fn of(error: &ModelError) -> Option<Refusal> {
-        Some(match error {
+    pub fn of(error: &ModelError) -> Refusal {
+        match error {
             ModelError::NonFinite { .. } => Refusal::NonFiniteInput,
-            ModelError::NotARotation { .. } => return None,
+            ModelError::NotARotation { .. } => Refusal::NotARotation,
             ModelError::OutOfStroke { legs } => {
                 let mut out = [false; 6];
                 for miss in legs {
@@ -44,7 +45,7 @@ impl Refusal {
             ModelError::PlatformSingular { .. } => Refusal::PlatformSingular,
             ModelError::MassMatrixSingular => Refusal::MassMatrixSingular,
             ModelError::NonFiniteResult => Refusal::NonFiniteResult,
-        })
+        }
     }
 }
 
@@ -122,7 +123,7 @@ pub fn engine_answer<M: Model, G: Generated + ?Sized>(
             let answer = M::equations(generated.geometry(), input);
             let checks: Vec<(Check, f64)> = answer.checks;
             match limits::verdict(&checks) {
-                Err(error) if Refusal::of(&error) == Some(refusal) => error,
+                Err(error) if Refusal::of(&error) == refusal => error,
                 // The symbolic model over f64 passes where the code refused:
                 // the kind is the code's, the numbers unknown.
                 _ => unknown_numbers(refusal),
@@ -135,6 +136,10 @@ pub fn engine_answer<M: Model, G: Generated + ?Sized>(
 fn unknown_numbers(refusal: Refusal) -> ModelError {
     match refusal {
         Refusal::NonFiniteInput => ModelError::NonFinite { what: "input" },
+        Refusal::NotARotation => ModelError::NotARotation {
+            deviation: f64::NAN,
+            determinant: f64::NAN,
+        },
         Refusal::OutOfStroke(_) => ModelError::OutOfStroke { legs: Vec::new() },
         Refusal::UJointSingular(leg) => ModelError::UJointSingular {
             leg,
@@ -166,6 +171,7 @@ macro_rules! adapter {
                 use $crate::generated::Refusal;
                 match error {
                     Error::NonFiniteInput => Refusal::NonFiniteInput,
+                    Error::NotARotation => Refusal::NotARotation,
                     Error::OutOfStroke { legs } => Refusal::OutOfStroke(legs),
                     Error::UJointSingular { leg } => Refusal::UJointSingular(leg),
                     Error::PlatformSingular => Refusal::PlatformSingular,

@@ -52,7 +52,7 @@ impl Graph {
             .collect();
         match limits::verdict(&checks) {
             Ok(()) => Ok(outputs.to_vec()),
-            Err(error) => Err(Refusal::of(&error).expect("not a rotation refusal")),
+            Err(error) => Err(Refusal::of(&error)),
         }
     }
 }

@@ -340,13 +340,15 @@ fn f32_functions_refuse_what_f64_refuses_up_to_rounding_at_the_threshold() {
             let near = |x: f64, limit: f64| (x - limit).abs() <= idm_depth * U * limit.abs();
             // f32 has thresholds of its own, above the f64 ones.
             let between = |x: f64, f64_limit: f64, f32_limit: f64| f64_limit <= x && x < f32_limit;
-            let explained = checks.iter().any(|&(check, x)| match (check, check.threshold()) {
-                (limits::Check::Stroke { stroke, .. }, _) => {
-                    near(x, stroke[0]) || near(x, stroke[1])
-                }
-                (_, Some(threshold)) => between(x, threshold.f64, threshold.f32),
-                (_, None) => false,
-            });
+            let explained = checks
+                .iter()
+                .any(|&(check, x)| match (check, check.threshold()) {
+                    (limits::Check::Stroke { stroke, .. }, _) => {
+                        near(x, stroke[0]) || near(x, stroke[1])
+                    }
+                    (_, Some(threshold)) => between(x, threshold.f64, threshold.f32),
+                    (_, None) => false,
+                });
             assert!(
                 explained,
                 "{name} wide #{k}: f64 {f64_verdict:?} vs f32 {f32_verdict:?}, no leg length at a stroke bound, no check between the f64 and f32 thresholds: {checks:?}"

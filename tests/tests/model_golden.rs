@@ -191,7 +191,10 @@ fn checks_pass_on_every_golden_state_and_measure_what_limits_defines() {
             let checks = model::ddm(&geometry, &input).checks;
             assert_eq!(limits::verdict(&checks), Ok(()));
             let pivot = measure(&checks, |c| *c == Check::MassMatrix);
-            assert!(pivot.len() == 1 && pivot[0] > 0.0 && pivot[0] <= 1.0, "{pivot:?}");
+            assert!(
+                pivot.len() == 1 && pivot[0] > 0.0 && pivot[0] <= 1.0,
+                "{pivot:?}"
+            );
         }
     }
 }

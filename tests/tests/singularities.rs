@@ -231,14 +231,12 @@ fn assert_crosses_once(walk: &Walk, threshold: f64, measure: impl Fn(&Exact) -> 
 fn toward_the_platform_torsion_singularity() {
     let walk = platform_walk();
     assert_crosses_once(&walk, PLATFORM_MIN_RCOND, |e| e.idm_checks.conditioning);
-    let report = walk.check(&|g| f64_engines(g, Some(generated("sample-wide-stroke", Precision::F64))));
+    let report =
+        walk.check(&|g| f64_engines(g, Some(generated("sample-wide-stroke", Precision::F64))));
     println!("platform walk (distance: yaw to go, rad)\n{}", report.table);
     // The DDM has no platform singularity: it answers at every step.
     let exact = walk.exact();
-    assert_eq!(
-        exact.last().unwrap().expected().1,
-        Status::Answered
-    );
+    assert_eq!(exact.last().unwrap().expected().1, Status::Answered);
     // PLATFORM_MIN_RCOND refuses before the numbers go bad (the round trip
     // aside: docs/guarantees.md).
     for (what, worst) in [("IDM", report.idm), ("DDM", report.ddm)] {
@@ -253,7 +251,8 @@ fn toward_the_platform_torsion_singularity() {
 fn toward_a_u_joint_singularity() {
     let walk = u_joint_walk();
     assert_crosses_once(&walk, U_JOINT_MIN_SINE, Exact::sine);
-    let report = walk.check(&|g| f64_engines(g, Some(generated("sample-aligned-u-axis", Precision::F64))));
+    let report =
+        walk.check(&|g| f64_engines(g, Some(generated("sample-aligned-u-axis", Precision::F64))));
     println!(
         "U-joint walk (distance: platform offset across s, m)\n{}",
         report.table
@@ -356,12 +355,9 @@ fn the_f32_code_refuses_a_singular_platform() {
             let singular = Status::Refused(Refusal::PlatformSingular);
             if exact.expected().0 == singular {
                 assert_eq!(
-                    seen.idm,
-                    singular,
+                    seen.idm, singular,
                     "{} at distance {:e}: idm_f32 answered, relative error {:?}",
-                    step.geometry.name,
-                    step.distance,
-                    seen.idm_error
+                    step.geometry.name, step.distance, seen.idm_error
                 );
             }
         }

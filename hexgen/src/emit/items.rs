@@ -35,7 +35,20 @@ pub(super) fn thresholds() -> TokenStream {
             pub const #name: f32 = #value;
         }
     });
-    quote!(#(#f64s)* #(#f32s)*)
+    let (rotation, rotation_f32) = (
+        Float::F64.literal(limits::ROTATION_TOLERANCE, false).0,
+        Float::F32.literal(limits::f32::ROTATION_TOLERANCE, false).0,
+    );
+    quote! {
+        #(#f64s)*
+        /// `check_rotation` refuses a rotation with an entry of `RᵀR − I`
+        /// above this (`hexgen::limits::ROTATION_TOLERANCE`).
+        pub const ROTATION_TOLERANCE: f64 = #rotation;
+        #(#f32s)*
+        /// [`ROTATION_TOLERANCE`] for `check_rotation_f32`
+        /// (`hexgen::limits::f32::ROTATION_TOLERANCE`).
+        pub const ROTATION_TOLERANCE_F32: f32 = #rotation_f32;
+    }
 }
 
 /// A model's two plain structs, generic over the float type, from its

@@ -28,6 +28,7 @@ mod items;
 mod lower;
 mod model;
 mod name;
+mod pose;
 
 pub use name::module_name;
 
@@ -179,6 +180,7 @@ impl<'g> Module<'g> {
             )
         });
         let thresholds = items::thresholds();
+        let home = pose::home(geometry);
         let structs = self.models.iter().map(|m| &m.structs);
         let error = items::error();
         let uses_sign = self.models.iter().any(|m| uses_sign(&m.expanded.dag));
@@ -187,6 +189,7 @@ impl<'g> Module<'g> {
             for m in &self.models {
                 functions.extend((m.function)(geometry, &m.expanded, float, options.math));
             }
+            functions.extend(pose::helpers(float, options.math));
             if uses_sign {
                 functions.extend(items::sign(float));
             }
@@ -196,6 +199,7 @@ impl<'g> Module<'g> {
             pub mod #name {
                 #track
                 #thresholds
+                #home
                 #(#structs)*
                 #error
                 #functions
@@ -285,7 +289,13 @@ fn module_doc(geometry: &Geometry, options: &Options, cost: &Cost) -> String {
          generate again.\n\n \
          Straight-line code with the geometry's numbers folded in (customized\n \
          symbolic Khalil-Guegan models): no loop, no allocation, no panic.\n \
-         {math}\n{costs}",
+         {math}\n\n \
+         Each model checks, in the order of [`Error`]: every input finite, every\n \
+         leg within its stroke, each leg away from its singularities, the\n \
+         platform (IDM) or the mass matrix (DDM) well conditioned, and a finite\n \
+         result. It does not check that `rotation` is a rotation: run\n \
+         [`check_rotation`] on one that comes from outside ([`rotation_from_rpy`]\n \
+         builds one; [`HOME_POSITION`] and [`HOME_ROTATION`] are the home pose).\n{costs}",
         name = geometry.name,
         version = env!("CARGO_PKG_VERSION"),
     )

@@ -37,7 +37,12 @@ impl Compiled {
         let mut values = vec![0.0; program.output_count()];
         program.run(&input.to_numbers(), &mut values);
         let measures = &values[self.outputs..];
-        let checks: Vec<(Check, f64)> = self.checks.iter().copied().zip(measures.iter().copied()).collect();
+        let checks: Vec<(Check, f64)> = self
+            .checks
+            .iter()
+            .copied()
+            .zip(measures.iter().copied())
+            .collect();
         limits::verdict(&checks)?;
         let output = M::Output::<f64>::from_numbers(values[..self.outputs].iter().copied())
             .unwrap_or_else(|| unreachable!("one graph output per number"));

@@ -17,8 +17,7 @@ pub struct Ddm;
 impl Model for Ddm {
     const NAME: &'static str = "ddm";
     const TYPES: &'static str = "Ddm";
-    const SUMMARY: &'static str =
-        "The direct dynamic model: the platform's and the joints' accelerations for given actuator forces.";
+    const SUMMARY: &'static str = "The direct dynamic model: the platform's and the joints' accelerations for given actuator forces.";
     type Input<T: Number> = DdmInput<T>;
     type Output<T: Number> = DdmOutput<T>;
 

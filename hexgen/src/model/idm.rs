@@ -17,8 +17,7 @@ pub struct Idm;
 impl Model for Idm {
     const NAME: &'static str = "idm";
     const TYPES: &'static str = "Idm";
-    const SUMMARY: &'static str =
-        "The inverse dynamic model: the actuator forces, joint motion and S-joint forces for a platform motion.";
+    const SUMMARY: &'static str = "The inverse dynamic model: the actuator forces, joint motion and S-joint forces for a platform motion.";
     type Input<T: Number> = IdmInput<T>;
     type Output<T: Number> = IdmOutput<T>;
 

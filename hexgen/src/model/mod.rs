@@ -25,11 +25,11 @@ pub use idm::{Idm, idm};
 pub use leg::Leg;
 pub use robot::Robot;
 
-pub use crate::scalar::Scalar;
 use crate::engine::Engine;
 use crate::geometry::Geometry;
 use crate::limits::{Check, ModelError};
 use crate::numbers::{Number, Numbers};
+pub use crate::scalar::Scalar;
 
 /// What a model computes, over `S`, and the checks that decide whether its
 /// numbers may be trusted (with their measures, in the model's order).
@@ -58,10 +58,7 @@ pub trait Model: 'static {
     type Output<T: Number>: Numbers<T> + Copy;
 
     /// What `engine` answers for this model at `input`.
-    fn on(
-        engine: &dyn Engine,
-        input: &Self::Input<f64>,
-    ) -> Result<Self::Output<f64>, ModelError>;
+    fn on(engine: &dyn Engine, input: &Self::Input<f64>) -> Result<Self::Output<f64>, ModelError>;
 
     /// The equations of `geometry` at `input`.
     fn equations<S: Scalar + Number>(

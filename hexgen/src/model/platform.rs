@@ -5,10 +5,10 @@
 //! `F = m (a − g) + α × (m c) + ω × (ω × m c)` and
 //! `M_p = R (I_o α' + ω' × I_o ω') + m c × (a − g)`, primes in Fp.
 
-use super::vector::{Vec3, add, cross, mat_k, rotate, rotate_back, rotate_k, scale_k, sub};
 use super::Scalar;
-use crate::state::PlatformState;
+use super::vector::{Vec3, add, cross, mat_k, rotate, rotate_back, rotate_k, scale_k, sub};
 use crate::geometry::Geometry;
+use crate::state::PlatformState;
 
 /// The platform's numbers, folded once from the geometry.
 #[derive(Clone, Copy, Debug)]
@@ -80,7 +80,11 @@ impl PlatformConstants {
 
     /// `A_p`, upper triangle (`i ≤ j`; the rest is zero):
     /// `[[m 1, −(m c)^], [(m c)^, R I_o Rᵀ]]`.
-    pub fn mass_matrix<S: Scalar>(&self, motion: &PlatformState<S>, moment: Vec3<S>) -> [[S; 6]; 6] {
+    pub fn mass_matrix<S: Scalar>(
+        &self,
+        motion: &PlatformState<S>,
+        moment: Vec3<S>,
+    ) -> [[S; 6]; 6] {
         let zero = S::constant(0.0);
         let mut a = [[zero; 6]; 6];
         let m = S::constant(self.mass);

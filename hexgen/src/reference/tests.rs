@@ -339,7 +339,9 @@ fn out_of_stroke_names_every_leg_out_and_its_length() {
     let home = home_input(&geometry);
     let error = Reference::new(narrow).idm(&home).unwrap_err();
     assert!(
-        error.to_string().starts_with("legs 2, 4 outside their strokes"),
+        error
+            .to_string()
+            .starts_with("legs 2, 4 outside their strokes"),
         "{error}"
     );
     assert_eq!(legs_out(Err::<(), _>(error)), [1, 3]);

@@ -64,9 +64,13 @@ impl Node {
     pub fn operands(&self) -> impl Iterator<Item = NodeId> {
         let (a, b) = match *self {
             Node::Const(_) | Node::Input(_) => (None, None),
-            Node::Neg(a) | Node::Sqrt(a) | Node::Sign(a) | Node::Abs(a) | Node::Asin(a) | Node::Sin(a) | Node::Cos(a) => {
-                (Some(a), None)
-            }
+            Node::Neg(a)
+            | Node::Sqrt(a)
+            | Node::Sign(a)
+            | Node::Abs(a)
+            | Node::Asin(a)
+            | Node::Sin(a)
+            | Node::Cos(a) => (Some(a), None),
             Node::Add(a, b)
             | Node::Sub(a, b)
             | Node::Mul(a, b)

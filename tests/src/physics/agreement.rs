@@ -83,8 +83,8 @@ pub fn agree(
 }
 
 /// Which refusal, without its measured numbers (they may differ in the last
-/// bits); a rotation refusal as `None` inside.
-fn refusal(result: Result<(), ModelError>) -> Option<Option<Refusal>> {
+/// bits).
+fn refusal(result: Result<(), ModelError>) -> Option<Refusal> {
     result.err().map(|e| Refusal::of(&e))
 }
 

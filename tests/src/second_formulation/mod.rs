@@ -41,10 +41,10 @@ mod velocity;
 pub use leg_chain::{partials, placement};
 pub use velocity::{BodyVelocity, LegVelocity, Pose, Twist, Velocities, along_curve, velocities};
 
+use hexgen::limits::{Check, Coordinate};
 use hexgen::state::{
     DdmInput, DdmOutput, IdmInput, IdmOutput, PlatformAcceleration, PlatformState,
 };
-use hexgen::limits::{Check, Coordinate};
 use hexgen::{Engine, Geometry, ModelError, limits};
 use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 

@@ -9,16 +9,12 @@ use hexgen_tests::generated::{Generated, Precision, Refusal};
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Status {
     Answered,
-    NotARotation,
     Refused(Refusal),
 }
 
 impl From<&ModelError> for Status {
     fn from(error: &ModelError) -> Self {
-        match Refusal::of(error) {
-            Some(refusal) => Status::Refused(refusal),
-            None => Status::NotARotation,
-        }
+        Status::Refused(Refusal::of(error))
     }
 }
 

@@ -3,8 +3,8 @@
 
 use std::fmt::Write as _;
 
-use hexgen::Geometry;
 use crate::truth::Checks;
+use hexgen::Geometry;
 use hexgen::state::{DdmInput, DdmOutput, IdmInput, IdmOutput};
 
 use crate::double_double::DoubleDouble;
