@@ -195,14 +195,13 @@ impl Builder {
         self.node(id).constant()
     }
 
-    /// Whether `rule` is enabled, counting a hit if it is. Call it only
-    /// once the rule's pattern has matched.
-    pub(crate) fn fire(&mut self, rule: Rule) -> bool {
-        let on = self.rules.contains(rule);
-        if on {
-            self.hits.count(rule);
-        }
-        on
+    pub(crate) fn enabled(&self, rule: Rule) -> bool {
+        self.rules.contains(rule)
+    }
+
+    /// Counts a hit of the `index`th rewrite of the table.
+    pub(crate) fn hit(&mut self, index: usize) {
+        self.hits.count(index);
     }
 }
 

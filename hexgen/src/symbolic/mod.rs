@@ -46,6 +46,7 @@ mod graph;
 mod interpret;
 mod node;
 mod ops;
+mod rewrites;
 mod rules;
 mod simplify;
 #[cfg(test)]

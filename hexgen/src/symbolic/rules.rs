@@ -1,10 +1,13 @@
-//! The simplification rules, a set of them to switch on, and their hit counts.
+//! The simplification rules by name, a set of them to switch on, and their hit counts.
 
 use std::fmt;
 
-/// A rewrite applied as a node is built. Constant folding is not a rule: it
-/// is how constants are represented (two constants never make a node unless
-/// their value is not finite).
+use super::rewrites::REWRITES;
+
+/// A simplification rule: a name for one or more entries of the rewrite
+/// table (`rewrites.rs`, which holds each entry's pattern and its
+/// precedence; [`Rule::patterns`] lists them). Constant folding and canonical order are not rules: they
+/// are how constants and commutative operations are represented.
 ///
 /// Every rule assumes what the models guarantee at a valid state: no
 /// operand is infinite or NaN and no divisor is zero. Where that fails the
@@ -14,59 +17,55 @@ use std::fmt;
 /// [`Rule::keeps_rounding`] is false also change the last bits.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Rule {
-    /// `x·0 → 0`.
+    /// A product with a zero factor is zero.
     MulZero,
-    /// `x·1 → x`.
+    /// A factor one vanishes.
     MulOne,
-    /// `x·(−1) → −x`.
+    /// A factor minus one is a negation.
     MulMinusOne,
-    /// `x + 0 → x`, `x − 0 → x`, `0 − x → −x`.
+    /// A zero term vanishes.
     AddZero,
-    /// `−(−x) → x`.
+    /// A double negation vanishes.
     NegNeg,
-    /// `x − x → 0`.
+    /// A node minus itself is zero.
     SubSelf,
-    /// `x/1 → x`, `x/(−1) → −x`.
+    /// A division by ±1 vanishes.
     DivOne,
-    /// `x/x → 1`.
+    /// A node over itself is one.
     DivSelf,
-    /// `0/x → 0`.
+    /// Zero over anything is zero.
     ZeroDiv,
-    /// `x/c → (1/c)·x`: a multiplication instead of a division.
+    /// A division by a constant is a multiplication by its reciprocal.
     DivConst,
-    /// `c1·(c2·x) → (c1c2)·x`, `c1·(c2/x) → (c1c2)/x`, and the same for
-    /// sums: `c1 ± (c2 ± x)` with the constants added.
+    /// Two constants of nested sums or products meet and fold.
     ConstAssoc,
-    /// `(c·x)·y → c·(x·y)`, `(c·x)/y → c·(x/y)`, `x/(c·y) → (1/c)·(x/y)`:
-    /// constants move out of products, where they meet and fold.
+    /// Constants move out of products and quotients, where they meet and fold.
     ConstOut,
-    /// `(−x)·(−y) → x·y`, `(−x)/(−y) → x/y`.
+    /// Two negated factors cancel.
     NegProduct,
-    /// `(−x)·y → −(x·y)`, `(−x)/y`, `x/(−y) → −(x/y)`: negations move out,
-    /// where sums absorb them.
+    /// A negated factor moves out of its product, where sums absorb it.
     NegOut,
-    /// `c·(−x) → (−c)·x`, `−(c·x) → (−c)·x`, `c/(−x)`, `−(c/x) → (−c)/x`.
+    /// A negation next to a constant factor goes into the constant.
     NegConst,
-    /// `x + (−y) → x − y`.
+    /// Adding a negation is a subtraction.
     AddNeg,
-    /// `x − (−y) → x + y`.
+    /// Subtracting a negation is an addition.
     SubNeg,
-    /// `−(x − y) → y − x`.
+    /// A negated difference is the swapped difference.
     NegSub,
-    /// `x − c → (−c) + x`: one form for a constant offset.
+    /// Subtracting a constant is adding its negation: one form for an offset.
     SubConst,
-    /// Like terms: `c·x ± d·x → (c ± d)·x`, with `x` as `1·x` (so `x + x →
-    /// 2·x`, `c·x − x → (c − 1)·x`).
+    /// Like terms are collected.
     Collect,
-    /// `c·x ± c·y → c·(x ± y)`, `c·x ± (−c)·y → c·(x ∓ y)`.
+    /// A common constant factor is factored out.
     Factor,
-    /// `√(x·x) → |x|`.
+    /// The root of a square is an absolute value.
     SqrtSquare,
-    /// `√x·√x → x`.
+    /// The square of a root is its radicand.
     SquareSqrt,
-    /// `|−x| → |x|`, `||x|| → |x|`, `|√x| → √x`, `|x·x| → x·x`.
+    /// An absolute value of what cannot be negative vanishes.
     AbsRedundant,
-    /// `min(x, x) → x`, `max(x, x) → x`.
+    /// The minimum or maximum of a node and itself is the node.
     MinMaxSelf,
 }
 
@@ -101,6 +100,15 @@ impl Rule {
         Rule::AbsRedundant,
         Rule::MinMaxSelf,
     ];
+
+    /// The patterns of this rule's rewrites (`"(* 0 ?x) => 0"`, …), in
+    /// precedence order; the notation is that of the rewrite table.
+    pub fn patterns(self) -> impl Iterator<Item = &'static str> {
+        REWRITES
+            .iter()
+            .filter(move |rewrite| rewrite.rule == self)
+            .map(|rewrite| rewrite.pattern)
+    }
 
     /// Whether the rewritten expression rounds exactly as the original for
     /// finite operands (up to the sign of a zero result).
@@ -173,19 +181,32 @@ impl Default for Rules {
 /// How many times each rule fired while a graph was built (a rule that
 /// fires has not necessarily paid: see [`super::ablation`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct RuleHits([u64; Rule::COUNT]);
+pub struct RuleHits([u64; REWRITES.len()]);
 
 impl RuleHits {
     pub(crate) fn new() -> Self {
-        RuleHits([0; Rule::COUNT])
+        RuleHits([0; REWRITES.len()])
     }
 
-    pub(crate) fn count(&mut self, rule: Rule) {
-        self.0[rule as usize] += 1;
+    /// Counts a hit of the `index`th rewrite of the table.
+    pub(crate) fn count(&mut self, index: usize) {
+        self.0[index] += 1;
     }
 
+    /// The hits of every rewrite of `rule`.
     pub fn get(&self, rule: Rule) -> u64 {
-        self.0[rule as usize]
+        REWRITES
+            .iter()
+            .zip(self.0)
+            .filter(|(rewrite, _)| rewrite.rule == rule)
+            .map(|(_, hits)| hits)
+            .sum()
+    }
+
+    /// The hits of the `index`th rewrite of the table.
+    #[cfg(test)]
+    pub(crate) fn of_rewrite(&self, index: usize) -> u64 {
+        self.0[index]
     }
 }
 
