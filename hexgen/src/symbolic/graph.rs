@@ -35,7 +35,6 @@ impl Graph {
                 index: HashMap::new(),
                 rules,
                 hits: RuleHits::new(),
-                non_finite: 0,
                 inputs: Vec::new(),
                 outputs: Vec::new(),
             }),
@@ -76,14 +75,6 @@ impl Graph {
     /// How often each rule fired so far.
     pub fn rule_hits(&self) -> RuleHits {
         self.builder.borrow().hits
-    }
-
-    /// How many constants were not finite (NaN or infinite) when they met
-    /// the graph. They are kept as run-time divisions (`0/0`, `±1/0`), so
-    /// the graph computes what `f64` would; a model of a valid geometry
-    /// makes none, so a generator may refuse a graph with any.
-    pub fn non_finite_constants(&self) -> usize {
-        self.builder.borrow().non_finite
     }
 
     /// Nodes built so far, reachable from an output or not.
@@ -146,7 +137,6 @@ pub(crate) struct Builder {
     index: HashMap<Node, NodeId>,
     rules: Rules,
     hits: RuleHits,
-    non_finite: usize,
     inputs: Vec<String>,
     outputs: Vec<(String, NodeId)>,
 }
@@ -164,13 +154,16 @@ impl Builder {
         id
     }
 
-    /// The node holding `value`. A value that is not finite becomes the
-    /// division that computes it at run time.
+    /// The node holding `value`. A value that is not finite (a free
+    /// constant of the model that overflowed, say) becomes the division
+    /// that computes it at run time (`0/0`, `±1/0`): the graph computes
+    /// what `f64` would, the emitter writes the division as `f64::INFINITY`
+    /// or `f64::NAN`, and an output it reaches is refused as a non-finite
+    /// result. Nothing refuses the graph itself.
     pub(crate) fn constant(&mut self, value: f64) -> NodeId {
         match Constant::new(value) {
             Some(c) => self.intern(Node::Const(c)),
             None => {
-                self.non_finite += 1;
                 let numerator = if value.is_nan() { 0.0 } else { value.signum() };
                 let n = self.constant(numerator);
                 let d = self.constant(0.0);
@@ -309,13 +302,22 @@ mod tests {
         g.output("a", x + nan);
         g.output("b", x * inf);
         g.output("c", x - inf);
-        assert_eq!(g.non_finite_constants(), 3);
         let dag = g.dag();
         assert!(
             dag.nodes()
                 .iter()
                 .all(|n| n.constant().is_none_or(f64::is_finite))
         );
+        let constant = |id: NodeId| dag.node(id).constant();
+        let divisions: Vec<_> = dag
+            .nodes()
+            .iter()
+            .filter_map(|n| match *n {
+                Node::Div(a, b) => Some((constant(a)?, constant(b)?)),
+                _ => None,
+            })
+            .collect();
+        assert_eq!(divisions, [(0.0, 0.0), (1.0, 0.0)]);
         let out = Program::new(&dag).eval(&[2.0]);
         assert!(out[0].is_nan());
         assert_eq!(out[1], f64::INFINITY);

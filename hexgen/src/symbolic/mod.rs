@@ -14,7 +14,9 @@
 //!   constant offset has one form.
 //! - Constants are finite and stored by their bits, with `-0.0` as `0.0`
 //!   (see [`Constant`]). A fold whose value would be NaN or infinite is not
-//!   done: the operation stays and computes it at run time, as `f64` would.
+//!   done: the operation stays and computes it at run time, as `f64` would
+//!   (a non-finite free constant becomes `0/0` or `±1/0`); the emitted
+//!   functions refuse an output it reaches as a non-finite result.
 //! - Commutative operands (`+`, `×`, `min`, `max`) are ordered: a constant
 //!   first, else the older node first; so `a + b` and `b + a` are one node.
 //! - The rules assume finite operands and non-zero divisors (`x/x → 1`,
