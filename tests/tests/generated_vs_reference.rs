@@ -29,7 +29,7 @@ use hexgen::symbolic::{Dag, Node, Rules};
 use hexgen::{Engine, Geometry, expand, limits, model};
 use hexgen_tests::generated::{self, Generated, Refusal};
 use hexgen_tests::physics::agreement;
-use hexgen_tests::{EXAMPLES, assert_close, example, flat};
+use hexgen_tests::{EXAMPLES, assert_close, example, flat, maximum, relative_deviation};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -42,14 +42,9 @@ fn generated(name: &str, geometry: &Geometry) -> Box<dyn Generated> {
     generated::example(name, geometry).expect("an example with a generated module")
 }
 
-/// `max |actual − expected| / max |expected|`, what [`assert_close`] bounds.
+/// What [`assert_close`] bounds: infinite if a number is not finite.
 fn deviation(actual: &[f64], expected: &[f64]) -> f64 {
-    let scale = expected.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-    let worst = actual
-        .iter()
-        .zip(expected)
-        .fold(0.0f64, |m, (a, e)| m.max((a - e).abs()));
-    worst / scale
+    relative_deviation(actual, expected)
 }
 
 const IDM_ARRAYS: [&str; 5] = [
@@ -114,7 +109,7 @@ struct Worst<const N: usize>([f64; N]);
 
 impl<const N: usize> Worst<N> {
     fn record(&mut self, k: usize, deviation: f64) {
-        self.0[k] = self.0[k].max(deviation);
+        self.0[k] = maximum(self.0[k], deviation);
     }
     fn report(&self, what: &str, names: &[&str; N]) {
         for (name, worst) in names.iter().zip(&self.0) {
@@ -194,7 +189,8 @@ fn perturbed_ddm(input: &DdmInput, rng: &mut ChaCha8Rng) -> DdmInput {
 }
 
 /// Per array, the sensitivity `κ` (see the module doc) of `outputs` at
-/// `base` to `perturbations` of the inputs.
+/// `base` to `perturbations` of the inputs. A non-finite output panics: an
+/// infinite `κ` would excuse any error.
 fn sensitivity<const N: usize>(
     base: &[Vec<f64>; N],
     perturbations: impl Iterator<Item = [Vec<f64>; N]>,
@@ -202,7 +198,9 @@ fn sensitivity<const N: usize>(
     let mut kappa = [1.0f64; N];
     for outputs in perturbations {
         for (k, (out, base)) in outputs.iter().zip(base).enumerate() {
-            kappa[k] = kappa[k].max(deviation(out, base) / U);
+            let d = deviation(out, base);
+            assert!(d.is_finite(), "a perturbed output {out:?} against {base:?}");
+            kappa[k] = kappa[k].max(d / U);
         }
     }
     kappa

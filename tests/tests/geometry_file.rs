@@ -147,7 +147,9 @@ fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
 }
 
 fn assert_vec(what: &str, actual: [f64; 3], expected: [f64; 3], tol: f64) {
-    let worst = (0..3).fold(0.0f64, |m, k| m.max((actual[k] - expected[k]).abs()));
+    let worst = (0..3).fold(0.0, |m, k| {
+        hexgen_tests::maximum(m, (actual[k] - expected[k]).abs())
+    });
     assert!(
         worst <= tol,
         "{what}: {actual:?} != {expected:?} (off by {worst:e})"

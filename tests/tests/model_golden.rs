@@ -6,7 +6,7 @@ use std::ops::{Add, Div, Mul, Neg, Sub};
 
 use hexgen::model::{self, DdmIn, IdmIn, Kind, Motion, Scalar};
 use hexgen::state::{DdmInput, DdmOutput, IdmInput, IdmOutput, PlatformState};
-use hexgen_tests::{EXAMPLES, assert_close, example, flat, golden};
+use hexgen_tests::{EXAMPLES, assert_close, example, flat, golden, maximum, relative_deviation};
 
 const TOL: f64 = 1e-9;
 
@@ -34,16 +34,6 @@ fn ddm_in(input: &DdmInput) -> DdmIn<f64> {
     }
 }
 
-/// `max |actual − expected| / max |expected|`, what [`assert_close`] bounds.
-fn deviation(actual: &[f64], expected: &[f64]) -> f64 {
-    let scale = expected.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-    let worst = actual
-        .iter()
-        .zip(expected)
-        .fold(0.0f64, |m, (a, e)| m.max((a - e).abs()));
-    worst / scale
-}
-
 /// Asserts every output of a line and records its worst relative deviation.
 struct Agreement {
     model: String,
@@ -65,9 +55,9 @@ impl Agreement {
             expected,
             TOL,
         );
-        let d = deviation(actual, expected);
+        let d = relative_deviation(actual, expected);
         match self.worst.iter_mut().find(|(name, _)| *name == what) {
-            Some((_, worst)) => *worst = worst.max(d),
+            Some((_, worst)) => *worst = maximum(*worst, d),
             None => self.worst.push((what, d)),
         }
     }

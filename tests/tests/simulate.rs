@@ -7,11 +7,12 @@ use std::cell::Cell;
 
 use hexgen::reference::Reference;
 use hexgen::simulate::{
-    self, CSV_HEADER, Config, Control, Manoeuvre, PLOTS, Part, Robot, Run, SimulationError, Summary,
+    self, CSV_HEADER, Config, Control, Manoeuvre, PLOTS, Part, Robot, Run, Sample, SimulationError,
+    Summary,
 };
 use hexgen::state::{DdmInput, DdmOutput, IdmInput, IdmOutput, PlatformAcceleration};
 use hexgen::{Engine, ModelError};
-use hexgen_tests::example;
+use hexgen_tests::{example, maximum};
 
 fn config(duration: f64, dt: f64, control: Control) -> Config {
     Config {
@@ -53,8 +54,13 @@ fn norm3(x: &[f64]) -> f64 {
     (x[0] * x[0] + x[1] * x[1] + x[2] * x[2]).sqrt()
 }
 
-/// `max_k |e_k|` of the position (m) and orientation (rad) errors.
+/// `max_k |e_k|` of the position (m) and orientation (rad) errors. The
+/// summary's maxima would skip a NaN error: none may be.
 fn max_errors(run: &Run) -> [f64; 2] {
+    let not_finite = |s: &&Sample| s.error.iter().any(|e| !e.is_finite());
+    if let Some(bad) = run.samples.iter().find(not_finite) {
+        panic!("a non-finite error at t = {} s: {:?}", bad.time, bad.error);
+    }
     let s = Summary::of(run);
     [s.max_position_error.0, s.max_orientation_error.0]
 }
@@ -103,8 +109,8 @@ fn max_force_rate_response(engine: &dyn Engine, manoeuvre: &Manoeuvre) -> [f64; 
         };
         let (pushed, plain) = (ddm(std::array::from_fn(|i| tau[i] + rate[i])), ddm(tau));
         let response: [f64; 6] = std::array::from_fn(|i| pushed[i] - plain[i]);
-        max[0] = max[0].max(norm3(&response[..3]));
-        max[1] = max[1].max(norm3(&response[3..]));
+        max[0] = maximum(max[0], norm3(&response[..3]));
+        max[1] = maximum(max[1], norm3(&response[3..]));
     }
     max
 }

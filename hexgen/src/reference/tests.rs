@@ -1,6 +1,6 @@
 //! Unit tests of the reference: the identities and refusals that the golden files do not isolate.
 
-use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
+use nalgebra::{Dim, Matrix, Matrix3, Matrix6, RawStorage, Vector3, Vector6};
 
 use super::Reference;
 use super::idm::platform_rcond;
@@ -59,6 +59,17 @@ fn sampled_legs(geometry: &Geometry, input: &IdmInput) -> Vec<(LegPose, LegRates
         .collect()
 }
 
+/// Every `|x|` of `difference` below `bound`: false for a NaN, which
+/// nalgebra's `max`, like `f64::max`, would drop. (A NaN that only a scale
+/// `bound` is taken from drops out of the scale, but it is in `difference`
+/// too.)
+fn within<R: Dim, C: Dim, S: RawStorage<f64, R, C>>(
+    difference: &Matrix<f64, R, C, S>,
+    bound: f64,
+) -> bool {
+    difference.iter().all(|x| x.abs() < bound)
+}
+
 #[test]
 fn leg_dynamics_is_affine_in_the_joint_accelerations_with_a_symmetric_positive_mass_matrix() {
     let geometry = example("asymmetric");
@@ -68,14 +79,14 @@ fn leg_dynamics_is_affine_in_the_joint_accelerations_with_a_symmetric_positive_m
         let input = sampler.idm_input();
         for (leg, (pose, rates)) in geometry.legs.iter().zip(sampled_legs(&geometry, &input)) {
             let a = leg::mass_matrix(leg, &pose);
-            assert!((a - a.transpose()).abs().max() < 1e-15 * a.abs().max());
+            assert!(within(&(a - a.transpose()), 1e-15 * a.abs().max()));
             assert!(a.cholesky().is_some(), "A_i is positive definite");
             let h = leg::joint_forces(leg, &pose, &rates, &Vector3::zeros(), &gravity);
             let qdd = Vector3::new(3.0, -2.0, 1.5);
             let direct = leg::joint_forces(leg, &pose, &rates, &qdd, &gravity);
             // Newton-Euler (moments about A) against Σ Jᵀ M J: two derivations.
             let affine = a * qdd + h;
-            assert!((direct - affine).abs().max() < 1e-12 * direct.abs().max());
+            assert!(within(&(direct - affine), 1e-12 * direct.abs().max()));
         }
     }
 }
@@ -93,7 +104,7 @@ fn leg_jacobian_inverse_and_second_order_kinematics_agree_with_the_platform() {
         for (pose, rates) in sampled_legs(&geometry, &input) {
             let j = pose.jacobian();
             let identity = pose.inverse_jacobian() * j;
-            assert!((identity - Matrix3::identity()).abs().max() < 1e-13);
+            assert!(within(&(identity - Matrix3::identity()), 1e-13));
             // v_B two ways: the platform's twist and the joint rates.
             let v_b = v + omega.cross(&pose.r);
             assert!((j * rates.qd - v_b).norm() < 1e-14);
@@ -157,9 +168,9 @@ fn platform_wrench_is_affine_in_the_acceleration() {
     let accel = Vector6::new(a.x, a.y, a.z, alpha.x, alpha.y, alpha.z);
     let direct = platform.wrench(&omega, &a, &alpha, &gravity);
     let affine = platform.mass_matrix() * accel + platform.wrench(&omega, &zero, &zero, &gravity);
-    assert!((direct - affine).abs().max() < 1e-13 * direct.abs().max());
+    assert!(within(&(direct - affine), 1e-13 * direct.abs().max()));
     let m = platform.mass_matrix();
-    assert!((m - m.transpose()).abs().max() < 1e-15);
+    assert!(within(&(m - m.transpose()), 1e-15));
 }
 
 #[test]

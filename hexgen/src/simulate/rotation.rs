@@ -128,8 +128,10 @@ mod tests {
     #[test]
     fn reorthonormalize_squares_the_deviation() {
         let r = exp(&Vector3::new(0.2, 0.1, -0.4)) * (1.0 + 1e-8);
-        let deviation = |m: &Matrix3<f64>| (m.transpose() * m - Matrix3::identity()).abs().max();
-        assert!(deviation(&r) > 1e-8);
-        assert!(deviation(&reorthonormalize(&r)) < 1e-15);
+        // Element by element: a NaN fails both (nalgebra's `max` drops it).
+        let deviation = |m: &Matrix3<f64>| m.transpose() * m - Matrix3::identity();
+        assert!(deviation(&r).iter().any(|x| x.abs() > 1e-8));
+        let back = reorthonormalize(&r);
+        assert!(deviation(&back).iter().all(|x| x.abs() < 1e-15));
     }
 }

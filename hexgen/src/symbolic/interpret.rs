@@ -179,10 +179,15 @@ mod tests {
         Program::new(&g.dag())
     }
 
+    /// The same bits, and finite: two equal NaNs would be the same bits
+    /// of a model that went wrong.
     fn assert_same(got: &[f64], want: &[f64], what: &str) {
         assert_eq!(got.len(), want.len());
         for (i, (g, w)) in got.iter().zip(want).enumerate() {
-            assert!(same(*g, *w), "{what}: output {i}: {g:e} vs {w:e}");
+            assert!(
+                same(*g, *w) && w.is_finite(),
+                "{what}: output {i}: {g:e} vs {w:e}"
+            );
         }
     }
 
@@ -239,14 +244,14 @@ mod tests {
     #[test]
     fn all_rules_change_only_the_last_bits() {
         let mut p = program(Rules::all(), LEG_INPUTS, |x| legs(x));
-        let mut worst = 0f64;
         for seed in 0..200 {
             let x = inputs(LEG_INPUTS, seed);
             for (g, w) in p.eval(&x).iter().zip(legs(&x)) {
-                worst = worst.max((g - w).abs() / w.abs().max(1.0));
+                // Per output, so that a NaN fails (a running `max` drops it).
+                let difference = (g - w).abs() / w.abs().max(1.0);
+                assert!(difference < 1e-12, "seed {seed}: {g} vs {w}");
             }
         }
-        assert!(worst < 1e-12, "worst relative difference {worst:e}");
     }
 
     #[test]

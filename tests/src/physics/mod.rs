@@ -19,21 +19,15 @@ pub struct Worst {
 }
 
 impl Worst {
-    /// Records `max |actual − expected| / max |expected|` (the measure of
-    /// [`crate::assert_close`]); returns it.
+    /// Records [`crate::relative_deviation`] (infinite if a number is not
+    /// finite); returns it.
     pub fn compare(
         &mut self,
         at: impl FnOnce() -> String,
         actual: &[f64],
         expected: &[f64],
     ) -> f64 {
-        assert_eq!(actual.len(), expected.len());
-        let scale = expected.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-        let worst = actual
-            .iter()
-            .zip(expected)
-            .fold(0.0f64, |m, (a, e)| m.max((a - e).abs()));
-        self.record(at, worst / scale)
+        self.record(at, crate::relative_deviation(actual, expected))
     }
 
     /// Records an already relative deviation (NaN counts as infinitely bad).

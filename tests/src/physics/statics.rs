@@ -9,7 +9,7 @@ use hexgen::{Engine, Geometry};
 use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 
 use super::Worst;
-use crate::flat;
+use crate::{flat, maximum};
 
 /// `geometry` with weightless, inertia-free cylinders and rods and every
 /// friction and rotor inertia off: only the platform has mass.
@@ -139,7 +139,7 @@ pub fn check(
         let still = flat(&out.joint_velocities)
             .into_iter()
             .chain(flat(&out.joint_accelerations))
-            .fold(0.0f64, |m, x| m.max(x.abs()));
+            .fold(0.0, |m, x| maximum(m, x.abs()));
         worst.record(at("joint rates (absolute)"), still);
 
         let ddm = engine
@@ -150,7 +150,7 @@ pub fn check(
             .unwrap_or_else(|e| panic!("{}: {e}", at("ddm")()));
         let a = Vector3::from(ddm.accel.acceleration).norm();
         let alpha = Vector3::from(ddm.accel.angular_acceleration).norm();
-        worst.record(at("ddm acceleration / |g|"), a.max(alpha * radius) / g);
+        worst.record(at("ddm acceleration / |g|"), maximum(a, alpha * radius) / g);
     }
     worst.assert_within(&format!("{} statics", geometry.name), tol);
     worst

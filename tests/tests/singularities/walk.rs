@@ -7,6 +7,8 @@ use hexgen::Geometry;
 use hexgen::model::{Checks, Kind};
 use hexgen::state::{DdmInput, DdmOutput, IdmInput, IdmOutput};
 
+use hexgen_tests::{maximum, minimum, relative_deviation};
+
 use crate::double_double::DoubleDouble;
 use crate::subjects::{Status, Subject};
 use crate::truth;
@@ -47,7 +49,7 @@ impl Exact {
         self.idm_checks
             .u_joint_sines
             .iter()
-            .fold(f64::INFINITY, |m, &x| m.min(x))
+            .fold(f64::INFINITY, |m, &x| minimum(m, x))
     }
 
     /// What every engine must say, from the exact checks.
@@ -81,18 +83,10 @@ fn ddm_input(idm: &IdmInput, forces: [f64; 6]) -> DdmInput {
     }
 }
 
-/// `max |actual − expected| / max |expected|` (NaN is infinitely far).
+/// `max |actual − expected| / max |expected|` (a NaN or an infinity is
+/// infinitely far).
 pub fn relative(actual: &[f64], expected: &[f64]) -> f64 {
-    let scale = expected.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-    let worst = actual
-        .iter()
-        .zip(expected)
-        .fold(0.0f64, |m, (a, e)| m.max((a - e).abs()));
-    if worst.is_nan() {
-        f64::INFINITY
-    } else {
-        worst / scale
-    }
+    relative_deviation(actual, expected)
 }
 
 fn flat<const N: usize>(rows: &[[f64; 3]; N]) -> Vec<f64> {
@@ -121,7 +115,7 @@ pub fn idm_error(actual: &IdmOutput, exact: &IdmOutput) -> f64 {
         ),
     ]
     .into_iter()
-    .fold(0.0, f64::max)
+    .fold(0.0, maximum)
 }
 
 /// Every DDM output, each array relative to its own scale: the worst.
@@ -138,7 +132,7 @@ pub fn ddm_error(actual: &DdmOutput, exact: &DdmOutput) -> f64 {
         ),
     ]
     .into_iter()
-    .fold(0.0, f64::max)
+    .fold(0.0, maximum)
 }
 
 fn idm_finite(out: &IdmOutput) -> bool {
@@ -187,7 +181,7 @@ pub fn observe(subject: &dyn Subject, input: &IdmInput, forces: [f64; 6], exact:
         match subject.ddm(&ddm_input(input, out.forces)) {
             Ok(back) => {
                 finite &= ddm_finite(&back);
-                round_trip_error = Some(f64::max(
+                round_trip_error = Some(maximum(
                     relative(&back.accel.acceleration, &input.accel.acceleration),
                     relative(
                         &back.accel.angular_acceleration,
@@ -306,7 +300,7 @@ impl Walk {
                 Unchecked {
                     idm_error: idm_error(&idm, &exact.idm),
                     ddm_error: ddm_error(&ddm, &exact.ddm),
-                    round_trip_error: f64::max(
+                    round_trip_error: maximum(
                         relative(&back.accel.acceleration, &accel.acceleration),
                         relative(
                             &back.accel.angular_acceleration,
@@ -367,7 +361,7 @@ impl Walk {
                             "DDM" => &mut worst.ratios[1],
                             _ => &mut worst.ratios[2],
                         };
-                        *slot = slot.max(ratio);
+                        *slot = maximum(*slot, ratio);
                         assert!(
                             error <= bound,
                             "{at}: {what} relative error {error:e} > C ε κ = {bound:e}"
@@ -376,7 +370,7 @@ impl Walk {
                 }
                 if engine.u_joint_power == 1 {
                     let worse = |worst: &mut f64, error: Option<f64>| {
-                        *worst = worst.max(error.unwrap_or(0.0));
+                        *worst = maximum(*worst, error.unwrap_or(0.0));
                     };
                     worse(&mut worst.idm, seen.idm_error);
                     worse(&mut worst.ddm, seen.ddm_error);
