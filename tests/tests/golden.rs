@@ -1,6 +1,8 @@
-//! Every engine against the golden files (Pinocchio's answers): 1e-9
-//! relative on every line and every output array, both models, both
-//! example geometries.
+//! Every engine against the golden files (Pinocchio's answers): the
+//! reference, the symbolic interpreter, the generated code (f64, through
+//! its `Engine` adapter; [`engines::all`] asserts it is there for the
+//! examples) and the second formulation, 1e-9 relative on every line and
+//! every output array, both models, both example geometries.
 
 use hexgen_tests::physics::golden;
 use hexgen_tests::{EXAMPLES, engines, example};
@@ -8,21 +10,12 @@ use hexgen_tests::{EXAMPLES, engines, example};
 const TOLERANCE: f64 = 1e-9;
 
 #[test]
-fn idm_matches_golden() {
+fn every_engine_matches_the_golden_files() {
     for name in EXAMPLES {
         for (engine_name, engine) in engines::all(&example(name)) {
-            let worst = golden::idm(engine.as_ref(), name, TOLERANCE);
-            eprintln!("{engine_name}, {name} idm vs golden: worst {worst}");
-        }
-    }
-}
-
-#[test]
-fn ddm_matches_golden() {
-    for name in EXAMPLES {
-        for (engine_name, engine) in engines::all(&example(name)) {
-            let worst = golden::ddm(engine.as_ref(), name, TOLERANCE);
-            eprintln!("{engine_name}, {name} ddm vs golden: worst {worst}");
+            let idm = golden::idm(engine.as_ref(), name, TOLERANCE);
+            let ddm = golden::ddm(engine.as_ref(), name, TOLERANCE);
+            eprintln!("{engine_name}, {name} vs golden: idm worst {idm}, ddm worst {ddm}");
         }
     }
 }
