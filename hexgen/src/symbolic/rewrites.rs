@@ -157,7 +157,9 @@ pub(super) const REWRITES: &[Rewrite] = &[
     rw!(DivOne; "(/ ?x -1) => (neg ?x)"; |b, Div(x, m)| b.is(m, -1.0).then(|| b.neg(x))),
     rw!(DivConst; "(/ ?x ?c) => (* [1/c] ?x) if 1/c is finite and not 0"; |b, Div(x, c)| {
         let r = 1.0 / b.konst(c)?;
-        (r != 0.0).then_some(())?;
+        if r == 0.0 {
+            return None;
+        }
         let r = b.finite(r)?;
         Some(b.mul(r, x))
     }),

@@ -6,8 +6,9 @@ use super::rewrites::REWRITES;
 
 /// A simplification rule: a name for one or more entries of the rewrite
 /// table (`rewrites.rs`, which holds each entry's pattern and its
-/// precedence; [`Rule::patterns`] lists them). Constant folding and canonical order are not rules: they
-/// are how constants and commutative operations are represented.
+/// precedence; [`Rule::patterns`] lists them). Constant folding and
+/// canonical order are not rules: they are how constants and commutative
+/// operations are represented.
 ///
 /// Every rule assumes what the models guarantee at a valid state: no
 /// operand is infinite or NaN and no divisor is zero. Where that fails the
