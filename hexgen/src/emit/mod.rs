@@ -1,26 +1,26 @@
 //! Rust code for one geometry: a module of flat, straight-line functions.
 //!
-//! [`models`] expands both models of a [`Geometry`] into graphs
+//! [`Module`] expands every model of a [`Geometry`] into graphs
 //! ([`crate::expand`], every rule on) and emits, in one module named after
-//! the geometry ([`module_name`]):
+//! the geometry ([`module_name`]), from each model's description
+//! ([`crate::model::Model`]):
 //!
-//! - `pub fn idm(&IdmInput<f64>) -> Result<IdmOutput<f64>, Error>` and
-//!   `pub fn ddm(&DdmInput<f64>) -> Result<DdmOutput<f64>, Error>`, and
-//!   `idm_f32`/`ddm_f32` over `f32` (the same graph, its constants rounded
-//!   to `f32`), as [`Options::precision`] asks;
+//! - `pub fn idm(&IdmInput<f64>) -> Result<IdmOutput<f64>, Error>`, and the
+//!   same for every model, and `idm_f32`, … over `f32` (the same graph,
+//!   its constants rounded to `f32`), as [`Options::precision`] asks;
 //! - the plain structs they take and give, generic over the float type;
-//! - `Error`, and the thresholds of [`crate::limits`] as constants.
+//! - `Error`, the thresholds of [`crate::limits`] as constants, the home
+//!   pose, `rotation_from_rpy` and `check_rotation`.
 //!
 //! A function body destructures its input into one variable per number,
 //! refuses a non-finite input, computes one `let` per graph node used more
 //! than once (every other node inlined into its user, constants as
-//! literals), runs the checks in the order of
-//! [`Checks::verdict`](crate::model::Checks::verdict), refuses a non-finite
-//! result and returns the output struct. Nothing in it can panic or
-//! allocate, and it needs only `core`; square roots, `atan2` and `asin` go
-//! through [`Math`]. The same geometry and options always give the same
-//! tokens: names follow the graph's order (`x0, x1, …`), no hash map is
-//! iterated.
+//! literals), runs the checks in the order of [`crate::limits::verdict`],
+//! refuses a non-finite result and returns the output struct. Nothing in it
+//! can panic or allocate, and it needs only `core`; square roots, `atan2`,
+//! `asin`, `sin` and `cos` go through [`Math`]. The same geometry and
+//! options always give the same tokens: names follow the graph's order
+//! (`x0, x1, …`), no hash map is iterated.
 
 mod expr;
 mod float;
