@@ -304,7 +304,7 @@ impl Builder {
 #[cfg(test)]
 mod tests {
     use super::REWRITES;
-    use crate::model::Scalar;
+    use crate::scalar::Scalar;
     use crate::symbolic::testing::show;
     use crate::symbolic::{Expr, Graph, Program, Rule, Rules};
 

@@ -13,7 +13,7 @@ use super::rewrites::REWRITES;
 /// Every rule assumes what the models guarantee at a valid state: no
 /// operand is infinite or NaN and no divisor is zero. Where that fails the
 /// rewritten graph may answer a number where `f64` answers NaN (`x·0`,
-/// `x − x`, `x/x`, `0/x`); the checks of [`crate::model::Checks`] catch
+/// `x − x`, `x/x`, `0/x`); the models' checks ([`crate::limits::Check`]) catch
 /// those states before any output is used. Rules for which
 /// [`Rule::keeps_rounding`] is false also change the last bits.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]

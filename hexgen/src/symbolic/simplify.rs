@@ -11,7 +11,7 @@
 use super::graph::Builder;
 use super::node::{Node, NodeId};
 use super::rewrites::REWRITES;
-use crate::model::Scalar;
+use crate::scalar::Scalar;
 
 impl Builder {
     fn build(&mut self, node: Node) -> NodeId {
@@ -81,6 +81,8 @@ impl Builder {
             Node::Max(a, b) => k(a)?.max(k(b)?),
             Node::Atan2(y, x) => k(y)?.atan2(k(x)?),
             Node::Asin(a) => k(a)?.asin(),
+            Node::Sin(a) => k(a)?.sin(),
+            Node::Cos(a) => k(a)?.cos(),
         };
         Some(self.folded(value, node))
     }
@@ -136,11 +138,19 @@ impl Builder {
     pub(crate) fn asin(&mut self, a: NodeId) -> NodeId {
         self.build(Node::Asin(a))
     }
+
+    pub(crate) fn sin(&mut self, a: NodeId) -> NodeId {
+        self.build(Node::Sin(a))
+    }
+
+    pub(crate) fn cos(&mut self, a: NodeId) -> NodeId {
+        self.build(Node::Cos(a))
+    }
 }
 
 #[cfg(test)]
 mod tests {
-    use crate::model::Scalar;
+    use crate::scalar::Scalar;
     use crate::symbolic::testing::show;
     use crate::symbolic::{Expr, Graph, Program, Rules};
 
