@@ -6,7 +6,7 @@
 
 use hexgen::Geometry;
 use hexgen::geometry::{Body, GeometryError};
-use hexgen::limits::{PLATFORM_MIN_RCOND, U_JOINT_MIN_SINE, platform_rcond};
+use hexgen::limits::{PLATFORM_MIN_RCOND, U_JOINT_MIN_SINE, platform_radius, platform_rcond};
 use hexgen::state::rpy_to_rotation;
 use nalgebra::{Matrix3, SymmetricEigen};
 
@@ -132,21 +132,31 @@ fn check_promises(g: &Geometry) {
         columns[i] = [u[0], u[1], u[2], moment[0], moment[1], moment[2]];
 
         for (j, other) in g.legs.iter().enumerate().take(i) {
-            assert!(distance(leg.base, other.base) > 1e-9, "bases {j}, {i}");
+            let spread = |anchor: fn(&hexgen::geometry::Leg) -> [f64; 3]| {
+                let points = g.legs.each_ref().map(anchor);
+                let pairs = points
+                    .iter()
+                    .flat_map(|a| points.iter().map(|b| distance(*a, *b)));
+                pairs.fold(0.0f64, f64::max)
+            };
             assert!(
-                distance(leg.platform, other.platform) > 1e-9,
+                distance(leg.base, other.base) > 1e-9 * spread(|l| l.base),
+                "bases {j}, {i}"
+            );
+            assert!(
+                distance(leg.platform, other.platform) > 1e-9 * spread(|l| l.platform),
                 "platforms {j}, {i}"
             );
         }
     }
-    let rcond = platform_rcond(&columns);
+    let rcond = platform_rcond(&columns, platform_radius(g));
     // rcond moves by about 1e-16 for each ulp of the columns.
     assert!(rcond >= PLATFORM_MIN_RCOND - 1e-12, "rcond {rcond}");
 }
 
-/// Mass >= 0; the inertia symmetric, positive semi-definite and each
-/// principal moment at most the sum of the other two (with the validator's
-/// relative slack of 2e-5 for files printed to six digits).
+/// Mass >= 0; the inertia symmetric and each principal moment at most the
+/// sum of the other two (hence all >= 0), with the validator's slack: what
+/// rounding each entry by 5e-6 of itself can move `λ3 − λ1 − λ2`.
 fn body(what: &str, b: &Body) {
     assert!(
         b.mass.is_finite() && b.mass >= 0.0,
@@ -170,14 +180,19 @@ fn body(what: &str, b: &Body) {
         .copied()
         .collect();
     m.sort_by(f64::total_cmp);
-    let slack = 2e-5 * m[2].abs() + 1e-12;
-    assert!(
-        m[0] >= -slack,
-        "{what}: principal moments {m:?} (x {scale})"
-    );
+    let diagonal = unit.diagonal().abs().sum();
+    let products = (0..3)
+        .map(|r| {
+            (0..3)
+                .filter(|&c| c != r)
+                .map(|c| unit[(r, c)].abs())
+                .sum::<f64>()
+        })
+        .fold(0.0, f64::max);
+    let slack = 5e-6 * (diagonal + 2.0 * products) + 1e-12;
     assert!(
         m[2] <= m[0] + m[1] + slack,
-        "{what}: principal moments {m:?}"
+        "{what}: principal moments {m:?} (x {scale})"
     );
 }
 

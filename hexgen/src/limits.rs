@@ -4,34 +4,64 @@
 //! One source of truth: the reference reads these constants, the symbolic
 //! model emits them into the generated code, and the geometry validator uses
 //! them to refuse a singular home pose.
+//!
+//! Every threshold compares a dimensionless number, one that a change of
+//! units (or a robot scaled by any factor, its masses and inertias with it)
+//! leaves unchanged: a robot of 5 cm and one of 10 m are the same problem.
+//! Each measure below says why it is invariant; `tests/tests/scaled.rs`
+//! checks every engine's verdicts and answers on the sample scaled by 1e-4
+//! and 1e3.
 
 use std::fmt;
+
+use crate::geometry::Geometry;
 
 /// A U joint is singular when `|s × u|` (the sine of the angle between the
 /// first U-joint axis and the leg) falls below this. The passive joint rates
 /// scale as `1/|s × u|`.
+///
+/// Invariant: `s` and `u` are unit vectors, so the sine is a pure number.
 pub const U_JOINT_MIN_SINE: f64 = 1e-6;
 
 /// The platform is singular when the 6x6 matrix whose column i is
-/// `[u_i; r_i × u_i]` (leg directions and their moments about the platform
-/// origin `p`, `r_i = R b_i`) has `min_k |R_kk| / max_k |R_kk| <` this, where
-/// `R_kk` are the diagonal entries of its QR factorization (unique up to sign,
-/// so every engine measures the same number).
+/// `[u_i; (r_i × u_i) / ρ]` (leg directions and their moments about the
+/// platform origin `p`, `r_i = R b_i`, over the platform's radius
+/// `ρ =` [`platform_radius`]) has `min_k |R_kk| / max_k |R_kk| <` this,
+/// where `R_kk` are the diagonal entries of its QR factorization (unique up
+/// to sign, so every engine measures the same number).
+///
+/// Invariant: the moment rows `r × u` are lengths and the direction rows are
+/// not; divided by a length of the robot itself, every entry is a pure
+/// number, and the matrix (hence its rcond) is the same for the robot scaled
+/// by any factor. Without `ρ` the rcond of a robot scaled by `s` would
+/// change as its moment rows do, as `s`, however regular the robot.
 pub const PLATFORM_MIN_RCOND: f64 = 1e-9;
 
 /// The direct model's 6x6 platform inertia matrix `A_R` is treated as not
 /// positive definite when a pivot `d_k` of its `LDLᵀ` factorization (`L_kk²`
-/// of its Cholesky factor) falls below this times its largest diagonal entry (massless platform and legs, or a degenerate mass model).
+/// of its Cholesky factor) falls below this times its own diagonal entry
+/// `|A_kk|`: `min_k d_k / |A_kk| <` this (a massless platform and legs, or a
+/// degenerate mass model).
+///
+/// Invariant: `A_R` mixes kg (translation rows) and kg·m² (rotation rows); a
+/// change of units is a diagonal scaling `D A_R D`, which multiplies `d_k`
+/// and `A_kk` alike by `D_k²`. (A ratio to the largest diagonal entry, as
+/// before, fell with the square of the robot's size and refused every
+/// state of a well-conditioned micro-hexapod.) The ratio is that of the
+/// unit-diagonal matrix `diag(A)^-½ A diag(A)^-½`, whose pivots are all 1
+/// when the six directions are decoupled; `|A_kk|` (not `A_kk`) so that a
+/// negative diagonal entry, with its negative pivot, fails.
 ///
 /// The DDM's error grows as about `ε / pivot` (measured along a walk to a
-/// degenerate mass matrix, `tests/tests/singularities.rs`): 1e-9 keeps it
-/// under 1e-6.
+/// degenerate mass matrix, `tests/tests/singularities.rs`,
+/// `docs/guarantees.md`): 1e-9 keeps it under 1e-6.
 pub const DDM_MIN_PIVOT: f64 = 1e-9;
 
 /// The same three thresholds for the generated `f32` functions: f32 cannot
 /// resolve the f64 ones (its measures round to noise long before them), and
 /// its answers stay within 1e-3 relative only above these (measured along
-/// the same walks; `docs/guarantees.md`).
+/// the same walks; `docs/guarantees.md`). The same measures, so invariant
+/// for the same reasons.
 pub mod f32 {
     /// [`super::U_JOINT_MIN_SINE`] for f32.
     pub const U_JOINT_MIN_SINE: f64 = 1e-3;
@@ -43,6 +73,8 @@ pub mod f32 {
 
 /// A rotation is refused when `max |RᵀR − I| >` this, or when `det R < 0`
 /// (`eval.md`). The generated functions trust their caller on this.
+///
+/// Invariant: a rotation matrix is a pure number; no unit enters it.
 pub const ROTATION_TOLERANCE: f64 = 1e-9;
 
 /// Why a model refused to answer for a state.
@@ -141,12 +173,33 @@ pub fn check_rotation(rotation: &[[f64; 3]; 3]) -> Result<(), ModelError> {
     Ok(())
 }
 
+/// `ρ`, the length [`PLATFORM_MIN_RCOND`] divides the moments by: the
+/// root mean square distance of the six platform anchors `b_i` from the
+/// platform origin, `sqrt(Σ |b_i|² / 6)`, the radius of the platform as
+/// the moments about `p` see it. Positive for every valid geometry (its
+/// platform anchors are distinct), and the robot's own size: scaled with
+/// the robot.
+pub fn platform_radius(geometry: &Geometry) -> f64 {
+    let anchors = geometry.legs.each_ref().map(|leg| leg.platform);
+    // Scaled by the largest coordinate, so that squaring cannot overflow.
+    let scale = anchors.iter().flatten().fold(0.0f64, |m, x| m.max(x.abs()));
+    if scale == 0.0 {
+        return 0.0;
+    }
+    let squares: f64 = anchors.iter().flatten().map(|x| (x / scale).powi(2)).sum();
+    scale * (squares / 6.0).sqrt()
+}
+
 /// The platform's conditioning as [`PLATFORM_MIN_RCOND`] defines it:
 /// `min_k |R_kk| / max_k |R_kk|` of the QR factorization of the 6x6 matrix
-/// whose column i is `columns[i] = [u_i; r_i × u_i]`. Zero for a singular
-/// matrix, NaN for a non-finite one.
-pub fn platform_rcond(columns: &[[f64; 6]; 6]) -> f64 {
-    let m = nalgebra::Matrix6::from_fn(|row, col| columns[col][row]);
+/// whose column i is `[u_i; m_i / radius]`, for `columns[i] = [u_i; m_i]`
+/// with `m_i = r_i × u_i` and `radius` the robot's [`platform_radius`].
+/// Zero for a singular matrix, NaN for a non-finite one.
+pub fn platform_rcond(columns: &[[f64; 6]; 6], radius: f64) -> f64 {
+    let m = nalgebra::Matrix6::from_fn(|row, col| {
+        let x = columns[col][row];
+        if row < 3 { x } else { x / radius }
+    });
     let r = m.qr().r();
     let diagonal = r.diagonal().map(f64::abs);
     let (min, max) = (diagonal.min(), diagonal.max());
@@ -163,9 +216,11 @@ mod tests {
         for (i, column) in columns.iter_mut().enumerate() {
             column[i] = 2.0;
         }
-        assert!((platform_rcond(&columns) - 1.0).abs() < 1e-15);
+        assert!((platform_rcond(&columns, 1.0) - 1.0).abs() < 1e-15);
+        // The moment rows divided by the radius: 2/0.5 against 2.
+        assert!((platform_rcond(&columns, 0.5) - 0.5).abs() < 1e-15);
         columns[5] = columns[4];
-        assert!(platform_rcond(&columns) < 1e-15);
+        assert!(platform_rcond(&columns, 1.0) < 1e-15);
     }
 
     #[test]

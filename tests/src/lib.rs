@@ -5,6 +5,7 @@ pub mod dual;
 pub mod engines;
 pub mod generated;
 pub mod physics;
+pub mod scaling;
 pub mod second_formulation;
 pub mod trajectory;
 pub mod vector;

@@ -817,8 +817,95 @@ fn impossible_inertia() {
 }
 
 #[test]
+fn an_inertia_rounding_cannot_explain_is_refused_by_how_much() {
+    // A negative principal moment, and a triangle violation, each 1e-5 over:
+    // more than rounding six significant digits of their entries explains
+    // (5e-6 of each: 6.5e-6 and 7.0e-6 here).
+    for (inertia, words) in [
+        (
+            "{ xx = -0.00001, yy = 0.65, zz = 0.65 }",
+            &[
+                "not positive semi-definite",
+                "-1.00000e-5",
+                "by 1.000e-5 kg m^2",
+                "6.500e-6",
+            ][..],
+        ),
+        (
+            "{ xx = 0.35, yy = 0.35, zz = 0.70001 }",
+            &[
+                "principal moment 7.00010e-1 exceeds",
+                "by 1.000e-5 kg m^2",
+                "7.000e-6",
+            ][..],
+        ),
+    ] {
+        let (text, line) = set(&sample(), "platform", "inertia", inertia);
+        assert_refusal(&text, Some("platform.inertia"), Some(line), words);
+    }
+    // The rule is the same in any units: the six-digit lamina of
+    // `a_plane_lamina_printed_to_six_digits_is_possible` and the triangle
+    // violation above, scaled by 1e-20.
+    let (text, _) = set(
+        &sample(),
+        "platform",
+        "inertia",
+        "{ xx = 0.123456e-20, yy = 0.234567e-20, zz = 0.358024e-20 }",
+    );
+    Geometry::from_toml_str(&text, ORIGIN).unwrap_or_else(|e| panic!("{e}"));
+    let (text, line) = set(
+        &sample(),
+        "leg.rod",
+        "inertia",
+        "{ xx = 0.35e-20, yy = 0.35e-20, zz = 0.70001e-20 }",
+    );
+    assert_refusal(
+        &text,
+        Some("leg.rod.inertia"),
+        Some(line),
+        &["exceeds", "by 1.000e-25 kg m^2", "7.000e-26"],
+    );
+    // A product of inertia 1e-5 over what makes the tensor singular: its
+    // own rounding (5e-6 of 0.3) and the diagonal's cannot explain it.
+    let (text, line) = set(
+        &sample(),
+        "leg.cylinder",
+        "inertia",
+        "{ xx = 0.3, yy = 0.3, zz = 0.6, xy = 0.30001 }",
+    );
+    assert_refusal(
+        &text,
+        Some("leg.cylinder.inertia"),
+        Some(line),
+        &["not positive semi-definite"],
+    );
+}
+
+#[test]
+fn numbers_the_models_cannot_compute_with_are_refused_at_their_key() {
+    for (table, key, value, element) in [
+        ("platform", "mass", "1.7976931348623157e308", None),
+        ("platform", "mass", "1e-60", None),
+        ("leg.rod", "com", "[0.0, 0.0, -2e51]", Some(3)),
+        ("legs[3]", "base", "[1e-51, 0.469846, 0.0]", Some(1)),
+        ("leg.actuator", "viscous", "1e300", None),
+    ] {
+        let (text, line) = set(&sample(), table, key, value);
+        let mut words = vec!["out of the range the models compute in", "1e-50", "1e50"];
+        let element = element.map(|n| format!("element {n}"));
+        words.extend(element.as_deref());
+        assert_refusal(&text, Some(&format!("{table}.{key}")), Some(line), &words);
+    }
+    // At the bounds and at zero: computed.
+    for (key, value) in [("mass", "1e50"), ("mass", "1e-50"), ("mass", "0.0")] {
+        let (text, _) = set(&sample(), "platform", key, value);
+        Geometry::from_toml_str(&text, ORIGIN).unwrap_or_else(|e| panic!("{value}: {e}"));
+    }
+}
+
+#[test]
 fn zero_u_axis() {
-    for zero in ["[0.0, 0.0, 0.0]", "[1e-12, 0.0, -1e-12]"] {
+    for zero in ["[0.0, 0.0, 0.0]", "[-0.0, 0.0, -0.0]"] {
         let (text, line) = set(&sample(), "legs[2]", "u_axis", zero);
         assert_refusal(
             &text,
@@ -827,6 +914,49 @@ fn zero_u_axis() {
             &["zero-length axis", "cannot be normalized"],
         );
     }
+}
+
+#[test]
+fn a_direction_of_any_length_is_normalized() {
+    // Leg 2's default axis, scaled to every size f64 holds (subnormal too):
+    // the same direction. A direction has no unit and no size threshold.
+    let s = example("sample").legs[1].u_axis;
+    for size in [5e-324, 1e-300, 1e-200, 1e-12, 1.0, 1e200, 1e300] {
+        let given = s.map(|x| x * size);
+        let (text, _) = set(&sample(), "legs[2]", "u_axis", &format!("{given:?}"));
+        let g = Geometry::from_toml_str(&text, ORIGIN).unwrap_or_else(|e| panic!("{e}"));
+        let expected = if size < 1e-320 {
+            // 5e-324 is the one subnormal: s's components round to 0 or 5e-324.
+            unit(given.map(|x| x / 5e-324))
+        } else {
+            s
+        };
+        assert_vec(
+            &format!("u_axis x {size:e}"),
+            g.legs[1].u_axis,
+            expected,
+            1e-15,
+        );
+        let n = dot(g.legs[1].u_axis, g.legs[1].u_axis).sqrt();
+        assert!((n - 1.0).abs() < 1e-15, "|u_axis| = {n} at {size:e}");
+    }
+    let (text, _) = set(&sample(), "legs[2]", "u_axis", "[1e-200, 1e-200, 0.0]");
+    let g = Geometry::from_toml_str(&text, ORIGIN).unwrap_or_else(|e| panic!("{e}"));
+    let half = 0.5f64.sqrt();
+    assert_vec(
+        "[1e-200, 1e-200, 0]",
+        g.legs[1].u_axis,
+        [half, half, 0.0],
+        2e-16,
+    );
+}
+
+#[test]
+fn a_base_anchor_next_to_the_z_axis_has_its_default_u_axis() {
+    // 1e-12 m from the axis: ez x A has a direction, whatever its length.
+    let (text, _) = set(&sample(), "legs[1]", "base", "[0.0, 1e-12, 0.0]");
+    let g = Geometry::from_toml_str(&text, ORIGIN).unwrap_or_else(|e| panic!("{e}"));
+    assert_vec("u_axis", g.legs[0].u_axis, [-1.0, 0.0, 0.0], 0.0);
 }
 
 #[test]
@@ -869,6 +999,40 @@ fn coincident_platform_anchors() {
         Some(line),
         &["coincident anchors", "`legs[1].platform`"],
     );
+}
+
+#[test]
+fn coincident_anchors_are_judged_against_the_robots_size() {
+    // The sample scaled by 1e-4 (`tests/geometries/sample-micro.toml`): its
+    // anchors lie 1e-4 m apart, so 5e-14 m is one point there as 5e-10 m is
+    // in the sample, and 5e-12 m is two (and a regular platform).
+    let micro = std::fs::read_to_string(
+        hexgen_tests::workspace_root().join("tests/geometries/sample-micro.toml"),
+    )
+    .expect("sample-micro.toml");
+    let [x, y, z] = Geometry::from_toml_str(&micro, ORIGIN).expect("valid").legs[0].base;
+    let (text, line) = set(
+        &micro,
+        "legs[4]",
+        "base",
+        &format!("[{}, {y}, {z}]", x + 5e-14),
+    );
+    assert_refusal(
+        &text,
+        Some("legs[4].base"),
+        Some(line),
+        &["coincident anchors", "`legs[1].base`", "within 1e-9 of the"],
+    );
+    // 5e-12 m apart, legs 1 and 2 share no joint.
+    let (text, _) = set(
+        &micro,
+        "legs[2]",
+        "base",
+        &format!("[{}, {y}, {z}]", x + 5e-12),
+    );
+    if let Err(e) = Geometry::from_toml_str(&text, ORIGIN) {
+        assert!(!e.message.contains("coincident"), "{e}");
+    }
 }
 
 #[test]

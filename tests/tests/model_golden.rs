@@ -182,7 +182,10 @@ fn checks_pass_on_every_golden_state_and_measure_what_limits_defines() {
         for (input, expected) in golden::<IdmInput, IdmOutput>(name, "idm") {
             let out = model::idm(&geometry, &idm_in(&input));
             assert_eq!(out.checks.verdict(&geometry, Kind::Idm), Ok(()));
-            let rcond = hexgen::limits::platform_rcond(&platform_columns(&geometry, &input.state));
+            let rcond = hexgen::limits::platform_rcond(
+                &platform_columns(&geometry, &input.state),
+                hexgen::limits::platform_radius(&geometry),
+            );
             assert!(
                 (out.checks.conditioning - rcond).abs() <= 1e-10 * rcond,
                 "{name}: conditioning {} vs {rcond}",

@@ -60,7 +60,8 @@ fn moving(position: [f64; 3], rotation: [[f64; 3]; 3]) -> IdmInput {
     }
 }
 
-/// The matrix `platform_rcond` measures: column i is `[u_i; r_i × u_i]`.
+/// The matrix `platform_rcond` measures, before its moment rows are divided
+/// by the platform radius: column i is `[u_i; r_i × u_i]`.
 fn leg_matrix(geometry: &Geometry, state: &PlatformState) -> Matrix6<f64> {
     let rotation = Matrix3::from_fn(|i, j| state.rotation[i][j]);
     let mut m = Matrix6::zeros();
@@ -78,12 +79,13 @@ fn leg_matrix(geometry: &Geometry, state: &PlatformState) -> Matrix6<f64> {
 
 fn platform_rcond(geometry: &Geometry, state: &PlatformState) -> f64 {
     let m = leg_matrix(geometry, state);
-    limits::platform_rcond(&std::array::from_fn(|i| std::array::from_fn(|k| m[(k, i)])))
+    let columns = std::array::from_fn(|i| std::array::from_fn(|k| m[(k, i)]));
+    limits::platform_rcond(&columns, limits::platform_radius(geometry))
 }
 
 /// The platform-singularity walk: the sample geometry (stroke widened,
 /// `sample-wide-stroke.toml`) turned about z toward its torsion singularity
-/// near 90°; the distance is the yaw still to go (rad).
+/// near 90°; the distance is the yaw still to go (rad), 5e-2 down to 5e-13.
 fn platform_walk() -> Walk {
     let geometry = test_geometry("sample-wide-stroke");
     let turned = |yaw: f64| moving([0.0, 0.0, 0.6], rpy_to_rotation([0.0, 0.0, yaw]));
@@ -114,7 +116,10 @@ fn platform_walk() -> Walk {
         rcond < 1e-14,
         "rcond {rcond:e} at the bisected yaw {singular}"
     );
-    Walk::new(&geometry, distances().map(|d| (d, turned(singular - d))))
+    // rcond ≈ 1.2 × the yaw to go: half decades keep every step clear of
+    // the thresholds (f64 1e-9, f32 1e-4).
+    let distances = distances().map(|d| d / 2.0);
+    Walk::new(&geometry, distances.map(|d| (d, turned(singular - d))))
 }
 
 /// The U-joint walk: leg 1's first U axis `s` lies along leg 1 at a pose
@@ -193,6 +198,27 @@ fn f64_engines(geometry: &Geometry, generated: Option<GeneratedModule>) -> Vec<E
     engines
 }
 
+/// The walk in units where lengths are 1e-4 and 1e3 times larger: every
+/// engine built at run time (no code is generated for these) switches at
+/// the steps where it switches on the walk itself, with good numbers.
+fn in_other_units(walk: &Walk, models: &[&str]) {
+    let statuses = walk.statuses();
+    for s in [1e-4, 1e3] {
+        let scaled = walk.scaled(s);
+        assert_eq!(scaled.statuses(), statuses, "scaled by {s:e}");
+        let report = scaled.check(&|g| f64_engines(g, None));
+        println!("the same walk, lengths scaled by {s:e}\n{}", report.table);
+        for (what, worst) in [("IDM", report.idm), ("DDM", report.ddm)] {
+            if models.contains(&what) {
+                assert!(
+                    worst <= GOOD,
+                    "{what} scaled by {s:e}: relative error {worst:e}"
+                );
+            }
+        }
+    }
+}
+
 /// The exact measure at every step, which must cross `threshold` once and
 /// stay clear of it (so that no last-bit difference between engines
 /// decides a step), with regular steps before and refused steps after.
@@ -234,6 +260,7 @@ fn toward_the_platform_torsion_singularity() {
             "{what}: answered with a relative error {worst:e}"
         );
     }
+    in_other_units(&walk, &["IDM", "DDM"]);
 }
 
 #[test]
@@ -253,6 +280,7 @@ fn toward_a_u_joint_singularity() {
             "{what}: answered with a relative error {worst:e}"
         );
     }
+    in_other_units(&walk, &["IDM", "DDM"]);
 }
 
 #[test]
@@ -264,6 +292,7 @@ fn toward_a_singular_mass_matrix() {
         "mass-matrix walk (distance: smallest moment / 0.35 kg m²)\n{}",
         report.table
     );
+    in_other_units(&walk, &["DDM"]);
 }
 
 /// At `DDM_MIN_PIVOT = 1e-12` the DDM answers with up to ~`ε / pivot`

@@ -195,7 +195,7 @@ fn leg(entry: &Table, defaults: &LegTables) -> Result<(Leg, LegPlaces), Geometry
     entry.allow(&known)?;
     let base = entry.required("base", entry.vector::<3>("base")?)?;
     let platform = entry.required("platform", entry.vector::<3>("platform")?)?;
-    let (u_axis, u_axis_place, u_axis_given) = match entry.vector::<3>("u_axis")? {
+    let (u_axis, u_axis_place, u_axis_given) = match entry.direction::<3>("u_axis")? {
         Some(given) => {
             let axis =
                 validate::unit_axis(given.value).map_err(|m| source.refuse(&given.place, m))?;

@@ -9,7 +9,7 @@
 use toml::Spanned;
 use toml::de::{DeTable, DeValue};
 
-use super::GeometryError;
+use super::{GeometryError, validate};
 
 /// The text being read: its name in messages, and where its lines start.
 pub(super) struct Source<'s> {
@@ -164,24 +164,44 @@ impl<'a, 'i> Table<'a, 'i> {
         value.ok_or_else(|| self.missing(key))
     }
 
-    /// A number (TOML float or integer), refused if not finite.
+    /// A number (TOML float or integer), refused if not finite or out of
+    /// the range the models compute in ([`validate::magnitude`]).
     pub(super) fn number(&self, key: &str) -> Result<Option<At<f64>>, GeometryError> {
         let Some(value) = self.get(key) else {
             return Ok(None);
         };
         let place = self.place_of(key);
-        let number =
-            to_number(value.get_ref()).map_err(|problem| self.source.refuse(&place, problem))?;
+        let number = to_number(value.get_ref())
+            .and_then(|x| validate::magnitude(x).map(|()| x))
+            .map_err(|problem| self.source.refuse(&place, problem))?;
         Ok(Some(At {
             value: number,
             place,
         }))
     }
 
-    /// An array of exactly `N` numbers, each refused if not finite.
+    /// An array of exactly `N` numbers, each refused as [`Table::number`] refuses.
     pub(super) fn vector<const N: usize>(
         &self,
         key: &str,
+    ) -> Result<Option<At<[f64; N]>>, GeometryError> {
+        self.array(key, validate::magnitude)
+    }
+
+    /// An array of exactly `N` numbers that gives a direction: only its
+    /// non-finite numbers are refused, since its length does not matter.
+    pub(super) fn direction<const N: usize>(
+        &self,
+        key: &str,
+    ) -> Result<Option<At<[f64; N]>>, GeometryError> {
+        self.array(key, |_| Ok(()))
+    }
+
+    /// An array of exactly `N` finite numbers, each passing `rule`.
+    fn array<const N: usize>(
+        &self,
+        key: &str,
+        rule: fn(f64) -> Result<(), String>,
     ) -> Result<Option<At<[f64; N]>>, GeometryError> {
         let Some(value) = self.get(key) else {
             return Ok(None);
@@ -206,6 +226,7 @@ impl<'a, 'i> Table<'a, 'i> {
             .enumerate()
             .map(|(n, item)| {
                 to_number(item.get_ref())
+                    .and_then(|x| rule(x).map(|()| x))
                     .map_err(|problem| refuse(format!("element {}: {problem}", n + 1)))
             })
             .collect::<Result<Vec<f64>, _>>()?;

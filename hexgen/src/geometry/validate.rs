@@ -12,13 +12,28 @@
 //!   (`mass = 2` is 2 kg); `inf`, `nan` and floats that overflow (`1e999`)
 //!   are refused everywhere, including where a key is optional.
 //! - `name` must not be empty (it names the generated code).
+//! - Numbers: every number of the file but a direction's components is 0
+//!   or of magnitude within [`MAGNITUDE`], so that no product of a few of
+//!   them (the models multiply a mass by two lengths and by a state's
+//!   velocities) overflows or underflows f64; `mass = 1.8e308` is refused at
+//!   its key. The range bounds the number format, not the robot: it is 100
+//!   decades wide, and a real robot's numbers in SI lie within 1e±25, so a
+//!   change of units by any factor up to 1e25 keeps them inside.
 //! - Inertia: the tensor is symmetric by construction (the file gives `xy`,
 //!   `xz`, `yz` once). Its principal moments λ1 ≤ λ2 ≤ λ3 (nalgebra
-//!   `SymmetricEigen` of the tensor scaled to unit size) must satisfy
-//!   λ1 ≥ −ε and λ3 ≤ λ1 + λ2 + ε, with ε = [`INERTIA_TOLERANCE`] · λ3: a
-//!   plane lamina sits exactly on the bound, and a file that prints its
-//!   moments with six significant digits (each off by up to 5e-6 of itself)
-//!   may miss it by up to 1.5e-5 λ3. Inertias are never known that well.
+//!   `SymmetricEigen` of the tensor scaled to unit size) must satisfy the
+//!   triangle inequality λ3 ≤ λ1 + λ2 (which implies λ1 ≥ 0: the three
+//!   inequalities together make the second-moment tensor `tr(I)/2 − I`
+//!   positive semi-definite), up to what rounding the file's numbers can
+//!   explain and no more: each entry may be off by [`INERTIA_ROUNDING`] of
+//!   itself (half a unit in its sixth significant digit, at most), which
+//!   moves `λ3 − λ1 − λ2` by at most `ε = u (Σ|I_kk| + 2 max_i Σ_{j≠i}
+//!   |I_ij|)` (Weyl's bound on the second-moment tensor; exactly `u Σ I_kk`
+//!   for a diagonal tensor). A plane lamina printed to six digits passes;
+//!   `{ xx = 0.35, yy = 0.35, zz = 0.70001 }` (over by 1.0e-5, ε = 7.0e-6)
+//!   and `{ xx = -0.00001, yy = 0.65, zz = 0.65 }` (a negative moment, over
+//!   by 1.0e-5, ε = 6.5e-6) do not, and the refusal says by how much. `ε`
+//!   scales with the tensor: the rule is the same in any units.
 //! - Zero mass is allowed (mass ≥ 0), with any possible inertia.
 //! - Actuator `inertia`, `viscous`, `coulomb`, `[leg.u_joint] viscous` and
 //!   the workspace half-widths (`translation`, `rotation_deg`) must be ≥ 0:
@@ -26,16 +41,22 @@
 //!   negative half-width is no box. Gravity, centres of mass, anchors and the
 //!   home pose may be any finite numbers.
 //! - Stroke: `0 < min < max`.
-//! - Axes: a given `u_axis` is normalized; one shorter than
-//!   [`AXIS_MIN_NORM`] is refused. The default `normalize(ez × A)` is refused
-//!   (the leg must give `u_axis`) when `A` is within [`AXIS_MIN_NORM`] m of
-//!   the z axis.
+//! - Axes: a given `u_axis` is normalized whatever its length (divided by
+//!   its largest component first: `[1e-200, 1e-200, 0]` is the direction
+//!   `[1, 1, 0]`); only an exact zero is refused. The default
+//!   `normalize(ez × A)` is refused (the leg must give `u_axis`) only when
+//!   `A` lies exactly on the z axis.
 //! - Anchors: two legs whose base anchors `A`, or whose platform anchors `b`,
-//!   are within [`ANCHOR_TOLERANCE`] m of each other are refused.
+//!   are within [`ANCHOR_TOLERANCE`] of the spread of those six anchors (the
+//!   largest distance between two of them) are refused: the robot's own
+//!   length, so that the rule is the same in any units.
+//! - `u0` switches to `ex` where `|s × ez| < 1e-6` (geometry.md): a sine of
+//!   unit vectors, the same in any units.
 //! - At home, in the order the models check a state: each leg's length must
 //!   lie in its closed stroke `[min, max]`, then its U joint must not be
 //!   singular (`|s × u| ≥ U_JOINT_MIN_SINE`); then the platform must be
-//!   regular (`platform_rcond ≥ PLATFORM_MIN_RCOND`), see [`crate::limits`].
+//!   regular (`platform_rcond ≥ PLATFORM_MIN_RCOND`), see [`crate::limits`]
+//!   (both measures the same in any units).
 //!   A home out of stroke is reported at the stroke's key (the one written,
 //!   default or override), the others at the leg's `u_axis` and at `home`.
 
@@ -45,18 +66,36 @@ use super::read::Places;
 use super::spanned::Source;
 use super::vector::{cross, norm, normalize, rotate, sub};
 use super::{Geometry, GeometryError};
-use crate::limits::{PLATFORM_MIN_RCOND, U_JOINT_MIN_SINE, platform_rcond};
+use crate::limits::{PLATFORM_MIN_RCOND, U_JOINT_MIN_SINE, platform_radius, platform_rcond};
 use crate::state::rpy_to_rotation;
 
-/// Relative slack on the inertia's positivity and triangle inequality.
-pub(super) const INERTIA_TOLERANCE: f64 = 2e-5;
+/// How far each entry of an inertia tensor may be off, relative to itself:
+/// half a unit in the sixth significant digit is at most 5e-6 of the number.
+pub(super) const INERTIA_ROUNDING: f64 = 5e-6;
 
-/// Two anchors closer than this (m) are one point.
+/// Two anchors closer than this times the spread of their six anchors are
+/// one point.
 pub(super) const ANCHOR_TOLERANCE: f64 = 1e-9;
 
-/// An axis shorter than this has no direction (for the default axis, the
-/// distance of `A` from the z axis, m).
-pub(super) const AXIS_MIN_NORM: f64 = 1e-9;
+/// The smallest and the largest magnitude of a nonzero number of the file
+/// (a direction's components aside): see the module doc.
+pub(super) const MAGNITUDE: [f64; 2] = [1e-50, 1e50];
+
+/// A number the models can compute with: 0, or of magnitude within
+/// [`MAGNITUDE`].
+pub(super) fn magnitude(value: f64) -> Result<(), String> {
+    let [small, large] = MAGNITUDE;
+    let size = value.abs();
+    if size == 0.0 || (small..=large).contains(&size) {
+        Ok(())
+    } else {
+        Err(format!(
+            "{value:e} is out of the range the models compute in: a number must be 0 or of \
+             magnitude between {small:e} and {large:e} (products of a few must stay finite and \
+             normal in f64)"
+        ))
+    }
+}
 
 pub(super) fn name(name: &str) -> Result<(), String> {
     if name.trim().is_empty() {
@@ -93,19 +132,37 @@ pub(super) fn inertia(tensor: &[[f64; 3]; 3]) -> Result<(), String> {
     let &[small, middle, large] = moments.as_slice() else {
         return impossible("its principal moments cannot be computed".into());
     };
-    let slack = INERTIA_TOLERANCE * large.abs();
-    if below(small, -slack) {
-        return impossible(format!(
-            "not positive semi-definite (principal moments {small:.3e}, {middle:.3e}, {large:.3e} kg m^2)"
-        ));
+    let excess = large - small - middle;
+    let slack = rounding_slack(tensor);
+    if !below(slack, excess) {
+        return Ok(());
     }
-    if below(small + middle + slack, large) {
-        return impossible(format!(
-            "principal moment {large:.3e} exceeds the sum of the other two {small:.3e} + {middle:.3e} kg m^2 \
+    // Enough digits to show the excess, four at least.
+    let digits = (large.abs() / excess).log10().ceil().clamp(3.0, 15.0) as usize;
+    let [small, middle, large] = [small, middle, large].map(|m| format!("{m:.digits$e}"));
+    let why = if moments[0] < 0.0 {
+        format!("not positive semi-definite (principal moments {small}, {middle}, {large} kg m^2)")
+    } else {
+        format!(
+            "principal moment {large} exceeds the sum of the other two {small} + {middle} kg m^2 \
              (each principal moment must be at most the sum of the other two)"
-        ));
-    }
-    Ok(())
+        )
+    };
+    impossible(format!(
+        "{why}: the largest exceeds the sum of the other two by {excess:.3e} kg m^2, more than \
+         the {slack:.3e} kg m^2 that rounding the file's numbers to six significant digits can explain"
+    ))
+}
+
+/// How much rounding each entry by [`INERTIA_ROUNDING`] of itself can
+/// move `λ3 − λ1 − λ2`: twice the ∞-norm of the entrywise bound on the
+/// change of the second-moment tensor `tr(I)/2 − I`.
+fn rounding_slack(tensor: &[[f64; 3]; 3]) -> f64 {
+    let trace: f64 = (0..3).map(|k| tensor[k][k].abs()).sum();
+    let products = (0..3)
+        .map(|i| (0..3).filter(|&j| j != i).map(|j| tensor[i][j].abs()).sum())
+        .fold(0.0f64, f64::max);
+    INERTIA_ROUNDING * (trace + 2.0 * products)
 }
 
 /// A rule refusing a negative number, naming what it is.
@@ -143,19 +200,18 @@ pub(super) fn stroke(&[min, max]: &[f64; 2]) -> Result<(), String> {
     }
 }
 
-/// A given `u_axis`, normalized.
+/// A given `u_axis`, normalized: any length but zero.
 pub(super) fn unit_axis(axis: [f64; 3]) -> Result<[f64; 3], String> {
-    normalize(axis, AXIS_MIN_NORM).ok_or_else(|| {
+    normalize(axis, 0.0).ok_or_else(|| {
         format!(
-            "zero-length axis {axis:?}: cannot be normalized (|u_axis| = {:.3e} < {AXIS_MIN_NORM:e})",
-            norm(axis)
+            "zero-length axis {axis:?}: a zero vector has no direction and cannot be normalized"
         )
     })
 }
 
 /// The default first U-joint axis `normalize(ez × A)`.
 pub(super) fn default_u_axis(base: [f64; 3]) -> Result<[f64; 3], String> {
-    normalize(cross([0.0, 0.0, 1.0], base), AXIS_MIN_NORM).ok_or_else(|| {
+    normalize(cross([0.0, 0.0, 1.0], base), 0.0).ok_or_else(|| {
         format!(
             "missing key `u_axis`: the base anchor {base:?} lies on the z axis, \
              where the default normalize(ez x A) has no direction"
@@ -171,19 +227,37 @@ pub(super) fn at_home(
     source: &Source,
 ) -> Result<(), GeometryError> {
     let legs = geometry.legs.iter().zip(places.legs.iter()).enumerate();
+    let spread = |anchors: [[f64; 3]; 6]| {
+        let pairs = anchors
+            .iter()
+            .enumerate()
+            .flat_map(|(i, a)| anchors[..i].iter().map(move |b| norm(sub(*a, *b))));
+        pairs.fold(0.0f64, f64::max)
+    };
+    let spreads = [
+        spread(geometry.legs.each_ref().map(|leg| leg.base)),
+        spread(geometry.legs.each_ref().map(|leg| leg.platform)),
+    ];
     for (i, (leg, place)) in legs.clone() {
         for (j, other) in geometry.legs.iter().enumerate().take(i) {
-            for (what, mine, theirs, at) in [
-                ("base", leg.base, other.base, &place.base),
-                ("platform", leg.platform, other.platform, &place.platform),
+            for (what, mine, theirs, at, spread) in [
+                ("base", leg.base, other.base, &place.base, spreads[0]),
+                (
+                    "platform",
+                    leg.platform,
+                    other.platform,
+                    &place.platform,
+                    spreads[1],
+                ),
             ] {
                 let distance = norm(sub(mine, theirs));
-                if distance <= ANCHOR_TOLERANCE {
+                if distance <= ANCHOR_TOLERANCE * spread {
                     return Err(source.refuse(
                         at,
                         format!(
                             "coincident anchors: `legs[{}].{what}` is {distance:.3e} m from `legs[{}].{what}` \
-                             (within {ANCHOR_TOLERANCE:e} m); two legs cannot share a joint",
+                             (within {ANCHOR_TOLERANCE:e} of the {spread:.3e} m between the farthest two \
+                             {what} anchors); two legs cannot share a joint",
                             i + 1,
                             j + 1
                         ),
@@ -238,7 +312,7 @@ pub(super) fn at_home(
         let moment = cross(r, u);
         *column = [u[0], u[1], u[2], moment[0], moment[1], moment[2]];
     }
-    let rcond = platform_rcond(&columns);
+    let rcond = platform_rcond(&columns, platform_radius(geometry));
     if below(rcond, PLATFORM_MIN_RCOND) {
         return Err(source.refuse(
             &places.home,

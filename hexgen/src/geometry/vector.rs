@@ -26,10 +26,18 @@ pub(super) fn norm(a: [f64; 3]) -> f64 {
     scale * dot(b, b).sqrt()
 }
 
-/// `a / |a|`, or `None` when `|a| < min_norm` (or `a` is not finite).
+/// `a / |a|`, or `None` when `|a| < min_norm` (or `a` is zero or not
+/// finite). Divided by its largest component first, so that the length
+/// of `a` does not matter: `[1e-200, 1e-200, 0]` and a subnormal vector
+/// normalise as well as `[1, 1, 0]`.
 pub(super) fn normalize(a: [f64; 3], min_norm: f64) -> Option<[f64; 3]> {
-    let n = norm(a);
-    (n >= min_norm && n > 0.0 && n.is_finite()).then(|| a.map(|x| x / n))
+    let scale = a.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    if scale == 0.0 || !scale.is_finite() {
+        return None;
+    }
+    let b = a.map(|x| x / scale);
+    let n = dot(b, b).sqrt();
+    (scale * n >= min_norm).then(|| b.map(|x| x / n))
 }
 
 /// `R b` for a rotation given row by row.

@@ -3,9 +3,10 @@
 use super::leg::{LegAccel, LegLoad, LegPose, LegRates};
 use super::robot::Robot;
 use super::solve::qr_solve;
-use super::vector::{Vec3, add, cross};
+use super::vector::{Vec3, add, cross, scale_k, scaled};
 use super::{Checks, IdmIn, IdmOut, Scalar};
 use crate::geometry::Geometry;
+use crate::limits;
 
 /// One leg, solved but for its axial force.
 struct LegIdm<S> {
@@ -45,7 +46,10 @@ pub fn idm<S: Scalar>(geometry: &Geometry, input: &IdmIn<S>) -> IdmOut<S> {
         }
     });
 
-    // Platform balance about p: Σ f_u [u; r×u] = wrench − Σ [f⊥; r×f⊥].
+    // Platform balance about p: Σ f_u [u; r×u] = wrench − Σ [f⊥; r×f⊥],
+    // its moment rows over the platform radius ρ: the matrix whose rcond
+    // `limits::PLATFORM_MIN_RCOND` bounds.
+    let per_radius = 1.0 / limits::platform_radius(geometry);
     let moment = robot.platform.moment(motion);
     let mut rhs = robot.platform.wrench(motion, moment, Some((a, alpha)));
     for leg in &legs {
@@ -55,9 +59,12 @@ pub fn idm<S: Scalar>(geometry: &Geometry, input: &IdmIn<S>) -> IdmOut<S> {
             rhs[3 + k] = rhs[3 + k] - normal_moment[k];
         }
     }
+    for moment in &mut rhs[3..] {
+        *moment = scaled(per_radius, *moment);
+    }
     let columns = legs.each_ref().map(|leg| {
         let [ux, uy, uz] = leg.pose.u;
-        let [mx, my, mz] = cross(leg.pose.r, leg.pose.u);
+        let [mx, my, mz] = scale_k(per_radius, cross(leg.pose.r, leg.pose.u));
         [ux, uy, uz, mx, my, mz]
     });
     let (axial, conditioning) = qr_solve(columns, rhs);

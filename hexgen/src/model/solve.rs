@@ -56,7 +56,8 @@ pub fn qr_solve<S: Scalar>(columns: [Vec6<S>; 6], rhs: Vec6<S>) -> (Vec6<S>, S) 
 
 /// Solves `A x = b` for a symmetric `A` given by its upper triangle
 /// (`upper[i][j]`, `i ≤ j`) by `A = L D Lᵀ`, and returns `x` with
-/// `min_k d_k / max_k A_kk`.
+/// `min_k d_k / |A_kk|` (each pivot over its own diagonal entry, the
+/// measure `limits::DDM_MIN_PIVOT` defines).
 pub fn ldlt_solve<S: Scalar>(upper: &[Vec6<S>; 6], rhs: Vec6<S>) -> (Vec6<S>, S) {
     let zero = S::constant(0.0);
     let mut l = [[zero; 6]; 6];
@@ -93,9 +94,8 @@ pub fn ldlt_solve<S: Scalar>(upper: &[Vec6<S>; 6], rhs: Vec6<S>) -> (Vec6<S>, S)
             x[i] = x[i] - l[k][i] * x[k];
         }
     }
-    let min = d[1..].iter().fold(d[0], |m, &v| m.min(v));
-    let max = (1..6).fold(upper[0][0], |m, k| m.max(upper[k][k]));
-    (x, min / max)
+    let ratio = |k: usize| d[k] / upper[k][k].abs();
+    (x, (1..6).fold(ratio(0), |m, k| m.min(ratio(k))))
 }
 
 #[cfg(test)]
@@ -119,7 +119,7 @@ mod tests {
         for k in 0..6 {
             assert!((x[k] - x_true[k]).abs() < 1e-12, "{x:?}");
         }
-        let reference = crate::limits::platform_rcond(&m);
+        let reference = crate::limits::platform_rcond(&m, 1.0);
         assert!((cond - reference).abs() < 1e-12, "{cond} vs {reference}");
     }
 
@@ -137,7 +137,7 @@ mod tests {
             assert!((x[k] - x_true[k]).abs() < 1e-14, "{x:?}");
         }
         assert_eq!(cond, 1.0);
-        assert!((crate::limits::platform_rcond(&m) - 1.0).abs() < 1e-15);
+        assert!((crate::limits::platform_rcond(&m, 1.0) - 1.0).abs() < 1e-15);
     }
 
     #[test]

@@ -68,15 +68,19 @@ pub(super) fn ddm<T: Real>(
     })
 }
 
-/// Solves `A_R ẍ = rhs` by Cholesky, refusing an `A_R` whose smallest pivot
-/// `L_kk²` is under [`limits::DDM_MIN_PIVOT`] times its largest diagonal entry.
+/// Solves `A_R ẍ = rhs` by Cholesky, refusing an `A_R` with a pivot `L_kk²`
+/// under [`limits::DDM_MIN_PIVOT`] times its own diagonal entry `A_kk`.
 fn solve<T: Real>(mass: Matrix6<T>, rhs: &Vector6<T>) -> Result<Vector6<T>, ModelError> {
-    let largest = mass.diagonal().max();
+    let diagonal = mass.diagonal();
     let cholesky = Cholesky::new(mass).ok_or(ModelError::MassMatrixSingular)?;
-    let smallest = cholesky.l_dirty().diagonal().map(|l| l * l).min();
-    // Written so that a NaN pivot is refused too.
-    let positive_definite =
-        largest > T::zero() && smallest >= lift::<T>(limits::DDM_MIN_PIVOT) * largest;
+    let pivots = cholesky.l_dirty().diagonal().map(|l| l * l);
+    let threshold = lift::<T>(limits::DDM_MIN_PIVOT);
+    // Written so that a NaN pivot is refused too. Cholesky succeeded, so
+    // every A_kk = Σ_j L_kj² ≥ L_kk² > 0.
+    let positive_definite = pivots
+        .iter()
+        .zip(diagonal.iter())
+        .all(|(&pivot, &a)| pivot >= threshold * a);
     if !positive_definite {
         return Err(ModelError::MassMatrixSingular);
     }

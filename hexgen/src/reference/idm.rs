@@ -4,7 +4,7 @@ use nalgebra::{Matrix6, Vector3, Vector6};
 
 use super::leg::{self, LegRates};
 use super::platform::PlacedPlatform;
-use super::{Pose, Real, lift3, lower, lower3};
+use super::{Pose, Real, lift, lift3, lower, lower3};
 use crate::geometry::Geometry;
 use crate::limits::{self, ModelError};
 use crate::state::{IdmInput, IdmOutput};
@@ -16,7 +16,8 @@ fn wrench_about_p<T: Real>(r: &Vector3<T>, force: &Vector3<T>) -> Vector6<T> {
 }
 
 /// [`limits::platform_rcond`] over `T`: `min_k |R_kk| / max_k |R_kk|` of
-/// the QR factorization of `matrix`, the same operations in the same order.
+/// the QR factorization of `matrix` (its moment rows already divided by
+/// the platform radius), the same operations in the same order.
 pub(super) fn platform_rcond<T: Real>(matrix: &Matrix6<T>) -> T {
     let r = matrix.qr().r();
     let diagonal = r.diagonal().map(|x| x.abs());
@@ -40,10 +41,14 @@ pub(super) fn idm<T: Real>(
     let alpha = lift3(input.accel.angular_acceleration);
     let gravity = lift3(geometry.gravity);
 
-    // Column i is [u_i; r_i × u_i]: the wrench about p of a unit axial force.
+    // Column i is [u_i; r_i × u_i]: the wrench about p of a unit axial force;
+    // the system is solved with its moment rows over the platform radius ρ,
+    // the matrix whose rcond `limits` defines (scale-free, like its answer).
+    let radius: T = lift(limits::platform_radius(geometry));
+    let per_radius = |row: usize, x: T| if row < 3 { x } else { x / radius };
     let columns: [Vector6<T>; 6] =
         std::array::from_fn(|i| wrench_about_p(&pose.legs[i].r, &pose.legs[i].u));
-    let matrix = Matrix6::from_fn(|row, col| columns[col][row]);
+    let matrix = Matrix6::from_fn(|row, col| per_radius(row, columns[col][row]));
     let rcond = lower(platform_rcond(&matrix));
     let regular = rcond >= limits::PLATFORM_MIN_RCOND; // false for a NaN too
     if !regular {
@@ -78,7 +83,8 @@ pub(super) fn idm<T: Real>(
 
     // Σ_i f_i balances the platform's wrench: solve for the axial parts f_u,i.
     let platform = PlacedPlatform::new(&geometry.platform, &pose.rotation);
-    let rhs = platform.wrench(&omega, &acceleration, &alpha, &gravity) - normal_wrench;
+    let wrench = platform.wrench(&omega, &acceleration, &alpha, &gravity) - normal_wrench;
+    let rhs = Vector6::from_fn(|row, _| per_radius(row, wrench[row]));
     let axial = matrix
         .lu()
         .solve(&rhs)

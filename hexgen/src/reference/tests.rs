@@ -427,23 +427,41 @@ fn a_massless_robot_has_no_direct_model() {
         Reference::new(point).ddm(&ddm_input(&home, [1.0; 6])),
         Err(ModelError::MassMatrixSingular)
     );
-    // Positive definite, but with pivots 10 and `moment`: refused below the
-    // pivot ratio, answered above it.
-    let with_moment = |moment: f64| {
+    // A platform of inertia 0.35 (1 − (1 − d) a aᵀ), its smallest moment
+    // 0.35 d about the tilted axis a = (1, 2, 3)/√14: its last pivot over
+    // its own diagonal entry is d (14/9) (14/5) ≈ 4.36 d (the 3x3 block's
+    // determinant over its leading 2x2 one). Refused below the threshold,
+    // answered above it.
+    let with_inertia = |mass: f64, inertia: [[f64; 3]; 3]| {
         let mut g = geometry.clone();
         g.platform = crate::geometry::Body {
-            mass: 10.0,
+            mass,
             com: [0.0; 3],
-            inertia: [[moment, 0.0, 0.0], [0.0, moment, 0.0], [0.0, 0.0, moment]],
+            inertia,
         };
         Reference::new(g).ddm(&ddm_input(&home, [1.0; 6]))
     };
-    let at_threshold = 10.0 * crate::limits::DDM_MIN_PIVOT;
+    let tilted = |d: f64| {
+        let n = 14f64.sqrt();
+        let a = [1.0 / n, 2.0 / n, 3.0 / n];
+        std::array::from_fn(|i| {
+            std::array::from_fn(|j| {
+                0.35 * (if i == j { 1.0 } else { 0.0 } - (1.0 - d) * a[i] * a[j])
+            })
+        })
+    };
+    let at_threshold = crate::limits::DDM_MIN_PIVOT / (14.0 * 14.0 / 45.0);
     assert_eq!(
-        with_moment(0.1 * at_threshold),
+        with_inertia(10.0, tilted(0.5 * at_threshold)),
         Err(ModelError::MassMatrixSingular)
     );
-    assert!(with_moment(10.0 * at_threshold).is_ok());
+    assert!(with_inertia(10.0, tilted(2.0 * at_threshold)).is_ok());
+    // Decoupled directions are never ill-conditioned, however small the
+    // moments against the mass (a small robot, in kg and m): the ratio of
+    // each pivot to its own diagonal entry does not see units.
+    let isotropic = |moment: f64| [[moment, 0.0, 0.0], [0.0, moment, 0.0], [0.0, 0.0, moment]];
+    assert!(with_inertia(10.0, isotropic(1e-20)).is_ok());
+    assert!(with_inertia(1e-20, isotropic(10.0)).is_ok());
     // The IDM of a massless robot is fine: all forces zero.
     let idm = reference.idm(&home).unwrap();
     assert!(idm.forces.iter().all(|f| f.abs() < 1e-12));
@@ -469,9 +487,10 @@ fn the_generic_rcond_is_the_limits_one_bit_for_bit() {
         column[i] = 1.0 + i as f64;
     }
     singular[5] = singular[4];
-    let mut cases = vec![singular];
+    let mut cases = vec![(singular, 1.0)];
     for name in ["sample", "asymmetric"] {
         let geometry = example(name);
+        let radius = limits::platform_radius(&geometry);
         let mut sampler = WorkspaceSampler::new(&geometry, 5);
         for _ in 0..50 {
             let input = sampler.idm_input();
@@ -481,15 +500,22 @@ fn the_generic_rcond_is_the_limits_one_bit_for_bit() {
                     let moment = pose.r.cross(&pose.u);
                     [pose.u.x, pose.u.y, pose.u.z, moment.x, moment.y, moment.z]
                 });
-            cases.push(columns.collect::<Vec<_>>().try_into().expect("six legs"));
+            let columns = columns.collect::<Vec<_>>().try_into().expect("six legs");
+            cases.push((columns, radius));
         }
     }
-    for columns in &cases {
-        let matrix = Matrix6::from_fn(|row, col| columns[col][row]);
+    for (columns, radius) in &cases {
+        let matrix = Matrix6::from_fn(|row, col| {
+            let x = columns[col][row];
+            if row < 3 { x } else { x / radius }
+        });
         let generic = platform_rcond(&matrix);
-        assert_eq!(generic.to_bits(), limits::platform_rcond(columns).to_bits());
+        assert_eq!(
+            generic.to_bits(),
+            limits::platform_rcond(columns, *radius).to_bits()
+        );
     }
-    assert!(platform_rcond(&Matrix6::from_fn(|r, c| cases[0][c][r])) < 1e-15);
+    assert!(platform_rcond(&Matrix6::from_fn(|r, c| cases[0].0[c][r])) < 1e-15);
 }
 
 #[test]

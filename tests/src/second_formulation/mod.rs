@@ -194,7 +194,7 @@ impl Engine for SecondFormulation {
             ],
         )?;
         let columns = std::array::from_fn(|i| std::array::from_fn(|k| config.jacobian[(i, k)]));
-        let rcond = limits::platform_rcond(&columns);
+        let rcond = limits::platform_rcond(&columns, limits::platform_radius(&self.geometry));
         self.checks(&config, rcond)
             .verdict(&self.geometry, Kind::Idm)?;
 
@@ -233,17 +233,27 @@ impl Engine for SecondFormulation {
     fn ddm(&self, input: &DdmInput) -> Result<DdmOutput, ModelError> {
         let config = self.configure(&input.state, &[("forces", &input.forces)])?;
         let (_, _, offset) = self.generalized_force(&config, &[0.0; 6]);
+        // Column k is the response to a unit acceleration: ρ (the robot's
+        // own length) per s² along a translation, 1 rad/s² about an axis, so
+        // that the difference loses the same digits in any units.
+        let radius = limits::platform_radius(&self.geometry);
         let mut mass = Matrix6::zeros();
         for k in 0..6 {
-            let unit = std::array::from_fn(|j| if j == k { 1.0 } else { 0.0 });
-            mass.set_column(k, &(self.generalized_force(&config, &unit).2 - offset));
+            let size = if k < 3 { radius } else { 1.0 };
+            let unit = std::array::from_fn(|j| if j == k { size } else { 0.0 });
+            let response = self.generalized_force(&config, &unit).2 - offset;
+            mass.set_column(k, &(response / size));
         }
         // M is the mass matrix in twist coordinates: symmetric positive definite.
         let symmetric = (mass + mass.transpose()) * 0.5;
-        let largest = symmetric.diagonal().max();
+        // Each pivot over its own diagonal entry (limits::DDM_MIN_PIVOT).
+        let diagonal = symmetric.diagonal();
         let pivot = symmetric
             .cholesky()
-            .map(|c| c.l().diagonal().map(|d| d * d).min() / largest)
+            .map(|c| {
+                let l = c.l().diagonal();
+                (0..6).fold(f64::INFINITY, |m, k| m.min(l[k] * l[k] / diagonal[k]))
+            })
             .unwrap_or(0.0);
         self.checks(&config, pivot)
             .verdict(&self.geometry, Kind::Ddm)?;

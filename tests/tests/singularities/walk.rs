@@ -10,16 +10,18 @@ use hexgen::state::{DdmInput, DdmOutput, IdmInput, IdmOutput};
 use crate::double_double::DoubleDouble;
 use crate::subjects::{Status, Subject};
 use crate::truth;
+use hexgen_tests::scaling;
 
 /// Machine epsilon of f64, the unit of every bound below.
 pub const EPSILON: f64 = f64::EPSILON;
 
 /// The constant of the bounds `relative error ≤ C ε κ`. A backward-stable
 /// 6x6 solve is good to about `n² u = 18 ε` times its conditioning, and
-/// each leg adds a few roundings; the walks measure at most 1.9 (IDM), 17
-/// (DDM, where `κ = 1/pivot` leaves out the cancellation in `Jᵀ τ − h`) and
-/// 5.4 (round trip), printed atop each table (docs/guarantees.md).
-pub const C: f64 = 64.0;
+/// each leg adds a few roundings. The largest ratios the walks measure are
+/// printed atop each table (docs/guarantees.md): IDM 9.9, DDM 89 (the
+/// reference near a U joint's singularity, where it forms `J⁻¹ J_v`
+/// explicitly), round trip 8.9.
+pub const C: f64 = 128.0;
 
 /// The exact answers at one step of a walk.
 pub struct Exact {
@@ -28,17 +30,39 @@ pub struct Exact {
     /// The DDM's answer for the walk's moderate forces.
     pub ddm: DdmOutput,
     pub ddm_checks: Checks<f64>,
+    /// How much the DDM's right-hand side cancels, for the walk's forces
+    /// and for the exact IDM's ([`cancellation`]).
+    pub ddm_cancellation: f64,
+    pub round_trip_cancellation: f64,
 }
 
 impl Exact {
     pub fn at(geometry: &Geometry, idm: &IdmInput, forces: [f64; 6]) -> Self {
         let (idm_answer, idm_checks) = truth::idm::<DoubleDouble>(geometry, idm);
         let (ddm, ddm_checks) = truth::ddm::<DoubleDouble>(geometry, &ddm_input(idm, forces));
+        let (free, _) = truth::ddm::<DoubleDouble>(geometry, &ddm_input(idm, [0.0; 6]));
+        let accel = |out: &DdmOutput| {
+            let a = &out.accel;
+            [a.acceleration.to_vec(), a.angular_acceleration.to_vec()]
+        };
+        let [joints, free_joints] = [&ddm, &free].map(|out| flat(&out.joint_accelerations));
+        let [a, alpha] = accel(&ddm);
+        let [free_a, free_alpha] = accel(&free);
+        let ddm_cancellation = cancellation(
+            &[&a, &alpha, &joints],
+            &[&free_a, &free_alpha, &free_joints],
+        );
+        let round_trip_cancellation = cancellation(
+            &[&idm.accel.acceleration, &idm.accel.angular_acceleration],
+            &[&free_a, &free_alpha],
+        );
         Exact {
             idm: idm_answer,
             idm_checks,
             ddm,
             ddm_checks,
+            ddm_cancellation,
+            round_trip_cancellation,
         }
     }
 
@@ -68,10 +92,37 @@ impl Exact {
         1.0 / self.idm_checks.conditioning + self.sine().recip().powi(power)
     }
 
-    /// The DDM's: `1/pivot`, times `(1/|s × u|)^(power − 1)`.
+    /// The DDM's: `1/pivot` times the cancellation of its right-hand side,
+    /// times `(1/|s × u|)^(power − 1)`.
     pub fn ddm_conditioning(&self, power: i32) -> f64 {
+        self.ddm_cancellation * self.solve_conditioning(power)
+    }
+
+    /// The round trip's: the IDM's, times the DDM's for the IDM's forces.
+    pub fn round_trip_conditioning(&self, power: i32) -> f64 {
+        self.idm_conditioning(power) * self.round_trip_cancellation * self.solve_conditioning(power)
+    }
+
+    fn solve_conditioning(&self, power: i32) -> f64 {
         self.sine().recip().powi(power - 1) / self.ddm_checks.conditioning
     }
+}
+
+/// The DDM is affine in the forces, `ẍ(τ) = ẍ(0) + M τ`; rounding `τ` and
+/// `ẍ(0)` moves the answer by about `ε (|M τ| + |ẍ(0)|)`, which is
+/// `|ẍ(τ)|` times this: `(|ẍ(τ) − ẍ(0)| + |ẍ(0)|) / |ẍ(τ)|` (≥ 1), each array
+/// by its largest element, the worst array. Large where forces that hold
+/// the platform up leave it a small acceleration.
+fn cancellation(answer: &[&[f64]], free: &[&[f64]]) -> f64 {
+    let scale = |x: &[f64]| x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    answer
+        .iter()
+        .zip(free)
+        .map(|(answer, free)| {
+            let forced: Vec<f64> = answer.iter().zip(*free).map(|(a, f)| a - f).collect();
+            (scale(&forced) + scale(free)) / scale(answer)
+        })
+        .fold(1.0, f64::max)
 }
 
 fn ddm_input(idm: &IdmInput, forces: [f64; 6]) -> DdmInput {
@@ -274,6 +325,27 @@ impl Walk {
         Walk { steps, forces }
     }
 
+    /// The same walk in units where lengths are `s` times larger
+    /// (`hexgen_tests::scaling`): the same robot, the same states.
+    pub fn scaled(&self, s: f64) -> Walk {
+        let steps = self.steps.iter().map(|step| Step {
+            distance: step.distance,
+            geometry: scaling::geometry(&step.geometry, s),
+            input: scaling::idm_input(&step.input, s),
+        });
+        Walk {
+            steps: steps.collect(),
+            forces: self.forces.map(|f| f * s.powi(4)),
+        }
+    }
+
+    /// What the exact checks say at each step (IDM, DDM).
+    pub fn statuses(&self) -> Vec<(Status, Status)> {
+        let exact = self.exact();
+        let steps = self.steps.iter().zip(&exact);
+        steps.map(|(step, e)| e.expected(&step.geometry)).collect()
+    }
+
     /// The exact answers at each step.
     pub fn exact(&self) -> Vec<Exact> {
         self.steps
@@ -352,12 +424,15 @@ impl Walk {
                         "{at}: round trip status"
                     );
                 }
-                let k_idm = exact.idm_conditioning(engine.u_joint_power);
-                let k_ddm = exact.ddm_conditioning(engine.u_joint_power);
+                let power = engine.u_joint_power;
                 for (what, error, kappa) in [
-                    ("IDM", seen.idm_error, k_idm),
-                    ("DDM", seen.ddm_error, k_ddm),
-                    ("round trip", seen.round_trip_error, k_idm * k_ddm),
+                    ("IDM", seen.idm_error, exact.idm_conditioning(power)),
+                    ("DDM", seen.ddm_error, exact.ddm_conditioning(power)),
+                    (
+                        "round trip",
+                        seen.round_trip_error,
+                        exact.round_trip_conditioning(power),
+                    ),
                 ] {
                     let bound = C * EPSILON * kappa;
                     if let Some(error) = error {
