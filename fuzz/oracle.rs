@@ -57,25 +57,23 @@ fn check_refusal(text: &str, e: &GeometryError) {
 /// What `validate.rs` promises of every geometry it lets through.
 fn check_promises(g: &Geometry) {
     assert!(!g.name.trim().is_empty(), "empty name");
-    finite("gravity", &g.gravity);
+    computable("gravity", &g.gravity);
     body("platform", &g.platform);
-    finite("home.position", &g.home.position);
-    finite("home.rpy_deg", &g.home.rpy_deg);
+    computable("home.position", &g.home.position);
+    computable("home.rpy_deg", &g.home.rpy_deg);
     for (what, half) in [
         ("translation", g.workspace.translation),
         ("rotation_deg", g.workspace.rotation_deg),
     ] {
-        assert!(
-            half.iter().all(|h| h.is_finite() && *h >= 0.0),
-            "{what} {half:?}"
-        );
+        computable(what, &half);
+        assert!(half.iter().all(|h| *h >= 0.0), "{what} {half:?}");
     }
     let rotation = rpy_to_rotation(g.home.rpy_deg.map(f64::to_radians));
     let mut columns = [[0.0; 6]; 6];
     for (i, leg) in g.legs.iter().enumerate() {
         let n = i + 1;
-        finite("base", &leg.base);
-        finite("platform", &leg.platform);
+        computable("base", &leg.base);
+        computable("platform", &leg.platform);
         body("cylinder", &leg.cylinder);
         body("rod", &leg.rod);
         let (s, u0) = (leg.u_axis, leg.zero_direction);
@@ -109,10 +107,12 @@ fn check_promises(g: &Geometry) {
             ("u_joint.viscous", leg.u_joint_viscous[0]),
             ("u_joint.viscous", leg.u_joint_viscous[1]),
         ] {
-            assert!(x.is_finite() && x >= 0.0, "leg {n}: {what} = {x}");
+            assert!(x >= 0.0, "leg {n}: {what} = {x}");
+            computable(what, &[x]);
         }
         let [min, max] = a.stroke;
-        assert!(min.is_finite() && max.is_finite() && 0.0 < min && min < max);
+        computable("stroke", &a.stroke);
+        assert!(0.0 < min && min < max);
 
         let r = rotate(&rotation, leg.platform);
         let l: [f64; 3] = std::array::from_fn(|k| g.home.position[k] + r[k] - leg.base[k]);
@@ -163,9 +163,10 @@ fn body(what: &str, b: &Body) {
         "{what}: mass {}",
         b.mass
     );
-    finite(what, &b.com);
+    computable(what, &b.com);
     let i = b.inertia;
-    assert!(i.iter().flatten().all(|x| x.is_finite()), "{what}: {i:?}");
+    computable(what, &[b.mass]);
+    computable(what, i.as_flattened());
     for (r, c) in [(0, 1), (0, 2), (1, 2)] {
         assert_eq!(i[r][c], i[c][r], "{what}: inertia not symmetric");
     }
@@ -196,8 +197,11 @@ fn body(what: &str, b: &Body) {
     );
 }
 
-fn finite(what: &str, v: &[f64]) {
-    assert!(v.iter().all(|x| x.is_finite()), "{what}: {v:?}");
+/// Finite, and 0 or of magnitude within [1e-50, 1e50]: what the models
+/// compute with.
+fn computable(what: &str, v: &[f64]) {
+    let computable = |x: &f64| *x == 0.0 || (1e-50..=1e50).contains(&x.abs());
+    assert!(v.iter().all(computable), "{what}: {v:?}");
 }
 
 pub fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {

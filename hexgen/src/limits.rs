@@ -45,9 +45,9 @@ pub const PLATFORM_MIN_RCOND: f64 = 1e-9;
 ///
 /// Invariant: `A_R` mixes kg (translation rows) and kg·m² (rotation rows); a
 /// change of units is a diagonal scaling `D A_R D`, which multiplies `d_k`
-/// and `A_kk` alike by `D_k²`. (A ratio to the largest diagonal entry, as
-/// before, fell with the square of the robot's size and refused every
-/// state of a well-conditioned micro-hexapod.) The ratio is that of the
+/// and `A_kk` alike by `D_k²`. (A ratio to the largest diagonal entry
+/// would fall with the square of the robot's size, and refuse every state
+/// of a well-conditioned micro-hexapod.) The ratio is that of the
 /// unit-diagonal matrix `diag(A)^-½ A diag(A)^-½`, whose pivots are all 1
 /// when the six directions are decoupled; `|A_kk|` (not `A_kk`) so that a
 /// negative diagonal entry, with its negative pivot, fails.

@@ -320,3 +320,71 @@ fn the_micro_hexapod_under_earth_gravity_is_answered() {
         }
     }
 }
+
+/// The geometry file bounds every number to 0 or [1e-50, 1e50] (validate.rs)
+/// so that the models' products cannot overflow: bodies at either bound
+/// are computed, by every engine, with finite answers.
+#[test]
+fn bodies_at_the_bounds_of_the_file_are_computed() {
+    let text = std::fs::read_to_string(hexgen_tests::geometry_path("sample")).expect("sample");
+    let moments = replace_spans(
+        &text,
+        "inertia = {",
+        "}",
+        "inertia = { xx = M, yy = M, zz = M }",
+    );
+    for bound in ["1e50", "1e-50"] {
+        let edited = moments.replace("= M", &format!("= {bound}"));
+        let edited = edited
+            .lines()
+            .map(|line| {
+                if line.starts_with("mass = ") {
+                    format!("mass = {bound}")
+                } else {
+                    line.to_string()
+                }
+            })
+            .collect::<Vec<_>>()
+            .join("\n");
+        let geometry =
+            Geometry::from_toml_str(&edited, "bounds.toml").unwrap_or_else(|e| panic!("{e}"));
+        let mut sampler = WorkspaceSampler::new(&geometry, 3);
+        for (name, engine) in engines::all(&geometry) {
+            for _ in 0..5 {
+                let input = sampler.idm_input();
+                let idm = engine
+                    .idm(&input)
+                    .unwrap_or_else(|e| panic!("{name} at {bound}: {e}"));
+                let x = DdmInput {
+                    state: input.state,
+                    forces: idm.forces,
+                };
+                let ddm = engine
+                    .ddm(&x)
+                    .unwrap_or_else(|e| panic!("{name} at {bound}: {e}"));
+                close(
+                    name,
+                    &ddm.accel.acceleration,
+                    &input.accel.acceleration,
+                    1e-9,
+                );
+            }
+        }
+    }
+}
+
+/// `text` with each span from `start` to the next `end` replaced by `with`.
+fn replace_spans(text: &str, start: &str, end: &str, with: &str) -> String {
+    let mut out = String::new();
+    let mut rest = text;
+    while let Some(at) = rest.find(start) {
+        out.push_str(&rest[..at]);
+        out.push_str(with);
+        let after = &rest[at..];
+        rest = after
+            .find(end)
+            .map_or("", |close| &after[close + end.len()..]);
+    }
+    out.push_str(rest);
+    out
+}

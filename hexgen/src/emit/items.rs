@@ -28,12 +28,12 @@ pub(super) fn thresholds() -> TokenStream {
         /// (`hexgen::limits::U_JOINT_MIN_SINE`).
         pub const U_JOINT_MIN_SINE: f64 = #u_joint;
         /// The platform is singular for the IDM when the QR factorisation of
-        /// the 6x6 matrix of leg directions and moments has
-        /// `min |R_kk| / max |R_kk|` below this
+        /// the 6x6 matrix of leg directions and moments (over the platform's
+        /// radius) has `min |R_kk| / max |R_kk|` below this
         /// (`hexgen::limits::PLATFORM_MIN_RCOND`).
         pub const PLATFORM_MIN_RCOND: f64 = #platform;
         /// The DDM's platform mass matrix is singular when a pivot of its
-        /// `LDLᵀ` factorisation over its largest diagonal entry is below this
+        /// `LDLᵀ` factorisation over its own diagonal entry is below this
         /// (`hexgen::limits::DDM_MIN_PIVOT`).
         pub const DDM_MIN_PIVOT: f64 = #pivot;
         /// [`U_JOINT_MIN_SINE`] for the f32 functions, which cannot resolve

@@ -83,11 +83,12 @@ pub struct Checks<S> {
     pub leg_lengths: [S; 6],
     /// `|s × u|` per leg, to compare with [`limits::U_JOINT_MIN_SINE`].
     pub u_joint_sines: [S; 6],
-    /// IDM: `min |R_kk| / max |R_kk|` of the 6x6 leg matrix, to compare
-    /// with [`limits::PLATFORM_MIN_RCOND`]. DDM: the smallest Cholesky
-    /// pivot of `A_R` (the `d_k` of `A_R = L D Lᵀ`, i.e. the value under
-    /// the Cholesky square root) over its largest diagonal entry, to compare
-    /// with [`limits::DDM_MIN_PIVOT`].
+    /// IDM: `min |R_kk| / max |R_kk|` of the 6x6 leg matrix (its moment
+    /// rows over the platform radius), to compare with
+    /// [`limits::PLATFORM_MIN_RCOND`]. DDM: the smallest ratio of a
+    /// Cholesky pivot of `A_R` (the `d_k` of `A_R = L D Lᵀ`, i.e. the value
+    /// under the Cholesky square root) to its own diagonal entry `|A_kk|`,
+    /// to compare with [`limits::DDM_MIN_PIVOT`].
     pub conditioning: S,
 }
 
