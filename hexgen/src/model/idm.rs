@@ -3,7 +3,7 @@
 use super::leg::{LegAccel, LegLoad, LegPose, LegRates};
 use super::robot::Robot;
 use super::solve::qr_solve;
-use super::vector::{Vec3, add, cross, scale_k, scaled};
+use super::vector::{Vec3, add, cross, rotate_k, scaled};
 use super::{Checks, IdmIn, IdmOut, Scalar};
 use crate::geometry::Geometry;
 use crate::limits;
@@ -48,23 +48,33 @@ pub fn idm<S: Scalar>(geometry: &Geometry, input: &IdmIn<S>) -> IdmOut<S> {
 
     // Platform balance about p: Σ f_u [u; r×u] = wrench − Σ [f⊥; r×f⊥],
     // its moment rows over the platform radius ρ: the matrix whose rcond
-    // `limits::PLATFORM_MIN_RCOND` bounds.
+    // `limits::PLATFORM_MIN_RCOND` bounds. The moment arms r/ρ = R (b/ρ)
+    // are computed from constants folded over ρ, so that no product in the
+    // solve carries a factor 1/ρ of its own.
     let per_radius = 1.0 / limits::platform_radius(geometry);
+    let arms: [Vec3<S>; 6] = std::array::from_fn(|i| {
+        let b = geometry.legs[i].platform.map(|x| x * per_radius);
+        rotate_k(&motion.rotation, b)
+    });
     let moment = robot.platform.moment(motion);
-    let mut rhs = robot.platform.wrench(motion, moment, Some((a, alpha)));
-    for leg in &legs {
-        let normal_moment = cross(leg.pose.r, leg.normal);
+    let wrench = robot.platform.wrench(motion, moment, Some((a, alpha)));
+    let mut rhs: [S; 6] = std::array::from_fn(|k| {
+        if k < 3 {
+            wrench[k]
+        } else {
+            scaled(per_radius, wrench[k])
+        }
+    });
+    for (leg, arm) in legs.iter().zip(&arms) {
+        let normal_moment = cross(*arm, leg.normal);
         for k in 0..3 {
             rhs[k] = rhs[k] - leg.normal[k];
             rhs[3 + k] = rhs[3 + k] - normal_moment[k];
         }
     }
-    for moment in &mut rhs[3..] {
-        *moment = scaled(per_radius, *moment);
-    }
-    let columns = legs.each_ref().map(|leg| {
-        let [ux, uy, uz] = leg.pose.u;
-        let [mx, my, mz] = scale_k(per_radius, cross(leg.pose.r, leg.pose.u));
+    let columns = std::array::from_fn(|i| {
+        let [ux, uy, uz] = legs[i].pose.u;
+        let [mx, my, mz] = cross(arms[i], legs[i].pose.u);
         [ux, uy, uz, mx, my, mz]
     });
     let (axial, conditioning) = qr_solve(columns, rhs);
