@@ -98,3 +98,36 @@ fn a_refused_geometry_exits_2_with_the_reason_on_stderr() {
     let (code, stdout, _) = generate(&["/no/such/geometry.toml"]);
     assert_eq!((code, stdout.as_str()), (2, ""));
 }
+
+/// A mass whose products overflow f64 is refused where it is written, by
+/// `generate` and by `check` alike (`check` once said "valid", then failed).
+#[test]
+fn a_mass_the_models_cannot_compute_is_refused_by_generate_and_check() {
+    let dir = std::env::temp_dir().join(format!("hexgen-generate-huge-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("a temporary directory");
+    let sample = std::fs::read_to_string(geometry("sample")).expect("sample");
+    assert_eq!(sample.matches("mass = 15.0").count(), 1);
+    let huge = dir.join("huge.toml");
+    let text = sample.replace("mass = 15.0", "mass = 1.7976931348623157e308");
+    std::fs::write(&huge, &text).expect("written");
+    let line = text
+        .lines()
+        .position(|l| l.contains("e308"))
+        .expect("the mass")
+        + 1;
+    let path = huge.display().to_string();
+    let (code, stdout, stderr) = generate(&[&path]);
+    let check = Command::new(BIN)
+        .args(["check", &path])
+        .output()
+        .expect("the hexgen binary runs");
+    std::fs::remove_dir_all(&dir).expect("cleaned up");
+    assert_eq!((code, stdout.as_str()), (2, ""), "{stderr}");
+    let at =
+        format!("huge.toml:{line}: `platform.mass`: 1.7976931348623157e308 is out of the range");
+    assert!(stderr.contains(&at), "{stderr}");
+    assert_eq!(check.status.code(), Some(2));
+    assert!(check.stdout.is_empty(), "check printed a summary");
+    let check_stderr = String::from_utf8(check.stderr).expect("UTF-8 messages");
+    assert!(check_stderr.contains(&at), "{check_stderr}");
+}
