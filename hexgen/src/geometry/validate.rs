@@ -10,15 +10,17 @@
 //!
 //! - Numbers: a TOML integer is accepted where a number is expected
 //!   (`mass = 2` is 2 kg); `inf`, `nan` and floats that overflow (`1e999`)
-//!   are refused everywhere, including where a key is optional.
+//!   are refused everywhere, including where a key is optional. Every
+//!   number but a direction's components must be 0 or of magnitude within
+//!   [`MAGNITUDE`], so that no product of a few of them (the models
+//!   multiply a mass by two lengths and by a state's velocities) overflows
+//!   or underflows f64: `mass = 1.8e308` is refused at its key, where
+//!   `hexgen check` once called it valid. The range bounds the number
+//!   format, not the robot: the sample's nonzero numbers lie within
+//!   [3e-4, 15], shrunk to 50 µm (`tests/geometries/sample-micro.toml`) its
+//!   smallest is 3e-24 and grown a thousandfold its largest 6.5e14, decades
+//!   inside either bound.
 //! - `name` must not be empty (it names the generated code).
-//! - Numbers: every number of the file but a direction's components is 0
-//!   or of magnitude within [`MAGNITUDE`], so that no product of a few of
-//!   them (the models multiply a mass by two lengths and by a state's
-//!   velocities) overflows or underflows f64; `mass = 1.8e308` is refused at
-//!   its key. The range bounds the number format, not the robot: it is 100
-//!   decades wide, and a real robot's numbers in SI lie within 1e±25, so a
-//!   change of units by any factor up to 1e25 keeps them inside.
 //! - Inertia: the tensor is symmetric by construction (the file gives `xy`,
 //!   `xz`, `yz` once). Its principal moments λ1 ≤ λ2 ≤ λ3 (nalgebra
 //!   `SymmetricEigen` of the tensor scaled to unit size) must satisfy the
@@ -39,7 +41,7 @@
 //!   the workspace half-widths (`translation`, `rotation_deg`) must be ≥ 0:
 //!   negative friction or inertia would feed energy into the robot, and a
 //!   negative half-width is no box. Gravity, centres of mass, anchors and the
-//!   home pose may be any finite numbers.
+//!   home pose may be any numbers of that range.
 //! - Stroke: `0 < min < max`.
 //! - Axes: a given `u_axis` is normalized whatever its length (divided by
 //!   its largest component first: `[1e-200, 1e-200, 0]` is the direction
