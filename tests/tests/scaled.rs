@@ -16,7 +16,7 @@ use hexgen::state::{
     DdmInput, DdmOutput, IdmInput, IdmOutput, PlatformState, WorkspaceSampler, rpy_to_rotation,
 };
 use hexgen::{Engine, ModelError};
-use hexgen_tests::{engines, example, flat, generated, scaling, workspace_root};
+use hexgen_tests::{assert_close, engines, example, flat, generated, scaling, workspace_root};
 
 /// The scaled samples: file name and factor.
 const SCALES: [(&str, f64); 2] = [("sample-micro", 1e-4), ("sample-large", 1e3)];
@@ -26,34 +26,25 @@ fn scaled_sample(name: &str) -> Geometry {
     Geometry::from_path(path).unwrap_or_else(|e| panic!("{e}"))
 }
 
-/// `max |a − e| ≤ tol · max |e|`, a NaN failing.
-fn close(what: &str, actual: &[f64], expected: &[f64], tol: f64) {
-    let scale = expected.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-    for (a, e) in actual.iter().zip(expected) {
-        let within = (a - e).abs() <= tol * scale;
-        assert!(within, "{what}: {actual:?}\n  expected {expected:?}");
-    }
-}
-
 fn close_idm(what: &str, a: &IdmOutput, e: &IdmOutput, tol: f64) {
-    close(&format!("{what} forces"), &a.forces, &e.forces, tol);
+    assert_close(&format!("{what} forces"), &a.forces, &e.forces, tol);
     for (name, x, y) in [
         ("q", &a.joint_positions, &e.joint_positions),
         ("qd", &a.joint_velocities, &e.joint_velocities),
         ("qdd", &a.joint_accelerations, &e.joint_accelerations),
         ("f_S", &a.spherical_forces, &e.spherical_forces),
     ] {
-        close(&format!("{what} {name}"), &flat(x), &flat(y), tol);
+        assert_close(&format!("{what} {name}"), &flat(x), &flat(y), tol);
     }
 }
 
 fn close_ddm(what: &str, a: &DdmOutput, e: &DdmOutput, tol: f64) {
     let (x, y) = (&a.accel, &e.accel);
-    close(&format!("{what} a"), &x.acceleration, &y.acceleration, tol);
+    assert_close(&format!("{what} a"), &x.acceleration, &y.acceleration, tol);
     let alpha = (&x.angular_acceleration, &y.angular_acceleration);
-    close(&format!("{what} alpha"), alpha.0, alpha.1, tol);
+    assert_close(&format!("{what} alpha"), alpha.0, alpha.1, tol);
     let joints = (&a.joint_accelerations, &e.joint_accelerations);
-    close(
+    assert_close(
         &format!("{what} qdd"),
         &flat(joints.0),
         &flat(joints.1),
@@ -186,8 +177,8 @@ fn the_measures_do_not_change_with_the_units() {
             }
             let (plain, other) = (idm_checks(&sample, &input), idm_checks(&geometry, &scaled));
             let lengths = plain.leg_lengths.map(|l| s * l);
-            close(name, &other.leg_lengths, &lengths, 1e-14);
-            close(name, &other.u_joint_sines, &plain.u_joint_sines, 1e-12);
+            assert_close(name, &other.leg_lengths, &lengths, 1e-14);
+            assert_close(name, &other.u_joint_sines, &plain.u_joint_sines, 1e-12);
             // rcond to what rounding the scaled inputs moves it by.
             let rcond = (other.conditioning, plain.conditioning);
             assert!(
@@ -362,7 +353,7 @@ fn bodies_at_the_bounds_of_the_file_are_computed() {
                 let ddm = engine
                     .ddm(&x)
                     .unwrap_or_else(|e| panic!("{name} at {bound}: {e}"));
-                close(
+                assert_close(
                     name,
                     &ddm.accel.acceleration,
                     &input.accel.acceleration,

@@ -116,7 +116,7 @@ impl Exact {
 /// by its largest element, the worst array. Large where forces that hold
 /// the platform up leave it a small acceleration.
 fn cancellation(answer: &[&[f64]], free: &[&[f64]]) -> f64 {
-    let scale = |x: &[f64]| x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let scale = |x: &[f64]| x.iter().fold(0.0, |m, v| maximum(m, v.abs()));
     answer
         .iter()
         .zip(free)
@@ -124,7 +124,7 @@ fn cancellation(answer: &[&[f64]], free: &[&[f64]]) -> f64 {
             let forced: Vec<f64> = answer.iter().zip(*free).map(|(a, f)| a - f).collect();
             (scale(&forced) + scale(free)) / scale(answer)
         })
-        .fold(1.0, f64::max)
+        .fold(1.0, maximum)
 }
 
 fn ddm_input(idm: &IdmInput, forces: [f64; 6]) -> DdmInput {
