@@ -6,7 +6,7 @@
 
 use hexgen::Geometry;
 use hexgen::geometry::{Body, GeometryError};
-use hexgen::limits::{PLATFORM_MIN_RCOND, U_JOINT_MIN_SINE, platform_rcond};
+use hexgen::limits::{PLATFORM_MIN_RCOND, U_JOINT_MIN_SINE, platform_radius, platform_rcond};
 use hexgen::state::rpy_to_rotation;
 use nalgebra::{Matrix3, SymmetricEigen};
 
@@ -57,25 +57,23 @@ fn check_refusal(text: &str, e: &GeometryError) {
 /// What `validate.rs` promises of every geometry it lets through.
 fn check_promises(g: &Geometry) {
     assert!(!g.name.trim().is_empty(), "empty name");
-    finite("gravity", &g.gravity);
+    computable("gravity", &g.gravity);
     body("platform", &g.platform);
-    finite("home.position", &g.home.position);
-    finite("home.rpy_deg", &g.home.rpy_deg);
+    computable("home.position", &g.home.position);
+    computable("home.rpy_deg", &g.home.rpy_deg);
     for (what, half) in [
         ("translation", g.workspace.translation),
         ("rotation_deg", g.workspace.rotation_deg),
     ] {
-        assert!(
-            half.iter().all(|h| h.is_finite() && *h >= 0.0),
-            "{what} {half:?}"
-        );
+        computable(what, &half);
+        assert!(half.iter().all(|h| *h >= 0.0), "{what} {half:?}");
     }
     let rotation = rpy_to_rotation(g.home.rpy_deg.map(f64::to_radians));
     let mut columns = [[0.0; 6]; 6];
     for (i, leg) in g.legs.iter().enumerate() {
         let n = i + 1;
-        finite("base", &leg.base);
-        finite("platform", &leg.platform);
+        computable("base", &leg.base);
+        computable("platform", &leg.platform);
         body("cylinder", &leg.cylinder);
         body("rod", &leg.rod);
         let (s, u0) = (leg.u_axis, leg.zero_direction);
@@ -109,10 +107,12 @@ fn check_promises(g: &Geometry) {
             ("u_joint.viscous", leg.u_joint_viscous[0]),
             ("u_joint.viscous", leg.u_joint_viscous[1]),
         ] {
-            assert!(x.is_finite() && x >= 0.0, "leg {n}: {what} = {x}");
+            assert!(x >= 0.0, "leg {n}: {what} = {x}");
+            computable(what, &[x]);
         }
         let [min, max] = a.stroke;
-        assert!(min.is_finite() && max.is_finite() && 0.0 < min && min < max);
+        computable("stroke", &a.stroke);
+        assert!(0.0 < min && min < max);
 
         let r = rotate(&rotation, leg.platform);
         let l: [f64; 3] = std::array::from_fn(|k| g.home.position[k] + r[k] - leg.base[k]);
@@ -132,30 +132,41 @@ fn check_promises(g: &Geometry) {
         columns[i] = [u[0], u[1], u[2], moment[0], moment[1], moment[2]];
 
         for (j, other) in g.legs.iter().enumerate().take(i) {
-            assert!(distance(leg.base, other.base) > 1e-9, "bases {j}, {i}");
+            let spread = |anchor: fn(&hexgen::geometry::Leg) -> [f64; 3]| {
+                let points = g.legs.each_ref().map(anchor);
+                let pairs = points
+                    .iter()
+                    .flat_map(|a| points.iter().map(|b| distance(*a, *b)));
+                pairs.fold(0.0f64, f64::max)
+            };
             assert!(
-                distance(leg.platform, other.platform) > 1e-9,
+                distance(leg.base, other.base) > 1e-9 * spread(|l| l.base),
+                "bases {j}, {i}"
+            );
+            assert!(
+                distance(leg.platform, other.platform) > 1e-9 * spread(|l| l.platform),
                 "platforms {j}, {i}"
             );
         }
     }
-    let rcond = platform_rcond(&columns);
+    let rcond = platform_rcond(&columns, platform_radius(g));
     // rcond moves by about 1e-16 for each ulp of the columns.
     assert!(rcond >= PLATFORM_MIN_RCOND - 1e-12, "rcond {rcond}");
 }
 
-/// Mass >= 0; the inertia symmetric, positive semi-definite and each
-/// principal moment at most the sum of the other two (with the validator's
-/// relative slack of 2e-5 for files printed to six digits).
+/// Mass >= 0; the inertia symmetric and each principal moment at most the
+/// sum of the other two (hence all >= 0), with the validator's slack: what
+/// rounding each entry by 5e-6 of itself can move `λ3 − λ1 − λ2`.
 fn body(what: &str, b: &Body) {
     assert!(
         b.mass.is_finite() && b.mass >= 0.0,
         "{what}: mass {}",
         b.mass
     );
-    finite(what, &b.com);
+    computable(what, &b.com);
     let i = b.inertia;
-    assert!(i.iter().flatten().all(|x| x.is_finite()), "{what}: {i:?}");
+    computable(what, &[b.mass]);
+    computable(what, i.as_flattened());
     for (r, c) in [(0, 1), (0, 2), (1, 2)] {
         assert_eq!(i[r][c], i[c][r], "{what}: inertia not symmetric");
     }
@@ -170,19 +181,27 @@ fn body(what: &str, b: &Body) {
         .copied()
         .collect();
     m.sort_by(f64::total_cmp);
-    let slack = 2e-5 * m[2].abs() + 1e-12;
-    assert!(
-        m[0] >= -slack,
-        "{what}: principal moments {m:?} (x {scale})"
-    );
+    let diagonal = unit.diagonal().abs().sum();
+    let products = (0..3)
+        .map(|r| {
+            (0..3)
+                .filter(|&c| c != r)
+                .map(|c| unit[(r, c)].abs())
+                .sum::<f64>()
+        })
+        .fold(0.0, f64::max);
+    let slack = 5e-6 * (diagonal + 2.0 * products) + 1e-12;
     assert!(
         m[2] <= m[0] + m[1] + slack,
-        "{what}: principal moments {m:?}"
+        "{what}: principal moments {m:?} (x {scale})"
     );
 }
 
-fn finite(what: &str, v: &[f64]) {
-    assert!(v.iter().all(|x| x.is_finite()), "{what}: {v:?}");
+/// Finite, and 0 or of magnitude within [1e-50, 1e50]: what the models
+/// compute with.
+fn computable(what: &str, v: &[f64]) {
+    let computable = |x: &f64| *x == 0.0 || (1e-50..=1e50).contains(&x.abs());
+    assert!(v.iter().all(computable), "{what}: {v:?}");
 }
 
 pub fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {

@@ -160,7 +160,10 @@ fn checks_pass_on_every_golden_state_and_measure_what_limits_defines() {
         for (input, expected) in golden::<IdmInput, IdmOutput>(name, "idm") {
             let checks = model::idm(&geometry, &input).checks;
             assert_eq!(limits::verdict(&checks), Ok(()));
-            let rcond = limits::platform_rcond(&platform_columns(&geometry, &input.state));
+            let rcond = limits::platform_rcond(
+                &platform_columns(&geometry, &input.state),
+                limits::platform_radius(&geometry),
+            );
             let conditioning = measure(&checks, |c| *c == Check::Platform);
             assert!(
                 conditioning.len() == 1 && (conditioning[0] - rcond).abs() <= 1e-10 * rcond,

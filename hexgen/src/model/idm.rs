@@ -3,11 +3,11 @@
 use super::leg::{Actuation, Leg, on_leg};
 use super::robot::Robot;
 use super::solve::qr_solve;
-use super::vector::{Vec3, add, cross, rotate_k};
+use super::vector::{Vec3, add, cross, rotate_k, scaled};
 use super::{Answer, Model, Scalar};
 use crate::engine::Engine;
 use crate::geometry::Geometry;
-use crate::limits::{Check, ModelError};
+use crate::limits::{self, Check, ModelError};
 use crate::numbers::Number;
 use crate::state::{IdmInput, IdmOutput, PlatformState};
 
@@ -35,7 +35,6 @@ impl Model for Idm {
 
 /// One leg, solved but for the force along its line.
 struct LegIdm<S> {
-    r: Vec3<S>,
     line: Vec3<S>,
     joint_positions: [S; 3],
     joint_velocities: [S; 3],
@@ -64,7 +63,6 @@ fn leg_idm<L: Leg, S: Scalar>(
     let accel = leg.accel(&pose, &rates, a_b);
     let load = leg.load(&pose, &rates, &accel, gravity);
     LegIdm {
-        r,
         line: leg.line(&pose),
         joint_positions: leg.joint_positions(&pose),
         joint_velocities: leg.joint_velocities(&rates),
@@ -91,19 +89,35 @@ pub fn idm<S: Scalar>(geometry: &Geometry, input: &IdmInput<S>) -> Answer<IdmOut
         on_leg!(&robot.legs[i], leg => leg_idm(leg, i, state, r, accel, robot.gravity))
     });
 
-    // Platform balance about p: Σ f_line [line; r×line] = wrench − Σ [f⊥; r×f⊥].
+    // Platform balance about p: Σ f_line [line; r×line] = wrench − Σ [f⊥; r×f⊥],
+    // its moment rows over the platform radius ρ: the matrix whose rcond
+    // `limits::PLATFORM_MIN_RCOND` bounds. The moment arms r/ρ = R (b/ρ)
+    // are computed from constants folded over ρ, so that no product in the
+    // solve carries a factor 1/ρ of its own.
+    let per_radius = 1.0 / limits::platform_radius(geometry);
+    let arms: [Vec3<S>; 6] = std::array::from_fn(|i| {
+        let b = geometry.legs[i].platform.map(|x| x * per_radius);
+        rotate_k(&state.rotation, b)
+    });
     let moment = robot.platform.moment(state);
-    let mut rhs = robot.platform.wrench(state, moment, Some(accel));
-    for leg in &legs {
-        let normal_moment = cross(leg.r, leg.normal);
+    let wrench = robot.platform.wrench(state, moment, Some(accel));
+    let mut rhs: [S; 6] = std::array::from_fn(|k| {
+        if k < 3 {
+            wrench[k]
+        } else {
+            scaled(per_radius, wrench[k])
+        }
+    });
+    for (leg, arm) in legs.iter().zip(&arms) {
+        let normal_moment = cross(*arm, leg.normal);
         for k in 0..3 {
             rhs[k] = rhs[k] - leg.normal[k];
             rhs[3 + k] = rhs[3 + k] - normal_moment[k];
         }
     }
-    let columns = legs.each_ref().map(|leg| {
-        let [ux, uy, uz] = leg.line;
-        let [mx, my, mz] = cross(leg.r, leg.line);
+    let columns = std::array::from_fn(|i| {
+        let [ux, uy, uz] = legs[i].line;
+        let [mx, my, mz] = cross(arms[i], legs[i].line);
         [ux, uy, uz, mx, my, mz]
     });
     let (along, conditioning) = qr_solve(columns, rhs);
