@@ -45,6 +45,25 @@ pub mod f32 {
 /// (`eval.md`). The generated functions trust their caller on this.
 pub const ROTATION_TOLERANCE: f64 = 1e-9;
 
+/// The forward kinematics has converged when every leg's actuated
+/// coordinate at the answer is within this, relative to the coordinate's
+/// magnitude, of the measured one: `|q_i(X) − q_i| ≤ FK_TOLERANCE ·
+/// max(|stroke_min|, |stroke_max|)` ([`fk_tolerance`]). For a U-P-S leg that
+/// magnitude is its longest length, the robot's size, so the test does not
+/// depend on the unit or the scale; and it stays 10⁴ roundings above the
+/// floor that `q_i`'s own rounding sets (`docs/fk.md`).
+pub const FK_TOLERANCE: f64 = 1e-12;
+
+/// The most Newton steps the forward kinematics takes before it gives up
+/// (`docs/fk.md`: from home, every workspace state converges in at most 5).
+pub const FK_MAX_ITERATIONS: usize = 20;
+
+/// [`FK_TOLERANCE`] for a leg whose actuated coordinate has this stroke (or
+/// range), in the coordinate's unit.
+pub fn fk_tolerance(stroke: [f64; 2]) -> f64 {
+    FK_TOLERANCE * stroke[0].abs().max(stroke[1].abs())
+}
+
 /// Why a model refused to answer for a state.
 ///
 /// Every engine checks in the same order and reports the first failure:
@@ -71,6 +90,17 @@ pub enum ModelError {
     MassMatrixSingular,
     /// The result overflowed to a non-finite number.
     NonFiniteResult,
+    /// `actuator_accelerations` were given without `actuator_rates`.
+    AccelerationsWithoutRates,
+    /// The forward kinematics met a singular configuration (per
+    /// [`PLATFORM_MIN_RCOND`], the IDM's measure) at this step of its search
+    /// (0: the guess; the last: the answer).
+    FkSingular { iteration: usize, rcond: f64 },
+    /// The forward kinematics did not reach [`FK_TOLERANCE`] within
+    /// [`FK_MAX_ITERATIONS`] steps (or its residual overflowed).
+    FkNotConverged { iterations: usize, residual: f64 },
+    /// This engine does not compute that model yet.
+    NotSupported { model: &'static str },
 }
 
 impl fmt::Display for ModelError {
@@ -111,6 +141,23 @@ impl fmt::Display for ModelError {
                 )
             }
             ModelError::NonFiniteResult => write!(f, "the result is not finite (overflow)"),
+            ModelError::AccelerationsWithoutRates => {
+                write!(f, "\"actuator_accelerations\" need \"actuator_rates\"")
+            }
+            ModelError::FkSingular { iteration, rcond } => write!(
+                f,
+                "singular platform configuration at step {iteration} of the forward kinematics: rcond = {rcond:e} < {PLATFORM_MIN_RCOND:e}"
+            ),
+            ModelError::FkNotConverged {
+                iterations,
+                residual,
+            } => write!(
+                f,
+                "the forward kinematics did not converge: residual {residual:e} after {iterations} steps (tolerance {FK_TOLERANCE:e} of each stroke's magnitude)"
+            ),
+            ModelError::NotSupported { model } => {
+                write!(f, "this engine does not compute {model} yet")
+            }
         }
     }
 }

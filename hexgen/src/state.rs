@@ -68,6 +68,100 @@ pub struct DdmOutput {
     pub joint_accelerations: [[f64; 3]; 6],
 }
 
+/// Where the platform is: `p` (m) and `R` (row by row).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Pose {
+    pub position: [f64; 3],
+    pub rotation: [[f64; 3]; 3],
+}
+
+/// How the platform moves: `v` (m/s) and `ω` (rad/s).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Twist {
+    pub velocity: [f64; 3],
+    pub angular_velocity: [f64; 3],
+}
+
+/// Input of the forward kinematics: what the actuators' own sensors give
+/// (`eval.md`, `fk`). Each value is a leg's actuated coordinate, its rate or
+/// its acceleration, in that coordinate's unit (m for a U-P-S leg's length).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "FkKeys", into = "FkKeys")]
+pub struct FkInput {
+    pub actuator_positions: [f64; 6],
+    pub actuator_rates: Option<[f64; 6]>,
+    /// Only with `actuator_rates` (the engines refuse them alone).
+    pub actuator_accelerations: Option<[f64; 6]>,
+    /// Where the search starts; `None` for the geometry's home pose.
+    pub guess: Option<Pose>,
+}
+
+/// [`FkInput`] as the flat keys of `eval.md`, the guess as two keys.
+#[derive(Clone, Serialize, Deserialize)]
+struct FkKeys {
+    actuator_positions: [f64; 6],
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    actuator_rates: Option<[f64; 6]>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    actuator_accelerations: Option<[f64; 6]>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    guess_position: Option<[f64; 3]>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    guess_rotation: Option<[[f64; 3]; 3]>,
+}
+
+impl TryFrom<FkKeys> for FkInput {
+    type Error = &'static str;
+
+    fn try_from(keys: FkKeys) -> Result<Self, Self::Error> {
+        let guess = match (keys.guess_position, keys.guess_rotation) {
+            (Some(position), Some(rotation)) => Some(Pose { position, rotation }),
+            (None, None) => None,
+            _ => return Err(FK_GUESS_IS_A_PAIR),
+        };
+        Ok(FkInput {
+            actuator_positions: keys.actuator_positions,
+            actuator_rates: keys.actuator_rates,
+            actuator_accelerations: keys.actuator_accelerations,
+            guess,
+        })
+    }
+}
+
+impl From<FkInput> for FkKeys {
+    fn from(input: FkInput) -> Self {
+        FkKeys {
+            actuator_positions: input.actuator_positions,
+            actuator_rates: input.actuator_rates,
+            actuator_accelerations: input.actuator_accelerations,
+            guess_position: input.guess.map(|pose| pose.position),
+            guess_rotation: input.guess.map(|pose| pose.rotation),
+        }
+    }
+}
+
+/// Why an [`FkInput`] with half a guess is refused.
+pub const FK_GUESS_IS_A_PAIR: &str =
+    "\"guess_position\" and \"guess_rotation\" go together: give both or neither";
+
+/// Output of the forward kinematics: the platform's motion, and how the
+/// search went.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FkOutput {
+    #[serde(flatten)]
+    pub pose: Pose,
+    /// When `actuator_rates` were given.
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    pub twist: Option<Twist>,
+    /// When `actuator_accelerations` were given.
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    pub accel: Option<PlatformAcceleration>,
+    /// Newton steps taken from the guess (0 when the guess already fits).
+    pub iterations: usize,
+    /// `max_i |q_i(X) − q_i|` at the answer, in the actuated coordinates' units.
+    pub residual: f64,
+}
+
 /// `R = Rz(yaw) · Ry(pitch) · Rx(roll)`, angles in radians, row by row.
 pub fn rpy_to_rotation([roll, pitch, yaw]: [f64; 3]) -> [[f64; 3]; 3] {
     let (sr, cr) = roll.sin_cos();
@@ -211,6 +305,30 @@ impl DdmInput {
     }
 }
 
+impl FkInput {
+    /// The first check of every engine: each input number is finite.
+    pub fn check_finite(&self) -> Result<(), ModelError> {
+        let none: &[f64] = &[];
+        let guess = self.guess.as_ref();
+        first_non_finite(&[
+            ("actuator_positions", &self.actuator_positions),
+            (
+                "actuator_rates",
+                self.actuator_rates.as_ref().map_or(none, |x| x),
+            ),
+            (
+                "actuator_accelerations",
+                self.actuator_accelerations.as_ref().map_or(none, |x| x),
+            ),
+            ("guess_position", guess.map_or(none, |g| &g.position)),
+            (
+                "guess_rotation",
+                guess.map_or(none, |g| g.rotation.as_flattened()),
+            ),
+        ])
+    }
+}
+
 impl IdmOutput {
     /// The last check of every engine: each output number is finite.
     pub fn check_finite(&self) -> Result<(), ModelError> {
@@ -220,6 +338,24 @@ impl IdmOutput {
             self.joint_velocities.as_flattened(),
             self.joint_accelerations.as_flattened(),
             self.spherical_forces.as_flattened(),
+        ])
+    }
+}
+
+impl FkOutput {
+    /// The last check of every engine: each output number is finite.
+    pub fn check_finite(&self) -> Result<(), ModelError> {
+        let none: &[f64] = &[];
+        let twist = self.twist.as_ref();
+        let accel = self.accel.as_ref();
+        all_finite(&[
+            &self.pose.position,
+            self.pose.rotation.as_flattened(),
+            twist.map_or(none, |t| &t.velocity),
+            twist.map_or(none, |t| &t.angular_velocity),
+            accel.map_or(none, |a| &a.acceleration),
+            accel.map_or(none, |a| &a.angular_acceleration),
+            &[self.residual],
         ])
     }
 }

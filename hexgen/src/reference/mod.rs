@@ -13,7 +13,10 @@
 //!   of each leg's force on the platform; the platform's equilibrium gives the
 //!   six axial parts, hence the actuator forces;
 //! - the DDM ([`ddm`]): the same equations, affine in the platform
-//!   acceleration, assembled into a 6x6 SPD system solved by Cholesky.
+//!   acceleration, assembled into a 6x6 SPD system solved by Cholesky;
+//! - the forward kinematics ([`fk`]): Newton-Raphson on the actuated
+//!   coordinates, which each kind of leg gives through one seam
+//!   ([`actuation`]), and the rate and acceleration maps by its Jacobian.
 //!
 //! It is what everything else is checked against, so it shares nothing with
 //! the symbolic model (`crate::model`) but the geometry, the state types and
@@ -27,7 +30,9 @@
 //! answers over f64, and `crate::ops` runs the very same code over a scalar
 //! that counts its operations.
 
+mod actuation;
 mod ddm;
+mod fk;
 mod idm;
 mod leg;
 mod platform;
@@ -40,7 +45,7 @@ use nalgebra::{Matrix3, RealField, Vector3};
 use crate::engine::Engine;
 use crate::geometry::Geometry;
 use crate::limits::{self, ModelError};
-use crate::state::{DdmInput, DdmOutput, IdmInput, IdmOutput, PlatformState};
+use crate::state::{DdmInput, DdmOutput, FkInput, FkOutput, IdmInput, IdmOutput, PlatformState};
 
 use leg::LegPose;
 
@@ -147,5 +152,9 @@ impl Engine for Reference {
 
     fn ddm(&self, input: &DdmInput) -> Result<DdmOutput, ModelError> {
         self.ddm_over::<f64>(input)
+    }
+
+    fn fk(&self, input: &FkInput) -> Result<FkOutput, ModelError> {
+        fk::fk(&self.geometry, input)
     }
 }

@@ -1,7 +1,7 @@
 //! Agreement with the golden files (Pinocchio's answers), every output.
 
 use hexgen::Engine;
-use hexgen::state::{DdmInput, DdmOutput, IdmInput, IdmOutput};
+use hexgen::state::{DdmInput, DdmOutput, FkInput, IdmInput, IdmOutput};
 
 use super::Worst;
 use crate::{flat, golden};
@@ -79,5 +79,50 @@ pub fn ddm(engine: &dyn Engine, name: &str, tol: f64) -> Worst {
         );
     }
     worst.assert_within(&format!("{name} ddm vs golden"), tol);
+    worst
+}
+
+/// The forward kinematics on `tests/golden/NAME.fk.*`, from home (the files
+/// give no guess): position, rotation, twist and acceleration, each array
+/// relative to its own scale. Panics beyond `tol`.
+pub fn fk(engine: &dyn Engine, name: &str, tol: f64) -> Worst {
+    let mut worst = Worst::default();
+    for (k, (input, expected)) in golden::<FkInput, IdmInput>(name, "fk").iter().enumerate() {
+        assert!(input.guess.is_none() && input.actuator_accelerations.is_some());
+        let out = engine
+            .fk(input)
+            .unwrap_or_else(|e| panic!("{name} fk #{k}: {e}"));
+        let at = |what: &'static str| move || format!("{name} fk #{k} {what}");
+        let (twist, accel) = (out.twist.expect("rates given"), out.accel.expect("given"));
+        let state = &expected.state;
+        let pairs: [(&'static str, &[f64], &[f64]); 6] = [
+            ("position", &out.pose.position, &state.position),
+            (
+                "rotation",
+                out.pose.rotation.as_flattened(),
+                state.rotation.as_flattened(),
+            ),
+            ("velocity", &twist.velocity, &state.velocity),
+            (
+                "angular_velocity",
+                &twist.angular_velocity,
+                &state.angular_velocity,
+            ),
+            (
+                "acceleration",
+                &accel.acceleration,
+                &expected.accel.acceleration,
+            ),
+            (
+                "angular_acceleration",
+                &accel.angular_acceleration,
+                &expected.accel.angular_acceleration,
+            ),
+        ];
+        for (what, actual, expected) in pairs {
+            worst.compare(at(what), actual, expected);
+        }
+    }
+    worst.assert_within(&format!("{name} fk vs golden"), tol);
     worst
 }

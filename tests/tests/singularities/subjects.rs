@@ -27,6 +27,13 @@ impl From<&ModelError> for Status {
             ModelError::PlatformSingular { .. } => Status::PlatformSingular,
             ModelError::MassMatrixSingular => Status::MassMatrixSingular,
             ModelError::NonFiniteResult => Status::NonFiniteResult,
+            // The IDM's measure, met by the forward kinematics.
+            ModelError::FkSingular { .. } => Status::PlatformSingular,
+            ModelError::AccelerationsWithoutRates
+            | ModelError::FkNotConverged { .. }
+            | ModelError::NotSupported { .. } => {
+                panic!("not a refusal of the IDM or the DDM: {error}")
+            }
         }
     }
 }
