@@ -54,9 +54,11 @@ pub const ROTATION_TOLERANCE: f64 = 1e-9;
 /// floor that `q_i`'s own rounding sets (`docs/fk.md`).
 pub const FK_TOLERANCE: f64 = 1e-12;
 
-/// The most Newton steps the forward kinematics takes before it gives up
-/// (`docs/fk.md`: from home, every workspace state converges in at most 5).
-pub const FK_MAX_ITERATIONS: usize = 20;
+/// The most Newton steps the forward kinematics takes before it gives up.
+/// From home, a state of the workspace box takes 3 or 4, one of the box
+/// three times as large at most 13; a search still going after 16 is
+/// wandering far from its guess (`docs/fk.md`, the basin).
+pub const FK_MAX_ITERATIONS: usize = 16;
 
 /// [`FK_TOLERANCE`] for a leg whose actuated coordinate has this stroke (or
 /// range), in the coordinate's unit.

@@ -117,7 +117,7 @@ impl TryFrom<FkKeys> for FkInput {
         let guess = match (keys.guess_position, keys.guess_rotation) {
             (Some(position), Some(rotation)) => Some(Pose { position, rotation }),
             (None, None) => None,
-            _ => return Err(FK_GUESS_IS_A_PAIR),
+            _ => return Err("\"guess_position\" and \"guess_rotation\" go together"),
         };
         Ok(FkInput {
             actuator_positions: keys.actuator_positions,
@@ -139,10 +139,6 @@ impl From<FkInput> for FkKeys {
         }
     }
 }
-
-/// Why an [`FkInput`] with half a guess is refused.
-pub const FK_GUESS_IS_A_PAIR: &str =
-    "\"guess_position\" and \"guess_rotation\" go together: give both or neither";
 
 /// Output of the forward kinematics: the platform's motion, and how the
 /// search went.

@@ -8,7 +8,7 @@ use std::time::Duration;
 
 use hexgen::Engine;
 use hexgen::reference::Reference;
-use hexgen::state::IdmInput;
+use hexgen::state::{FkInput, FkOutput, IdmInput};
 use serde_json::Value;
 
 const BIN: &str = env!("CARGO_BIN_EXE_hexgen");
@@ -490,7 +490,7 @@ fn exit_status_is_0_1_or_2_as_eval_md_says() {
     // A refused geometry: a message on stderr, nothing on stdout.
     let broken = variant("six_legs_missing", &[("[[legs]]", "[[leg]]")]);
     for path in [broken, PathBuf::from("no/such/file.toml")] {
-        for model in ["idm", "ddm"] {
+        for model in ["idm", "ddm", "fk"] {
             let result = eval(model, &path, &format!("{good}\n"));
             assert_eq!(result.code, 2, "{}", path.display());
             assert!(result.stdout.is_empty());
@@ -621,4 +621,287 @@ fn check_summarizes_the_model_and_its_home_forces() {
     assert_eq!(refused.code, 2);
     assert!(refused.stdout.is_empty());
     assert!(refused.stderr.starts_with("error: "));
+}
+
+/// One FK input line, as JSON, from the golden file (positions, rates and
+/// accelerations, no guess).
+fn golden_fk_line(k: usize) -> Value {
+    let text = golden("sample", "fk", "in");
+    serde_json::from_str(text.lines().nth(k).unwrap()).unwrap()
+}
+
+fn keys_of(value: &Value) -> Vec<&str> {
+    let mut keys: Vec<&str> = value
+        .as_object()
+        .unwrap()
+        .keys()
+        .map(String::as_str)
+        .collect();
+    keys.sort_unstable();
+    keys
+}
+
+#[test]
+fn fk_golden_inputs_reproduce_the_golden_outputs_bit_for_bit_with_the_reference() {
+    for name in ["sample", "asymmetric"] {
+        let path = geometry(name);
+        let text = golden(name, "fk", "in");
+        let result = eval("fk", &path, &text);
+        assert_eq!(result.code, 0, "{name}: {}", result.stderr);
+        let reference = Reference::new(hexgen::Geometry::from_path(&path).unwrap());
+        let expected: Vec<Value> = golden(name, "fk", "out")
+            .lines()
+            .map(|line| serde_json::from_str(line).unwrap())
+            .collect();
+        let lines: Vec<&str> = result.stdout.lines().collect();
+        assert_eq!(lines.len(), 200);
+        for (k, ((line, input), e)) in lines.iter().zip(text.lines()).zip(&expected).enumerate() {
+            let a: Value = serde_json::from_str(line).unwrap();
+            assert_eq!(
+                keys_of(&a),
+                [
+                    "acceleration",
+                    "angular_acceleration",
+                    "angular_velocity",
+                    "iterations",
+                    "position",
+                    "residual",
+                    "rotation",
+                    "velocity"
+                ],
+                "{name} line {}: the keys of eval.md",
+                k + 1
+            );
+            for key in keys_of(e) {
+                let what = format!("{name}.fk line {} {key}", k + 1);
+                assert_close(&what, &a[key], &e[key], 1e-9);
+            }
+            let input: FkInput = serde_json::from_str(input).unwrap();
+            let parsed: FkOutput = serde_json::from_str(line).unwrap();
+            assert_eq!(parsed, reference.fk(&input).unwrap(), "bit for bit");
+            assert!(a["iterations"].is_u64(), "a count: {}", a["iterations"]);
+        }
+    }
+}
+
+#[test]
+fn fk_answers_only_the_levels_it_was_given_and_starts_from_the_guess() {
+    let full = golden_fk_line(2);
+    let mut positions_only = full.clone();
+    positions_only
+        .as_object_mut()
+        .unwrap()
+        .remove("actuator_rates");
+    positions_only
+        .as_object_mut()
+        .unwrap()
+        .remove("actuator_accelerations");
+    let mut with_rates = full.clone();
+    with_rates
+        .as_object_mut()
+        .unwrap()
+        .remove("actuator_accelerations");
+    let stdin = format!("{positions_only}\n{with_rates}\n{full}\n");
+    let result = eval("fk", &geometry("sample"), &stdin);
+    assert_eq!(result.code, 0, "{}", result.stdout);
+    let lines = result.lines();
+    let pose = ["iterations", "position", "residual", "rotation"];
+    assert_eq!(keys_of(&lines[0]), pose);
+    let mut twist = [&pose[..], &["angular_velocity", "velocity"]].concat();
+    twist.sort_unstable();
+    assert_eq!(keys_of(&lines[1]), twist);
+    assert_eq!(keys_of(&lines[2]).len(), 8);
+    // The rates do not change the pose, nor the accelerations the twist.
+    for key in ["position", "rotation", "velocity", "angular_velocity"] {
+        if key.ends_with("velocity") {
+            assert_eq!(lines[1][key], lines[2][key], "{key}");
+        } else {
+            assert_eq!(lines[0][key], lines[2][key], "{key}");
+            assert_eq!(lines[1][key], lines[2][key], "{key}");
+        }
+    }
+
+    // Started at its own answer, the search has nothing to do.
+    let mut guessed = full.clone();
+    guessed["guess_position"] = lines[2]["position"].clone();
+    guessed["guess_rotation"] = lines[2]["rotation"].clone();
+    let again = eval("fk", &geometry("sample"), &format!("{guessed}\n"));
+    let again = &again.lines()[0];
+    assert_eq!(again["iterations"], 0, "{again}");
+    assert_eq!(again["position"], lines[2]["position"]);
+    assert!(lines[2]["iterations"].as_u64().unwrap() > 0);
+}
+
+/// `|p + R b_i − A_i|` of the sample geometry's legs (its file's numbers).
+fn sample_lengths(position: [f64; 3], rotation: [[f64; 3]; 3]) -> Vec<f64> {
+    let legs = [
+        ([0.492404, -0.086824], [0.192836, -0.229813]),
+        ([0.492404, 0.086824], [0.192836, 0.229813]),
+        ([-0.17101, 0.469846], [0.102606, 0.281908]),
+        ([-0.321394, 0.383022], [-0.295442, 0.052094]),
+        ([-0.321394, -0.383022], [-0.295442, -0.052094]),
+        ([-0.17101, -0.469846], [0.102606, -0.281908]),
+    ];
+    legs.iter()
+        .map(|(a, b)| {
+            let rb: Vec<f64> = (0..3)
+                .map(|i| rotation[i][0] * b[0] + rotation[i][1] * b[1])
+                .collect();
+            let l = [
+                position[0] + rb[0] - a[0],
+                position[1] + rb[1] - a[1],
+                position[2] + rb[2],
+            ];
+            l.iter().map(|x| x * x).sum::<f64>().sqrt()
+        })
+        .collect()
+}
+
+#[test]
+fn every_bad_fk_line_gets_its_reason_and_the_others_are_still_answered() {
+    let good = golden_fk_line(0);
+    let with = |key: &str, value: &str| {
+        let mut line = good.clone();
+        line[key] = Value::Null;
+        serde_json::to_string(&line)
+            .unwrap()
+            .replace(&format!("\"{key}\":null"), &format!("\"{key}\":{value}"))
+    };
+    let without = |key: &str| {
+        let mut line = good.clone();
+        line.as_object_mut().unwrap().remove(key);
+        line.to_string()
+    };
+    let identity = "[[1,0,0],[0,1,0],[0,0,1]]";
+    let cases: Vec<(String, &str)> = vec![
+        (String::new(), "blank line"),
+        ("[0.6, 0.6]".into(), "not a JSON object"),
+        (
+            without("actuator_positions"),
+            "missing key \"actuator_positions\"",
+        ),
+        (
+            with("actuator_positions", "[0.6, 0.6, 0.6, 0.6, 0.6]"),
+            "\"actuator_positions\" must be an array of 6 numbers",
+        ),
+        (
+            with("actuator_rates", "[0, 0, 0, 0, 0, 1e999]"),
+            "non-finite number in actuator_rates",
+        ),
+        (
+            without("actuator_rates"),
+            "\"actuator_accelerations\" need \"actuator_rates\"",
+        ),
+        (
+            with("guess_position", "[0, 0, 0.6]"),
+            "\"guess_position\" without \"guess_rotation\"",
+        ),
+        (
+            with("guess_rotation", identity),
+            "\"guess_rotation\" without \"guess_position\"",
+        ),
+        (
+            with("guess_position", "[0, 0, 0.6]")
+                .replace("}", ", \"guess_rotation\": [[1,0,0],[0,1,0],[0,0,-1]]}"),
+            "rotation is not a rotation",
+        ),
+        (
+            with("guess_rotation", "[[1,0,0],[0,1,0]]"),
+            "\"guess_rotation\" must be 3 rows of 3 numbers",
+        ),
+        (
+            with("actuator_positions", "[0.6, 0.6, 0.95, 0.6, 0.6, 0.4]"),
+            "leg 3 outside its stroke",
+        ),
+    ];
+    let mut stdin = String::new();
+    for (line, _) in &cases {
+        stdin.push_str(line);
+        stdin.push('\n');
+        stdin.push_str(&good.to_string());
+        stdin.push('\n');
+    }
+    let result = eval("fk", &geometry("sample"), &stdin);
+    assert_eq!(result.code, 1, "an error line makes the status 1");
+    let lines = result.lines();
+    assert_eq!(lines.len(), 2 * cases.len());
+    for (k, (line, reason)) in cases.iter().enumerate() {
+        let message = error_of(&lines[2 * k]);
+        assert!(
+            message.contains(reason),
+            "{line:?}: {message:?} should say {reason:?}"
+        );
+        assert!(
+            lines[2 * k + 1].get("position").is_some(),
+            "the next good line is answered"
+        );
+    }
+}
+
+#[test]
+fn fk_refuses_unreachable_positions_and_singular_configurations() {
+    // A stroke wide enough for the positions below to be inside it.
+    let wide = variant(
+        "wide_stroke_fk",
+        &[("stroke = [0.50, 0.90]", "stroke = [0.10, 3.00]")],
+    );
+    // Legs 1 and 2: |q1 − q2| ≤ |A1 A2| + |B1 B2| = 0.63 m for any pose, so
+    // no pose has these lengths: the search cannot converge.
+    let unreachable = serde_json::json!({"actuator_positions": [0.5, 1.5, 0.6, 0.6, 0.6, 0.6]});
+    // The torsion singularity (turned by 90 degrees about the vertical),
+    // from the singular pose itself and from home, and 0.1 rad before it.
+    let turned = |yaw: f64, guess: bool| {
+        let rotation = hexgen::state::rpy_to_rotation([0.0, 0.0, yaw]);
+        let mut line = serde_json::json!({
+            "actuator_positions": sample_lengths([0.0, 0.0, 0.6], rotation)
+        });
+        if guess {
+            line["guess_position"] = serde_json::json!([0.0, 0.0, 0.6]);
+            line["guess_rotation"] = serde_json::json!(rotation);
+        }
+        line
+    };
+    let yaw = std::f64::consts::FRAC_PI_2;
+    let stdin = format!(
+        "{unreachable}\n{}\n{}\n{}\n",
+        turned(yaw, true),
+        turned(yaw, false),
+        turned(yaw - 0.1, true)
+    );
+    let result = eval("fk", &wide, &stdin);
+    assert_eq!(result.code, 1, "{}", result.stderr);
+    let lines = result.lines();
+    let message = error_of(&lines[0]);
+    assert!(
+        message.contains("did not converge") || message.contains("singular"),
+        "{message}"
+    );
+    assert!(
+        error_of(&lines[1]).contains("singular platform configuration at step 0"),
+        "{}",
+        lines[1]
+    );
+    assert!(lines[2].get("error").is_some(), "{}", lines[2]);
+    assert_eq!(
+        lines[3]["iterations"], 0,
+        "regular 0.1 rad away: {}",
+        lines[3]
+    );
+}
+
+#[test]
+fn engines_without_fk_say_so_on_every_line() {
+    let good = golden_fk_line(0);
+    let path = geometry("sample");
+    let result = run(
+        &["eval", "fk", path.to_str().unwrap(), "--engine", "symbolic"],
+        &format!("{good}\n{good}\n"),
+    );
+    assert_eq!(result.code, 1);
+    for line in result.lines() {
+        assert!(
+            error_of(&line).contains("does not compute the forward kinematics yet"),
+            "{line}"
+        );
+    }
 }

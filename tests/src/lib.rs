@@ -3,6 +3,7 @@
 
 pub mod dual;
 pub mod engines;
+pub mod fk;
 pub mod generated;
 pub mod physics;
 pub mod second_formulation;

@@ -1,4 +1,4 @@
-//! `hexgen eval idm|ddm`: the models over JSON Lines (`eval.md`).
+//! `hexgen eval idm|ddm|fk`: the models over JSON Lines (`eval.md`).
 //!
 //! One output line per input line, in order, streamed: a line is answered
 //! as soon as it is read, and the output is flushed whenever no more input
@@ -102,6 +102,10 @@ fn answer(
         Model::Ddm => respond(
             output,
             input::ddm(line).and_then(|x| engine.ddm(&x).map_err(model_error)),
+        ),
+        Model::Fk => respond(
+            output,
+            input::fk(line).and_then(|x| engine.fk(&x).map_err(model_error)),
         ),
     }
 }

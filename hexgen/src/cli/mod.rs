@@ -107,13 +107,15 @@ pub enum MathName {
     Std,
 }
 
-/// The two dynamic models.
+/// The models `eval` answers.
 #[derive(Clone, Copy, ValueEnum)]
 pub enum Model {
     /// Inverse dynamic model: forces from motion.
     Idm,
     /// Direct dynamic model: motion from forces.
     Ddm,
+    /// Forward kinematics: the platform's motion from the actuators'.
+    Fk,
 }
 
 /// The implementations `eval` can run.

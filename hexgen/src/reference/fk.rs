@@ -175,3 +175,6 @@ fn search(geometry: &Geometry, measured: &[f64; 6], guess: &Pose) -> Result<Answ
         iterations += 1;
     }
 }
+
+#[cfg(test)]
+mod tests;

@@ -3,7 +3,7 @@
 use std::fmt;
 
 use hexgen::ModelError;
-use hexgen::state::{DdmInput, IdmInput, PlatformAcceleration, PlatformState};
+use hexgen::state::{DdmInput, FkInput, IdmInput, PlatformAcceleration, PlatformState, Pose};
 use serde::Deserialize;
 use serde::de::{self, DeserializeSeed, IgnoredAny, MapAccess, Visitor};
 use serde_json::Value;
@@ -18,6 +18,11 @@ pub enum LineError {
     /// Valid JSON, but not an object.
     NotAnObject,
     MissingKeys(Vec<&'static str>),
+    /// One key of a pair without the other.
+    Unpaired {
+        given: &'static str,
+        missing: &'static str,
+    },
     DuplicateKey(&'static str),
     /// A key holds something other than its numbers (`expected`, `found`).
     WrongShape {
@@ -42,6 +47,10 @@ impl fmt::Display for LineError {
                 let names: Vec<String> = keys.iter().map(|k| format!("\"{k}\"")).collect();
                 write!(f, "missing key{s} {}", names.join(", "))
             }
+            LineError::Unpaired { given, missing } => write!(
+                f,
+                "\"{given}\" without \"{missing}\": the guess is both or neither"
+            ),
             LineError::DuplicateKey(key) => write!(f, "duplicate key \"{key}\""),
             LineError::WrongShape {
                 key,
@@ -147,6 +156,14 @@ const ACCELERATION_KEYS: [(&str, Shape); 2] = [
     ("angular_acceleration", Shape::Numbers(3)),
 ];
 const FORCES_KEY: (&str, Shape) = ("forces", Shape::Numbers(6));
+/// `actuator_positions` (required), then the optional keys.
+const FK_KEYS: [(&str, Shape); 5] = [
+    ("actuator_positions", Shape::Numbers(6)),
+    ("actuator_rates", Shape::Numbers(6)),
+    ("actuator_accelerations", Shape::Numbers(6)),
+    ("guess_position", Shape::Numbers(3)),
+    ("guess_rotation", Shape::Rows3),
+];
 
 /// Parses an IDM input line (`eval.md`).
 pub fn idm(line: &str) -> Result<IdmInput, LineError> {
@@ -171,23 +188,84 @@ pub fn ddm(line: &str) -> Result<DdmInput, LineError> {
     })
 }
 
+/// Parses a forward kinematics input line (`eval.md`): `actuator_positions`
+/// required, the rates and accelerations optional, the guess optional as a
+/// pair. (Accelerations without rates are the engine's to refuse.)
+pub fn fk(line: &str) -> Result<FkInput, LineError> {
+    let values = parse_present(line, &FK_KEYS)?;
+    let [
+        positions,
+        rates,
+        accelerations,
+        guess_position,
+        guess_rotation,
+    ] = <[Option<Vec<f64>>; 5]>::try_from(values).expect("one value per key");
+    let positions = positions.ok_or(LineError::MissingKeys(vec![FK_KEYS[0].0]))?;
+    let guess = match (guess_position, guess_rotation) {
+        (Some(position), Some(r)) => Some(Pose {
+            position: array(&position),
+            rotation: rows(&r),
+        }),
+        (None, None) => None,
+        (Some(_), None) => return Err(unpaired(3, 4)),
+        (None, Some(_)) => return Err(unpaired(4, 3)),
+    };
+    Ok(FkInput {
+        actuator_positions: array(&positions),
+        actuator_rates: rates.as_deref().map(array),
+        actuator_accelerations: accelerations.as_deref().map(array),
+        guess,
+    })
+}
+
+fn unpaired(given: usize, missing: usize) -> LineError {
+    LineError::Unpaired {
+        given: FK_KEYS[given].0,
+        missing: FK_KEYS[missing].0,
+    }
+}
+
+/// Three rows from nine numbers.
+fn rows(r: &[f64]) -> [[f64; 3]; 3] {
+    [array(&r[0..3]), array(&r[3..6]), array(&r[6..9])]
+}
+
 /// The first `N` numbers (the shape was checked when parsing).
 fn array<const N: usize>(numbers: &[f64]) -> [f64; N] {
     std::array::from_fn(|k| numbers[k])
 }
 
 fn state(values: &[Vec<f64>]) -> PlatformState {
-    let r = &values[1];
     PlatformState {
         position: array(&values[0]),
-        rotation: [array(&r[0..3]), array(&r[3..6]), array(&r[6..9])],
+        rotation: rows(&values[1]),
         velocity: array(&values[2]),
         angular_velocity: array(&values[3]),
     }
 }
 
-/// The numbers of each of `keys`, in their order. Other keys are ignored.
+/// The numbers of each of `keys`, in their order, every key required.
 fn parse(line: &str, keys: &[(&'static str, Shape)]) -> Result<Vec<Vec<f64>>, LineError> {
+    let values = parse_present(line, keys)?;
+    let missing: Vec<&'static str> = keys
+        .iter()
+        .zip(&values)
+        .filter(|(_, value)| value.is_none())
+        .map(|((key, _), _)| *key)
+        .collect();
+    if missing.is_empty() {
+        Ok(values.into_iter().flatten().collect())
+    } else {
+        Err(LineError::MissingKeys(missing))
+    }
+}
+
+/// The numbers of each of `keys` that the line has, in their order. Other
+/// keys are ignored.
+fn parse_present(
+    line: &str,
+    keys: &[(&'static str, Shape)],
+) -> Result<Vec<Option<Vec<f64>>>, LineError> {
     if line.trim().is_empty() {
         return Err(LineError::Blank);
     }
@@ -213,19 +291,7 @@ fn parse(line: &str, keys: &[(&'static str, Shape)]) -> Result<Vec<Vec<f64>>, Li
         }
         (Err(error), None, _) => Err(LineError::InvalidJson(error.to_string())),
         (Ok(_), _, Some(problem)) => Err(problem),
-        (Ok(values), _, None) => {
-            let missing: Vec<&'static str> = keys
-                .iter()
-                .zip(&values)
-                .filter(|(_, value)| value.is_none())
-                .map(|((key, _), _)| *key)
-                .collect();
-            if missing.is_empty() {
-                Ok(values.into_iter().flatten().collect())
-            } else {
-                Err(LineError::MissingKeys(missing))
-            }
-        }
+        (Ok(values), _, None) => Ok(values),
     }
 }
 
