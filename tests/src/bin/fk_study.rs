@@ -4,14 +4,23 @@
 //!
 //! `cargo run --release -p hexgen-tests --bin fk_study -- [OUT_DIR]` prints
 //! the tables and writes `OUT_DIR/basin-NAME.svg` (default `docs/fk`).
+//!
+//! It also runs the basin with two step controls the reference does not use
+//! (a backtracking line search, a capped step), on a small Newton search of
+//! its own for U-P-S legs ([`Stepped`]), whose full steps must give the
+//! reference's own table: the numbers behind "no step control".
 
 use std::path::{Path, PathBuf};
 
 use hexgen::limits;
 use hexgen::reference::Reference;
-use hexgen::{Engine, Geometry};
+use hexgen::state::{
+    DdmInput, DdmOutput, FkInput, FkOutput, IdmInput, IdmOutput, Pose, rpy_to_rotation,
+};
+use hexgen::{Engine, Geometry, ModelError};
 use hexgen_tests::fk::{self, Histogram, Outcome, Trial};
 use hexgen_tests::{EXAMPLES, example};
+use nalgebra::{Matrix3, Matrix6, Rotation3, Vector3, Vector6};
 use plotters::prelude::*;
 
 /// Round trips per geometry, and trials per box.
@@ -34,6 +43,7 @@ fn main() {
         agreement(&engine, &geometry);
         let opened = Reference::new(fk::opened(&geometry));
         basin_table(&opened, &geometry);
+        step_rules(&geometry);
         let shells: Vec<(f64, Vec<Trial>)> = (1..=SHELLS)
             .map(|k| {
                 let distance = 0.1 * k as f64;
@@ -104,6 +114,183 @@ fn basin_table(engine: &dyn Engine, geometry: &Geometry) {
             steps.mean(),
             steps.max().unwrap_or(0),
         );
+    }
+    println!();
+}
+
+/// How a [`Stepped`] search scales its Newton step.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Rule {
+    /// The full step, as the reference.
+    Full,
+    /// Halved until the largest residual decreases (at most 10 times).
+    Backtracking,
+    /// Scaled down to at most 0.2 rad and 0.2 platform radii.
+    Capped,
+}
+
+/// A Newton search for U-P-S legs with a choice of step [`Rule`], written
+/// here for the comparison only; its IDM is the reference's.
+struct Stepped {
+    geometry: Geometry,
+    reference: Reference,
+    rule: Rule,
+}
+
+impl Stepped {
+    fn new(geometry: &Geometry, rule: Rule) -> Self {
+        Stepped {
+            geometry: geometry.clone(),
+            reference: Reference::new(geometry.clone()),
+            rule,
+        }
+    }
+
+    /// Each leg's length and Jacobian row at `(p, R)`.
+    fn legs(&self, p: &Vector3<f64>, r: &Rotation3<f64>) -> ([f64; 6], [[f64; 6]; 6]) {
+        let mut lengths = [0.0; 6];
+        let mut rows = [[0.0; 6]; 6];
+        for (i, leg) in self.geometry.legs.iter().enumerate() {
+            let rb = r * Vector3::from(leg.platform);
+            let l = p + rb - Vector3::from(leg.base);
+            let u = l / l.norm();
+            let m = rb.cross(&u);
+            lengths[i] = l.norm();
+            rows[i] = [u.x, u.y, u.z, m.x, m.y, m.z];
+        }
+        (lengths, rows)
+    }
+
+    fn residual(&self, p: &Vector3<f64>, r: &Rotation3<f64>, measured: &[f64; 6]) -> f64 {
+        let (lengths, _) = self.legs(p, r);
+        (0..6).fold(0.0, |m, i| m.max((lengths[i] - measured[i]).abs()))
+    }
+}
+
+impl Engine for Stepped {
+    fn idm(&self, input: &IdmInput) -> Result<IdmOutput, ModelError> {
+        self.reference.idm(input)
+    }
+
+    fn ddm(&self, input: &DdmInput) -> Result<DdmOutput, ModelError> {
+        self.reference.ddm(input)
+    }
+
+    fn fk(&self, input: &FkInput) -> Result<FkOutput, ModelError> {
+        let geometry = &self.geometry;
+        let measured = &input.actuator_positions;
+        let tolerances = geometry
+            .legs
+            .each_ref()
+            .map(|leg| limits::fk_tolerance(leg.actuator.stroke));
+        let radius = (geometry
+            .legs
+            .iter()
+            .map(|leg| Vector3::from(leg.platform).norm_squared())
+            .sum::<f64>()
+            / 6.0)
+            .sqrt();
+        let home = geometry.home;
+        let mut p = Vector3::from(home.position);
+        let rows = rpy_to_rotation(home.rpy_deg.map(f64::to_radians));
+        let mut r = Rotation3::from_matrix_unchecked(Matrix3::from_fn(|i, j| rows[i][j]));
+        let mut iterations = 0;
+        loop {
+            let (lengths, rows) = self.legs(&p, &r);
+            let error = Vector6::from_fn(|i, _| lengths[i] - measured[i]);
+            let residual = error.amax();
+            if (0..6).all(|i| error[i].abs() <= tolerances[i]) {
+                let m = r.matrix();
+                return Ok(FkOutput {
+                    pose: Pose {
+                        position: p.into(),
+                        rotation: std::array::from_fn(|i| std::array::from_fn(|j| m[(i, j)])),
+                    },
+                    twist: None,
+                    accel: None,
+                    iterations,
+                    residual,
+                });
+            }
+            if iterations == limits::FK_MAX_ITERATIONS || !residual.is_finite() {
+                return Err(ModelError::FkNotConverged {
+                    iterations,
+                    residual,
+                });
+            }
+            let rcond = limits::platform_rcond(&rows);
+            let singular = ModelError::FkSingular {
+                iteration: iterations,
+                rcond,
+            };
+            let regular = rcond >= limits::PLATFORM_MIN_RCOND; // false for a NaN too
+            if !regular {
+                return Err(singular);
+            }
+            let jacobian = Matrix6::from_fn(|i, k| rows[i][k]);
+            let step = jacobian.lu().solve(&-error).ok_or(singular)?;
+            let (dp, dtheta) = (
+                step.fixed_rows::<3>(0).into_owned(),
+                step.fixed_rows::<3>(3).into_owned(),
+            );
+            let moved = |scale: f64| {
+                let mut turned = Rotation3::new(dtheta * scale) * r;
+                turned.renormalize();
+                (p + dp * scale, turned)
+            };
+            let scale = match self.rule {
+                Rule::Full => 1.0,
+                Rule::Backtracking => {
+                    let mut scale = 1.0;
+                    for _ in 0..10 {
+                        let (p1, r1) = moved(scale);
+                        if self.residual(&p1, &r1, measured) < residual {
+                            break;
+                        }
+                        scale /= 2.0;
+                    }
+                    scale
+                }
+                Rule::Capped => {
+                    let size = (dp.norm() / radius).max(dtheta.norm());
+                    (0.2 / size).min(1.0)
+                }
+            };
+            (p, r) = moved(scale);
+            iterations += 1;
+        }
+    }
+}
+
+/// The basin of each step rule, boxes ×1 to ×6.
+fn step_rules(geometry: &Geometry) {
+    println!("step rules (own U-P-S search; full steps must match the table above):\n");
+    println!(
+        "| box | rule | the true pose | another assembly | no convergence | singular | mean steps to the true pose |"
+    );
+    println!("|{}", " --- |".repeat(7));
+    let opened = fk::opened(geometry);
+    for (k, scale) in BOXES.into_iter().enumerate() {
+        for rule in [Rule::Full, Rule::Backtracking, Rule::Capped] {
+            let engine = Stepped::new(&opened, rule);
+            let trials = fk::basin_box(&engine, geometry, scale, STATES, 41 + k as u64);
+            let share = |o: Outcome| {
+                let n = trials.iter().filter(|t| t.outcome == o).count();
+                format!("{:.2} %", 100.0 * n as f64 / trials.len() as f64)
+            };
+            let mut steps = Histogram::default();
+            for t in trials.iter().filter(|t| t.outcome == Outcome::True) {
+                steps.add(t.iterations);
+            }
+            println!(
+                "| ×{scale} | {rule:?} | {} | {} | {} | {} | {:.2} |",
+                share(Outcome::True),
+                share(Outcome::Other),
+                share(Outcome::NotConverged),
+                share(Outcome::Singular),
+                steps.mean()
+            );
+        }
     }
     println!();
 }
