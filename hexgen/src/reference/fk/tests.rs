@@ -361,3 +361,19 @@ fn the_search_is_the_same_in_millimetres_and_in_kilometres() {
         }
     }
 }
+
+#[test]
+fn the_input_reads_and_writes_eval_md_keys_with_the_guess_as_a_pair() {
+    let line = r#"{"actuator_positions": [0.6, 0.6, 0.6, 0.6, 0.6, 0.6],
+        "guess_position": [0, 0, 0.6], "guess_rotation": [[1, 0, 0], [0, 1, 0], [0, 0, 1]]}"#;
+    let input: FkInput = serde_json::from_str(line).unwrap();
+    assert_eq!(input.guess.unwrap().position, [0.0, 0.0, 0.6]);
+    assert_eq!(input.actuator_rates, None);
+    let written = serde_json::to_value(input).unwrap();
+    assert_eq!(written.as_object().unwrap().len(), 3);
+    assert_eq!(serde_json::from_value::<FkInput>(written).unwrap(), input);
+    let half =
+        r#"{"actuator_positions": [0.6, 0.6, 0.6, 0.6, 0.6, 0.6], "guess_position": [0, 0, 0.6]}"#;
+    let error = serde_json::from_str::<FkInput>(half).unwrap_err();
+    assert!(error.to_string().contains("go together"), "{error}");
+}
