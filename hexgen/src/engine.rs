@@ -1,10 +1,11 @@
-//! What every engine answers: the models of one geometry, and the checks
-//! of their inputs that every engine makes first.
+//! What every engine answers: the models of one geometry (the IDM, the DDM
+//! and the forward kinematics), and the checks of their inputs that every
+//! engine makes first.
 
 use crate::limits::{self, ModelError};
 use crate::model::Model;
 use crate::numbers::{Block, Numbers};
-use crate::state::{self, DdmInput, DdmOutput, IdmInput, IdmOutput};
+use crate::state::{self, DdmInput, DdmOutput, FkInput, FkOutput, IdmInput, IdmOutput};
 
 /// The models of one robot, however they are computed (the numeric
 /// reference, the symbolic graph's interpreter, generated code).
@@ -13,6 +14,14 @@ pub trait Engine {
     fn idm(&self, input: &IdmInput) -> Result<IdmOutput, ModelError>;
     /// Direct dynamic model: the platform's acceleration from the actuator forces.
     fn ddm(&self, input: &DdmInput) -> Result<DdmOutput, ModelError>;
+    /// Forward kinematics: the platform's motion from the actuators' positions,
+    /// rates and accelerations. Only the reference computes it so far; the
+    /// others refuse every input.
+    fn fk(&self, _input: &FkInput) -> Result<FkOutput, ModelError> {
+        Err(ModelError::NotSupported {
+            model: "the forward kinematics",
+        })
+    }
 }
 
 /// The checks of an input that come before a model's own, in order: every

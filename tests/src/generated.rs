@@ -45,6 +45,13 @@ impl Refusal {
             ModelError::PlatformSingular { .. } => Refusal::PlatformSingular,
             ModelError::MassMatrixSingular => Refusal::MassMatrixSingular,
             ModelError::NonFiniteResult => Refusal::NonFiniteResult,
+            // The IDM's measure, met by the forward kinematics.
+            ModelError::FkSingular { .. } => Refusal::PlatformSingular,
+            ModelError::AccelerationsWithoutRates
+            | ModelError::FkNotConverged { .. }
+            | ModelError::NotSupported { .. } => {
+                panic!("not a refusal of the IDM or the DDM: {error}")
+            }
         }
     }
 }

@@ -1,4 +1,4 @@
-//! `hexgen eval idm|ddm`: the models over JSON Lines (`eval.md`).
+//! `hexgen eval idm|ddm|fk`: the models over JSON Lines (`eval.md`).
 //!
 //! One output line per input line, in order, streamed: a line is answered
 //! as soon as it is read, and the output is flushed whenever no more input
@@ -97,6 +97,10 @@ fn answer(
     match model {
         Model::Idm => respond(output, answer_with::<Idm>(engine, line)),
         Model::Ddm => respond(output, answer_with::<Ddm>(engine, line)),
+        Model::Fk => respond(
+            output,
+            input::fk(line).and_then(|x| engine.fk(&x).map_err(LineError::Model)),
+        ),
     }
 }
 

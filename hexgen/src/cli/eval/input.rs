@@ -5,6 +5,7 @@ use std::fmt;
 use hexgen::ModelError;
 use hexgen::model::Model;
 use hexgen::numbers::{Block, Numbers};
+use hexgen::state::{FkInput, Pose};
 use serde::Deserialize;
 use serde::de::{self, DeserializeSeed, IgnoredAny, MapAccess, Visitor};
 use serde_json::Value;
@@ -19,6 +20,11 @@ pub enum LineError {
     /// Valid JSON, but not an object.
     NotAnObject,
     MissingKeys(Vec<&'static str>),
+    /// One key of a pair without the other.
+    Unpaired {
+        given: &'static str,
+        missing: &'static str,
+    },
     DuplicateKey(&'static str),
     /// A key holds something other than its numbers (`expected`, `found`).
     WrongShape {
@@ -43,6 +49,10 @@ impl fmt::Display for LineError {
                 let names: Vec<String> = keys.iter().map(|k| format!("\"{k}\"")).collect();
                 write!(f, "missing key{s} {}", names.join(", "))
             }
+            LineError::Unpaired { given, missing } => write!(
+                f,
+                "\"{given}\" without \"{missing}\": the guess is both or neither"
+            ),
             LineError::DuplicateKey(key) => write!(f, "duplicate key \"{key}\""),
             LineError::WrongShape {
                 key,
@@ -122,7 +132,7 @@ fn found(value: &Value, shape: Shape<'_>) -> String {
 }
 
 /// Parses an input line of model `M` (`eval.md`): its keys are the blocks
-/// of `M`'s input struct.
+/// of `M`'s input struct, every one required.
 pub fn parse<M: Model>(line: &str) -> Result<M::Input<f64>, LineError> {
     let blocks = M::Input::<f64>::block_list();
     let keys: Vec<(&'static str, Shape<'_>)> = blocks
@@ -134,8 +144,80 @@ pub fn parse<M: Model>(line: &str) -> Result<M::Input<f64>, LineError> {
         .unwrap_or_else(|| unreachable!("every key was read with its shape")))
 }
 
-/// The numbers of each of `keys`, in their order. Other keys are ignored.
+/// `actuator_positions` (required), then the optional keys.
+const FK_KEYS: [(&str, Shape<'static>); 5] = [
+    ("actuator_positions", Shape(&[6])),
+    ("actuator_rates", Shape(&[6])),
+    ("actuator_accelerations", Shape(&[6])),
+    ("guess_position", Shape(&[3])),
+    ("guess_rotation", Shape(&[3, 3])),
+];
+
+/// Parses a forward kinematics input line (`eval.md`): `actuator_positions`
+/// required, the rates and accelerations optional, the guess optional as a
+/// pair. (Accelerations without rates are the engine's to refuse.)
+pub fn fk(line: &str) -> Result<FkInput, LineError> {
+    let values = present(line, &FK_KEYS)?;
+    let [
+        positions,
+        rates,
+        accelerations,
+        guess_position,
+        guess_rotation,
+    ] = <[Option<Vec<f64>>; 5]>::try_from(values)
+        .unwrap_or_else(|_| unreachable!("one value per key"));
+    let positions = positions.ok_or(LineError::MissingKeys(vec![FK_KEYS[0].0]))?;
+    let guess = match (guess_position, guess_rotation) {
+        (Some(position), Some(r)) => Some(Pose {
+            position: array(&position),
+            rotation: [array(&r[0..3]), array(&r[3..6]), array(&r[6..9])],
+        }),
+        (None, None) => None,
+        (Some(_), None) => return Err(unpaired(3, 4)),
+        (None, Some(_)) => return Err(unpaired(4, 3)),
+    };
+    Ok(FkInput {
+        actuator_positions: array(&positions),
+        actuator_rates: rates.as_deref().map(array),
+        actuator_accelerations: accelerations.as_deref().map(array),
+        guess,
+    })
+}
+
+fn unpaired(given: usize, missing: usize) -> LineError {
+    LineError::Unpaired {
+        given: FK_KEYS[given].0,
+        missing: FK_KEYS[missing].0,
+    }
+}
+
+/// The first `N` numbers (the shape was checked when parsing).
+fn array<const N: usize>(numbers: &[f64]) -> [f64; N] {
+    std::array::from_fn(|k| numbers[k])
+}
+
+/// The numbers of each of `keys`, in their order, every key required.
 fn numbers(line: &str, keys: &[(&'static str, Shape<'_>)]) -> Result<Vec<Vec<f64>>, LineError> {
+    let values = present(line, keys)?;
+    let missing: Vec<&'static str> = keys
+        .iter()
+        .zip(&values)
+        .filter(|(_, value)| value.is_none())
+        .map(|((key, _), _)| *key)
+        .collect();
+    if missing.is_empty() {
+        Ok(values.into_iter().flatten().collect())
+    } else {
+        Err(LineError::MissingKeys(missing))
+    }
+}
+
+/// The numbers of each of `keys` that the line has, in their order. Other
+/// keys are ignored.
+fn present(
+    line: &str,
+    keys: &[(&'static str, Shape<'_>)],
+) -> Result<Vec<Option<Vec<f64>>>, LineError> {
     if line.trim().is_empty() {
         return Err(LineError::Blank);
     }
@@ -161,19 +243,7 @@ fn numbers(line: &str, keys: &[(&'static str, Shape<'_>)]) -> Result<Vec<Vec<f64
         }
         (Err(error), None, _) => Err(LineError::InvalidJson(error.to_string())),
         (Ok(_), _, Some(problem)) => Err(problem),
-        (Ok(values), _, None) => {
-            let missing: Vec<&'static str> = keys
-                .iter()
-                .zip(&values)
-                .filter(|(_, value)| value.is_none())
-                .map(|((key, _), _)| *key)
-                .collect();
-            if missing.is_empty() {
-                Ok(values.into_iter().flatten().collect())
-            } else {
-                Err(LineError::MissingKeys(missing))
-            }
-        }
+        (Ok(values), _, None) => Ok(values),
     }
 }
 
