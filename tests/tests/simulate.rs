@@ -7,7 +7,7 @@ use std::cell::Cell;
 
 use hexgen::reference::Reference;
 use hexgen::simulate::{
-    self, CSV_HEADER, Config, Control, Manoeuvre, PLOTS, Part, Robot, Run, SimulationError, Summary,
+    self, CSV_HEADER, Config, Control, Manoeuvre, Part, Robot, Run, SimulationError, Summary,
 };
 use hexgen::state::{DdmInput, DdmOutput, IdmInput, IdmOutput, PlatformAcceleration};
 use hexgen::{Engine, ModelError};
@@ -314,7 +314,7 @@ fn scratch(name: &str) -> std::path::PathBuf {
 }
 
 #[test]
-fn a_run_writes_the_csv_and_three_plots() {
+fn a_run_writes_its_csv() {
     let (duration, dt) = (0.5, 5e-3);
     let result = run(
         "sample",
@@ -324,7 +324,6 @@ fn a_run_writes_the_csv_and_three_plots() {
     let dir = scratch("simulate");
     let csv_path = dir.join("simulation.csv");
     simulate::write_csv(&result, std::fs::File::create(&csv_path).expect("create")).expect("csv");
-    simulate::write_plots(&result, &dir).expect("plots");
 
     let csv = std::fs::read_to_string(&csv_path).expect("read back");
     let mut lines = csv.lines();
@@ -351,18 +350,6 @@ fn a_run_writes_the_csv_and_three_plots() {
     simulate::write_csv(&result, &mut again).expect("csv");
     assert_eq!(again, csv.as_bytes());
 
-    for (name, label) in PLOTS
-        .iter()
-        .zip(["force (N)", "position error (mm)", "leg length (m)"])
-    {
-        let svg = std::fs::read_to_string(dir.join(name)).expect("plot written");
-        assert!(svg.starts_with("<svg"), "{name}");
-        for text in ["time (s)", label, "</svg>"] {
-            assert!(svg.contains(text), "{name} lacks {text:?}");
-        }
-    }
-    let lengths = std::fs::read_to_string(dir.join(PLOTS[2])).expect("plot");
-    assert!(lengths.contains("stroke min 0.5 m") && lengths.contains("stroke max 0.9 m"));
     std::fs::remove_dir_all(&dir).expect("clean up");
 }
 

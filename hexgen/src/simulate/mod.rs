@@ -27,8 +27,6 @@
 
 mod controller;
 mod plant;
-#[cfg(feature = "cli")]
-mod plot;
 mod record;
 mod rotation;
 mod summary;
@@ -36,8 +34,6 @@ mod trajectory;
 
 pub use controller::{ComputedTorque, Gains, pose_error};
 pub use plant::{ForceLaw, Plant};
-#[cfg(feature = "cli")]
-pub use plot::{PLOTS, write_plots};
 pub use record::{CSV_HEADER, write_csv};
 pub use summary::{Report, Summary};
 pub use trajectory::{Manoeuvre, Target, WORKSPACE_FRACTION};

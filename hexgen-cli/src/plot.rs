@@ -11,7 +11,7 @@ use std::path::Path;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::Run;
+use hexgen::simulate::{Run, Sample};
 
 /// The files [`write_plots`] writes, in its order.
 pub const PLOTS: [&str; 3] = ["forces.svg", "tracking_error.svg", "leg_lengths.svg"];
@@ -160,7 +160,7 @@ fn times(run: &Run) -> Vec<f64> {
 }
 
 /// One curve per leg of `value(sample)[leg] · scale`.
-fn per_leg(run: &Run, value: impl Fn(&super::Sample) -> [f64; 6]) -> Vec<Curve> {
+fn per_leg(run: &Run, value: impl Fn(&Sample) -> [f64; 6]) -> Vec<Curve> {
     (0..6)
         .map(|leg| Curve {
             label: format!("leg {}", leg + 1),

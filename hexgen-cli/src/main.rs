@@ -1,9 +1,10 @@
-//! The `hexgen` command line: one module per subcommand.
+//! The `hexgen` command: one module per subcommand, over the `hexgen` library.
 
 mod check;
 mod eval;
 mod generate;
 mod ops;
+mod plot;
 mod simulate;
 
 use std::path::PathBuf;
@@ -135,7 +136,7 @@ impl EngineName {
     }
 }
 
-pub fn run() -> ExitCode {
+fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
         Command::Check { geometry } => check::run(&geometry),

@@ -18,7 +18,8 @@ use std::process::ExitCode;
 use hexgen::Geometry;
 use hexgen::simulate::{self, Config, Report, Robot, Summary};
 
-use super::EngineName;
+use crate::EngineName;
+use crate::plot;
 
 /// What `hexgen simulate` was asked.
 pub struct Options {
@@ -81,7 +82,7 @@ fn simulate(options: &Options) -> Result<(), (u8, String)> {
     })?;
 
     simulate::write_csv(&run, BufWriter::new(file)).map_err(|e| failed(&csv, e))?;
-    simulate::write_plots(&run, out).map_err(|e| failed(out, e))?;
+    plot::write_plots(&run, out).map_err(|e| failed(out, e))?;
 
     let summary = Summary::of(&run);
     println!("controller model: {}; plant: {}", model.name, plant.name);
@@ -92,7 +93,7 @@ fn simulate(options: &Options) -> Result<(), (u8, String)> {
             summary: &summary
         }
     );
-    let files = std::iter::once("simulation.csv").chain(simulate::PLOTS);
+    let files = std::iter::once("simulation.csv").chain(plot::PLOTS);
     let files: Vec<String> = files.map(|f| out.join(f).display().to_string()).collect();
     println!("wrote {}", files.join(", "));
     Ok(())

@@ -21,7 +21,7 @@ use std::process::ExitCode;
 use hexgen::{Engine, Geometry};
 use serde::Serialize;
 
-use super::{EngineName, Model};
+use crate::{EngineName, Model};
 use input::LineError;
 
 pub fn run(model: Model, path: &Path, engine: EngineName) -> ExitCode {

@@ -15,7 +15,7 @@ use hexgen::Geometry;
 use hexgen::emit::{self, Cost, Math, Options, Precision};
 use hexgen::symbolic::OpCounts;
 
-use super::{MathName, PrecisionName};
+use crate::{MathName, PrecisionName};
 
 pub fn run(
     path: &Path,

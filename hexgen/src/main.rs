@@ -1,7 +1,0 @@
-//! The `hexgen` command.
-
-mod cli;
-
-fn main() -> std::process::ExitCode {
-    cli::run()
-}
