@@ -1,10 +1,13 @@
 //! `hexgen generate`: the Rust module of a geometry's models, to a file or
 //! standard output.
 //!
-//! Written to a file, it also says on stderr where the code went and what
-//! it costs (lines, operations per call, generation time). Exit status: 0
-//! when written, 2 when the geometry file is refused (message on stderr,
-//! nothing on stdout), 1 when the output fails (a closed pipe quietly).
+//! Written to a file (its folder created if missing), it also says on
+//! stderr where the code went, what it costs (lines, operations per call,
+//! generation time) and how to include it: by the file's absolute path,
+//! since `include!` resolves a relative path from the file that includes
+//! it. Exit status: 0 when written, 2 when the geometry file is refused
+//! (message on stderr, nothing on stdout), 1 when the output fails (a
+//! closed pipe quietly).
 
 use std::io::{self, Write};
 use std::path::Path;
@@ -47,7 +50,7 @@ pub fn run(
     let (code, cost) = emit::render_with_cost(&geometry, &options);
     let elapsed = started.elapsed();
     let written = match output {
-        Some(file) => std::fs::write(file, &code).map_err(|e| (file.display().to_string(), e)),
+        Some(file) => write(file, &code).map_err(|e| (file.display().to_string(), e)),
         None => {
             let mut out = io::stdout().lock();
             out.write_all(code.as_bytes())
@@ -76,7 +79,17 @@ pub fn run(
     }
 }
 
-/// Where the code went and what it costs.
+/// `code` into `file`, creating its folder (a fresh clone with the target
+/// directory elsewhere has no `target/`).
+fn write(file: &Path, code: &str) -> io::Result<()> {
+    match file.parent() {
+        Some(folder) if !folder.as_os_str().is_empty() => std::fs::create_dir_all(folder)?,
+        _ => {}
+    }
+    std::fs::write(file, code)
+}
+
+/// Where the code went, what it costs and how to include it.
 fn summary(file: &Path, module: &str, code: &str, cost: &Cost, seconds: f64) -> String {
     let row = |model: &str, c: &OpCounts| {
         format!(
@@ -90,14 +103,21 @@ fn summary(file: &Path, module: &str, code: &str, cost: &Cost, seconds: f64) -> 
             c.calls
         )
     };
+    // Written a moment ago, so it resolves; if not, the path as given.
+    let absolute = std::fs::canonicalize(file).unwrap_or_else(|_| file.to_path_buf());
+    let libm = if code.contains("::libm::") {
+        " (the crate needs `libm = \"0.2\"` in its [dependencies])"
+    } else {
+        ""
+    };
     format!(
         "wrote {}: module `{module}`, {} lines, generated in {:.0} ms\n{}{}\
-         include it with `include!(\"{}\")` (it needs the `libm` crate unless --math std)\n",
+         include it from any file with `include!({:?});`{libm}\n",
         file.display(),
         code.lines().count(),
         seconds * 1e3,
         row("idm", &cost.idm),
         row("ddm", &cost.ddm),
-        file.display(),
+        absolute.display().to_string(),
     )
 }

@@ -81,6 +81,38 @@ fn output_file_and_math_std() {
     let idm = format!("idm  {:>5} operations per call", cost.idm.operations());
     let ddm = format!("ddm  {:>5} operations per call", cost.ddm.operations());
     assert!(stderr.contains(&idm) && stderr.contains(&ddm), "{stderr}");
+    // No libm in the code, none in the hint.
+    assert!(!stderr.contains("libm"), "{stderr}");
+    std::fs::remove_dir_all(&dir).expect("cleaned up");
+}
+
+/// A unique directory under the system's temp dir, not yet created.
+fn scratch(name: &str) -> PathBuf {
+    let nanos = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_nanos());
+    std::env::temp_dir().join(format!("hexgen-{name}-{}-{nanos}", std::process::id()))
+}
+
+/// The file goes into a folder that does not exist yet (a fresh clone's
+/// `target/` when CARGO_TARGET_DIR is elsewhere), and the hint names it by
+/// an absolute path that `include!` resolves from any file, with libm.
+#[test]
+fn a_missing_folder_is_created_and_the_include_hint_works_from_anywhere() {
+    let dir = scratch("generate-folder");
+    let file = dir.join("not/yet/sample.rs");
+    let path = geometry("sample").display().to_string();
+    let (code, _, stderr) = generate(&[&path, "-o", &file.display().to_string()]);
+    assert_eq!(code, 0, "{stderr}");
+    let written = std::fs::read_to_string(&file).expect("written");
+    assert!(written.contains("::libm::"));
+    let absolute = std::fs::canonicalize(&file).expect("exists");
+    assert!(absolute.is_absolute());
+    let hint = format!(
+        "include it from any file with `include!({:?});` (the crate needs `libm = \"0.2\"` in its [dependencies])\n",
+        absolute.display().to_string()
+    );
+    assert!(stderr.ends_with(&hint), "{stderr}");
     std::fs::remove_dir_all(&dir).expect("cleaned up");
 }
 
