@@ -1,9 +1,15 @@
 //! `hexgen check`: validate a geometry file and show what was understood.
 //!
 //! Prints the validated model (every default resolved, per-leg overrides
-//! merged) and the reference's actuator forces at the home pose at rest.
-//! Exit status: 0 when the file is valid, 2 when it is refused, 1 when the
-//! home pose cannot be computed or the output fails (a closed pipe quietly).
+//! merged), the reference's actuator forces at the home pose at rest, and
+//! the worst margin to each limit over the `[workspace]` box ([`scan`]).
+//! Exit status: 0 when the file is valid and its box inside every limit; 2
+//! when the reader refuses the file (nothing on stdout); 3 when the box
+//! leaves a limit (stdout as for a valid file, and on stderr one line per
+//! limit left: which, which leg, at which pose); 1 when the home pose cannot
+//! be computed or the output fails (a closed pipe quietly).
+
+mod scan;
 
 use std::io::{self, BufWriter, Write};
 use std::path::Path;
@@ -13,6 +19,9 @@ use hexgen::geometry::{Body, Leg};
 use hexgen::reference::Reference;
 use hexgen::state::{IdmInput, IdmOutput, PlatformAcceleration, PlatformState, rpy_to_rotation};
 use hexgen::{Engine, Geometry};
+
+use crate::human::{degrees, quantity};
+use scan::Scan;
 
 pub fn run(path: &Path) -> ExitCode {
     let geometry = match Geometry::from_path(path) {
@@ -24,12 +33,14 @@ pub fn run(path: &Path) -> ExitCode {
     };
     let reference = Reference::new(geometry);
     let home = reference.idm(&at_rest_at_home(reference.geometry()));
+    let scan = scan::scan(reference.geometry());
     let mut out = BufWriter::new(io::stdout().lock());
     let printed = summary(&mut out, reference.geometry())
         .and_then(|()| match &home {
             Ok(home) => home_forces(&mut out, home),
             Err(_) => Ok(()),
         })
+        .and_then(|()| margins(&mut out, &scan))
         .and_then(|()| out.flush());
     if let Err(error) = printed {
         if error.kind() != io::ErrorKind::BrokenPipe {
@@ -37,13 +48,25 @@ pub fn run(path: &Path) -> ExitCode {
         }
         return ExitCode::from(1);
     }
-    match home {
-        Ok(_) => ExitCode::SUCCESS,
-        Err(error) => {
-            eprintln!("error: the home pose cannot be computed: {error}");
-            ExitCode::from(1)
-        }
+    if let Err(error) = home {
+        eprintln!("error: the home pose cannot be computed: {error}");
+        return ExitCode::from(1);
     }
+    let left: Vec<_> = scan.left().collect();
+    if left.is_empty() {
+        return ExitCode::SUCCESS;
+    }
+    eprintln!(
+        "error: {}: the [workspace] box leaves {} limit{} (worst pose of {} scanned):",
+        path.display(),
+        left.len(),
+        if left.len() == 1 { "" } else { "s" },
+        scan.poses
+    );
+    for worst in left {
+        eprintln!("  {}", scan.describe(worst));
+    }
+    ExitCode::from(3)
 }
 
 /// The `[home]` pose with zero twist and acceleration.
@@ -144,20 +167,33 @@ fn summary(out: &mut impl Write, geometry: &Geometry) -> io::Result<()> {
 
 /// The reference IDM at home, at rest: joint positions and actuator forces.
 fn home_forces(out: &mut impl Write, home: &IdmOutput) -> io::Result<()> {
-    writeln!(
-        out,
-        "home pose at rest (reference IDM):\n  leg  q1 (rad)              q2 (rad)              q3 (m)                tau (N)"
-    )?;
+    writeln!(out, "home pose at rest (reference IDM):")?;
+    writeln!(out, "  leg  {:<10} {:<10} {:<10} tau", "q1", "q2", "q3")?;
     for (i, (q, tau)) in home.joint_positions.iter().zip(&home.forces).enumerate() {
         writeln!(
             out,
-            "  {:<4} {:<21} {:<21} {:<21} {}",
+            "  {:<4} {:<10} {:<10} {:<10} {}",
             i + 1,
-            q[0],
-            q[1],
-            q[2],
-            tau
+            degrees(q[0].to_degrees()),
+            degrees(q[1].to_degrees()),
+            quantity(q[2], "m"),
+            quantity(*tau, "N")
         )?;
+    }
+    Ok(())
+}
+
+/// The scan's worst margins, one line per limit.
+fn margins(out: &mut impl Write, scan: &Scan) -> io::Result<()> {
+    writeln!(
+        out,
+        "workspace box, {} poses ({} per axis, corners included), worst of each limit:",
+        scan.poses,
+        scan::LEVELS
+    )?;
+    for worst in &scan.worst {
+        let mark = if worst.leaves() { "LEAVES" } else { "ok" };
+        writeln!(out, "  {mark:<6} {}", scan.describe(worst))?;
     }
     Ok(())
 }

@@ -3,6 +3,7 @@
 mod check;
 mod eval;
 mod generate;
+mod human;
 mod ops;
 mod plot;
 mod simulate;

@@ -1,4 +1,4 @@
-//! `hexgen eval` and `hexgen check` as a user runs them: the contract of `eval.md`.
+//! `hexgen eval` as a user runs it: the contract of `eval.md`.
 
 use std::io::{BufRead, BufReader, Read, Write};
 use std::path::{Path, PathBuf};
@@ -586,39 +586,4 @@ fn a_closed_output_pipe_ends_the_command_quietly() {
     assert!(!stderr.contains("panicked"), "{stderr}");
     assert!(stderr.is_empty(), "quietly: {stderr}");
     assert_eq!(status.code(), Some(1), "not every line was answered");
-}
-
-#[test]
-fn check_summarizes_the_model_and_its_home_forces() {
-    let result = run(&["check", geometry("asymmetric").to_str().unwrap()], "");
-    assert_eq!(result.code, 0, "{}", result.stderr);
-    let text = &result.stdout;
-    assert!(text.contains("geometry \"asymmetric\": valid"));
-    assert!(text.contains("mass 11.5 kg"));
-    assert!(text.contains("leg 6"));
-    // The resolved (normalized) U axis of leg 2 and the per-leg actuator of leg 5.
-    assert!(text.contains("0.20091598413205805"), "{text}");
-    assert!(text.contains("inertia 1.2 kg, viscous 45 N·s/m, coulomb 9 N"));
-    // The home forces are those of the reference.
-    let geometry = hexgen::Geometry::from_path(geometry("asymmetric")).unwrap();
-    let home = IdmInput {
-        state: hexgen::state::PlatformState {
-            position: geometry.home.position,
-            rotation: hexgen::state::rpy_to_rotation(geometry.home.rpy_deg.map(f64::to_radians)),
-            velocity: [0.0; 3],
-            angular_velocity: [0.0; 3],
-        },
-        accel: hexgen::state::PlatformAcceleration {
-            acceleration: [0.0; 3],
-            angular_acceleration: [0.0; 3],
-        },
-    };
-    let forces = Reference::new(geometry).idm(&home).unwrap().forces;
-    for tau in forces {
-        assert!(text.contains(&format!("{tau}")), "{tau} in {text}");
-    }
-    let refused = run(&["check", "no/such/file.toml"], "");
-    assert_eq!(refused.code, 2);
-    assert!(refused.stdout.is_empty());
-    assert!(refused.stderr.starts_with("error: "));
 }

@@ -1,6 +1,6 @@
 //! The direct dynamic model: the platform's acceleration from the actuator forces.
 
-use nalgebra::{Cholesky, Matrix6, Vector3, Vector6};
+use nalgebra::{Cholesky, Matrix3, Matrix3x6, Matrix6, U6, Vector3, Vector6};
 
 use super::leg::{self, LegRates};
 use super::platform::PlacedPlatform;
@@ -30,7 +30,7 @@ pub(super) fn ddm<T: Real>(
     let zero = Vector3::zeros();
 
     let platform = PlacedPlatform::new(&geometry.platform, &pose.rotation);
-    let mut mass = platform.mass_matrix();
+    let MassMatrix { mass, legs } = mass_matrix(geometry, &platform, pose);
     let mut rhs = -platform.wrench(&omega, &zero, &zero, &gravity);
     let rates: [LegRates<T>; 6] =
         std::array::from_fn(|i| LegRates::new(&pose.legs[i], &velocity, &omega));
@@ -38,9 +38,7 @@ pub(super) fn ddm<T: Real>(
         let leg_rates = &rates[i];
         let qdd0 = leg::joint_accelerations(leg_pose, leg_rates, &omega, &zero, &zero);
         let h = leg::joint_forces(leg, leg_pose, leg_rates, &zero, &gravity);
-        let a = leg::mass_matrix(leg, leg_pose);
-        let k = leg_pose.inverse_jacobian() * leg_pose.platform_jacobian();
-        mass += k.transpose() * a * k;
+        let (a, k) = &legs[i];
         let (u, r) = (&leg_pose.u, &leg_pose.r);
         let moment = r.cross(u);
         let axial = Vector6::new(u.x, u.y, u.z, moment.x, moment.y, moment.z);
@@ -68,12 +66,44 @@ pub(super) fn ddm<T: Real>(
     })
 }
 
+/// `A_R` at a pose, with each leg's inertia `A_i` and `K_i = J_i⁻¹ J_vi`.
+pub(super) struct MassMatrix<T> {
+    pub mass: Matrix6<T>,
+    pub legs: [(Matrix3<T>, Matrix3x6<T>); 6],
+}
+
+/// `A_R = A_p + Σ_i K_iᵀ A_i K_i` at `pose` (`platform` placed at its
+/// rotation), summed over the legs in order.
+pub(super) fn mass_matrix<T: Real>(
+    geometry: &Geometry,
+    platform: &PlacedPlatform<T>,
+    pose: &Pose<T>,
+) -> MassMatrix<T> {
+    let mut mass = platform.mass_matrix();
+    let legs = std::array::from_fn(|i| {
+        let (leg, leg_pose) = (&geometry.legs[i], &pose.legs[i]);
+        let a = leg::mass_matrix(leg, leg_pose);
+        let k = leg_pose.inverse_jacobian() * leg_pose.platform_jacobian();
+        mass += k.transpose() * a * k;
+        (a, k)
+    });
+    MassMatrix { mass, legs }
+}
+
+/// The Cholesky factorization of `A_R` with what [`limits::DDM_MIN_PIVOT`]
+/// bounds: its smallest pivot `L_kk²` and `A_R`'s largest diagonal entry.
+/// `None` when the factorization fails (not positive definite).
+pub(super) fn pivots<T: Real>(mass: Matrix6<T>) -> Option<(Cholesky<T, U6>, T, T)> {
+    let largest = mass.diagonal().max();
+    let cholesky = Cholesky::new(mass)?;
+    let smallest = cholesky.l_dirty().diagonal().map(|l| l * l).min();
+    Some((cholesky, smallest, largest))
+}
+
 /// Solves `A_R ẍ = rhs` by Cholesky, refusing an `A_R` whose smallest pivot
 /// `L_kk²` is under [`limits::DDM_MIN_PIVOT`] times its largest diagonal entry.
 fn solve<T: Real>(mass: Matrix6<T>, rhs: &Vector6<T>) -> Result<Vector6<T>, ModelError> {
-    let largest = mass.diagonal().max();
-    let cholesky = Cholesky::new(mass).ok_or(ModelError::MassMatrixSingular)?;
-    let smallest = cholesky.l_dirty().diagonal().map(|l| l * l).min();
+    let (cholesky, smallest, largest) = pivots(mass).ok_or(ModelError::MassMatrixSingular)?;
     // Written so that a NaN pivot is refused too.
     let positive_definite =
         largest > T::zero() && smallest >= lift::<T>(limits::DDM_MIN_PIVOT) * largest;

@@ -2,7 +2,7 @@
 
 use nalgebra::{Matrix6, Vector3, Vector6};
 
-use super::leg::{self, LegRates};
+use super::leg::{self, LegPose, LegRates};
 use super::platform::PlacedPlatform;
 use super::{Pose, Real, lift3, lower, lower3};
 use crate::geometry::Geometry;
@@ -28,6 +28,14 @@ pub(super) fn platform_rcond<T: Real>(matrix: &Matrix6<T>) -> T {
     }
 }
 
+/// The 6x6 matrix whose column i is `[u_i; r_i × u_i]`: the wrench about
+/// `p` of a unit axial force in leg i, whose conditioning
+/// [`platform_rcond`] measures.
+pub(super) fn axial_wrenches<T: Real>(legs: &[LegPose<T>; 6]) -> Matrix6<T> {
+    let columns: [Vector6<T>; 6] = std::array::from_fn(|i| wrench_about_p(&legs[i].r, &legs[i].u));
+    Matrix6::from_fn(|row, col| columns[col][row])
+}
+
 /// The IDM at a checked pose (`method.md`, "Platform equilibrium").
 pub(super) fn idm<T: Real>(
     geometry: &Geometry,
@@ -40,10 +48,7 @@ pub(super) fn idm<T: Real>(
     let alpha = lift3(input.accel.angular_acceleration);
     let gravity = lift3(geometry.gravity);
 
-    // Column i is [u_i; r_i × u_i]: the wrench about p of a unit axial force.
-    let columns: [Vector6<T>; 6] =
-        std::array::from_fn(|i| wrench_about_p(&pose.legs[i].r, &pose.legs[i].u));
-    let matrix = Matrix6::from_fn(|row, col| columns[col][row]);
+    let matrix = axial_wrenches(&pose.legs);
     let rcond = lower(platform_rcond(&matrix));
     let regular = rcond >= limits::PLATFORM_MIN_RCOND; // false for a NaN too
     if !regular {

@@ -30,6 +30,7 @@
 mod ddm;
 mod idm;
 mod leg;
+mod measures;
 mod platform;
 
 #[cfg(test)]
@@ -43,6 +44,7 @@ use crate::limits::{self, ModelError};
 use crate::state::{DdmInput, DdmOutput, IdmInput, IdmOutput, PlatformState};
 
 use leg::LegPose;
+pub use measures::Measures;
 
 /// The scalars the reference computes over: f64, or any real field that
 /// nalgebra's factorizations accept.

@@ -1,0 +1,155 @@
+//! What the reference's checks measure at a pose, before comparing with the
+//! [`limits`](crate::limits): the margins `hexgen check` scans a workspace for.
+
+use nalgebra::Matrix3;
+
+use super::leg::LegPose;
+use super::platform::PlacedPlatform;
+use super::{Pose, Reference, ddm, idm, lift, lift3, lower};
+
+/// The numbers the checks compare with their limits at one pose. Each is
+/// computed even where an earlier check would refuse (NaN where it cannot
+/// be: a U joint exactly singular leaves its frame undefined).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Measures {
+    /// Each leg's length `|p + R b − A|` (m), against its stroke.
+    pub lengths: [f64; 6],
+    /// Each leg's `|s × u|`, against [`U_JOINT_MIN_SINE`](crate::limits::U_JOINT_MIN_SINE).
+    pub sines: [f64; 6],
+    /// The platform's conditioning, against
+    /// [`PLATFORM_MIN_RCOND`](crate::limits::PLATFORM_MIN_RCOND).
+    pub rcond: f64,
+    /// The DDM mass matrix's smallest pivot over its largest diagonal entry,
+    /// against [`DDM_MIN_PIVOT`](crate::limits::DDM_MIN_PIVOT); zero when it
+    /// is not positive definite.
+    pub mass_pivot: f64,
+}
+
+impl Reference {
+    /// The [`Measures`] at the pose `(position, rotation)`, which is not
+    /// checked (the rotation is taken as given).
+    pub fn measures(&self, position: [f64; 3], rotation: &[[f64; 3]; 3]) -> Measures {
+        let geometry = self.geometry();
+        let p = lift3::<f64>(position);
+        let r = Matrix3::from_fn(|i, j| lift(rotation[i][j]));
+        let legs: [LegPose; 6] = std::array::from_fn(|i| LegPose::new(&geometry.legs[i], &p, &r));
+        let rcond = lower(idm::platform_rcond(&idm::axial_wrenches(&legs)));
+        let lengths = std::array::from_fn(|i| legs[i].length);
+        let sines = std::array::from_fn(|i| legs[i].sine);
+        let pose = Pose { rotation: r, legs };
+        let platform = PlacedPlatform::new(&geometry.platform, &pose.rotation);
+        let mass = ddm::mass_matrix(geometry, &platform, &pose).mass;
+        let mass_pivot = ddm::pivots(mass).map_or(0.0, |(_, smallest, largest)| smallest / largest);
+        Measures {
+            lengths,
+            sines,
+            rcond,
+            mass_pivot,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::engine::Engine;
+    use crate::geometry::{Body, Geometry};
+    use crate::limits::{self, ModelError};
+    use crate::state::{DdmInput, IdmInput, PlatformAcceleration, PlatformState, rpy_to_rotation};
+
+    fn sample() -> Geometry {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../geometries/sample.toml");
+        Geometry::from_path(path).unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    fn at_rest(position: [f64; 3], rpy: [f64; 3]) -> PlatformState {
+        PlatformState {
+            position,
+            rotation: rpy_to_rotation(rpy),
+            velocity: [0.0; 3],
+            angular_velocity: [0.0; 3],
+        }
+    }
+
+    /// On poses from well inside to far outside the strokes, the engine
+    /// refuses exactly where a measure leaves its limit, and names the
+    /// measured number.
+    #[test]
+    fn the_models_refuse_where_a_measure_leaves_its_limit() {
+        let reference = Reference::new(sample());
+        let (mut refused, mut answered) = (0, 0);
+        for step in -6..=6 {
+            let t = f64::from(step);
+            let position = [0.04 * t, -0.03 * t, 0.6 + 0.05 * t];
+            let state = at_rest(position, [0.08 * t, 0.05 * t, -0.1 * t]);
+            let m = reference.measures(state.position, &state.rotation);
+            let idm = reference.idm(&IdmInput {
+                state,
+                accel: PlatformAcceleration {
+                    acceleration: [0.0; 3],
+                    angular_acceleration: [0.0; 3],
+                },
+            });
+            let outside = (0..6).find(|&i| {
+                let [low, high] = reference.geometry().legs[i].actuator.stroke;
+                !(low..=high).contains(&m.lengths[i])
+            });
+            match (outside, idm) {
+                (
+                    Some(leg),
+                    Err(ModelError::OutOfStroke {
+                        leg: refused_leg,
+                        length,
+                        ..
+                    }),
+                ) => {
+                    assert_eq!((refused_leg, length), (leg, m.lengths[leg]));
+                    refused += 1;
+                }
+                (None, Ok(_)) => {
+                    assert!(m.sines.iter().all(|&s| s >= limits::U_JOINT_MIN_SINE));
+                    assert!(m.rcond >= limits::PLATFORM_MIN_RCOND, "{m:?}");
+                    assert!(m.mass_pivot >= limits::DDM_MIN_PIVOT, "{m:?}");
+                    answered += 1;
+                }
+                (outside, idm) => panic!("step {step}: {outside:?} but {idm:?}"),
+            }
+        }
+        assert!(
+            refused > 0 && answered > 0,
+            "{refused} refused, {answered} answered"
+        );
+    }
+
+    /// A robot without mass: the DDM refuses, the pivot measure is zero;
+    /// the pose measures do not depend on the masses.
+    #[test]
+    fn a_massless_robot_has_a_zero_mass_pivot() {
+        let mut geometry = sample();
+        let home = at_rest(geometry.home.position, [0.0; 3]);
+        let with_mass = Reference::new(geometry.clone()).measures(home.position, &home.rotation);
+        let none = Body {
+            mass: 0.0,
+            com: [0.0; 3],
+            inertia: [[0.0; 3]; 3],
+        };
+        geometry.platform = none;
+        for leg in &mut geometry.legs {
+            (leg.cylinder, leg.rod) = (none, none);
+            leg.actuator.inertia = 0.0;
+        }
+        let reference = Reference::new(geometry);
+        let m = reference.measures(home.position, &home.rotation);
+        assert_eq!(m.mass_pivot, 0.0);
+        assert!(with_mass.mass_pivot > limits::DDM_MIN_PIVOT);
+        assert_eq!(
+            (m.lengths, m.sines, m.rcond),
+            (with_mass.lengths, with_mass.sines, with_mass.rcond)
+        );
+        let ddm = reference.ddm(&DdmInput {
+            state: home,
+            forces: [0.0; 6],
+        });
+        assert_eq!(ddm, Err(ModelError::MassMatrixSingular));
+    }
+}
