@@ -1,13 +1,14 @@
 //! Closed-loop simulation: tracking with a perfect model (the error of the
 //! hold, first order in dt; the error of the integrator, fourth order), the
-//! bias of a payload the controller does not know, the files a run writes
-//! and how a refusal stops it.
+//! bias of a payload the controller does not know, the files a run writes,
+//! how a refusal stops it, and the sample period past which the sampled
+//! loop is unstable.
 
 use std::cell::Cell;
 
 use hexgen::reference::Reference;
 use hexgen::simulate::{
-    self, CSV_HEADER, Config, Control, Manoeuvre, Part, Robot, Run, SimulationError, Summary,
+    self, CSV_HEADER, Config, Control, Gains, Manoeuvre, Part, Robot, Run, SimulationError, Summary,
 };
 use hexgen::state::{DdmInput, DdmOutput, IdmInput, IdmOutput, PlatformAcceleration};
 use hexgen::{Engine, ModelError};
@@ -395,9 +396,12 @@ fn a_refusal_stops_the_run_at_its_time_and_names_its_side() {
         &config(1.0, dt, Control::ZeroOrderHold),
     )
     .expect_err("the plant refuses");
-    let SimulationError::Model(failure) = &error else {
+    let SimulationError::Model { failure, run } = &error else {
         panic!("{error:?}");
     };
+    // What was computed before the refusal is kept: t_0, t_1, t_2.
+    let times: Vec<f64> = run.samples.iter().map(|s| s.time).collect();
+    assert_eq!(times, [0.0, dt, 2.0 * dt]);
     assert_eq!(failure.part, Part::Plant);
     assert_eq!(failure.error, ModelError::MassMatrixSingular);
     assert!((failure.time - 2.5 * dt).abs() < 1e-15, "{}", failure.time);
@@ -417,5 +421,82 @@ fn a_refusal_stops_the_run_at_its_time_and_names_its_side() {
             matches!(result, Err(SimulationError::Config(_))),
             "{duration} s at {dt} s: {result:?}"
         );
+    }
+}
+
+/// `max_k |p − p_ref|` over the samples `range` of `run` (m).
+fn max_position_error(run: &Run, range: std::ops::Range<usize>) -> f64 {
+    run.samples[range]
+        .iter()
+        .map(|s| norm3(&s.error))
+        .fold(0.0, f64::max)
+}
+
+/// [`hexgen::simulate::Gains::max_stable_dt`] is where the sampled loop
+/// turns unstable: tracking the sample with the payload it does not know
+/// (a constant disturbance), at 0.8 of the bound the error settles to the
+/// bias; at 1.25 times it, it grows until the models refuse.
+#[test]
+fn the_sampled_loop_is_stable_below_the_bound_and_unstable_above() {
+    let (model, payload) = (example("sample"), example("sample-payload"));
+    let (model_engine, payload_engine) = (
+        Reference::new(model.clone()),
+        Reference::new(payload.clone()),
+    );
+    let robots = (
+        Robot {
+            engine: &model_engine,
+            geometry: &model,
+        },
+        Robot {
+            engine: &payload_engine,
+            geometry: &payload,
+        },
+    );
+    for (hz, damping) in [(4.0, 1.0), (4.0, 0.3), (2.0, 3.0)] {
+        let gains = Gains {
+            natural_frequency: 2.0 * std::f64::consts::PI * hz,
+            damping,
+        };
+        let bound = gains.max_stable_dt();
+        for (factor, stable) in [(0.8, true), (1.25, false)] {
+            let dt = factor * bound;
+            let config = Config {
+                duration: 60.0 * dt,
+                dt,
+                gains,
+                control: Control::ZeroOrderHold,
+            };
+            let result = simulate::simulate(robots.0, robots.1, &config);
+            let what = format!("{hz} Hz, zeta {damping}, dt = {factor} x {bound} s");
+            match (stable, result) {
+                (true, Ok(run)) => {
+                    // The payload's sag is 3.7 mm; it does not grow.
+                    let (early, late) = (
+                        max_position_error(&run, 0..31),
+                        max_position_error(&run, 31..61),
+                    );
+                    assert!(
+                        late < 2e-2 && late <= 2.0 * early,
+                        "{what}: {early} then {late}"
+                    );
+                }
+                (false, Ok(run)) => {
+                    let (early, late) = (
+                        max_position_error(&run, 0..31),
+                        max_position_error(&run, 31..61),
+                    );
+                    assert!(late > 1e3 * early, "{what}: {early} then {late}");
+                }
+                (false, Err(SimulationError::Model { run, .. })) => {
+                    let errors: Vec<f64> = run.samples.iter().map(|s| norm3(&s.error)).collect();
+                    // Growing from the payload's sag until a leg leaves its stroke.
+                    let early = errors.iter().take(5).fold(0.0, |m: f64, &e| m.max(e));
+                    let last = errors.last().copied().unwrap_or(0.0);
+                    assert!(errors.len() > 5 && last > 5.0 * early, "{what}: {errors:?}");
+                }
+                (_, result) => panic!("{what}: {result:?}"),
+            }
+        }
     }
 }

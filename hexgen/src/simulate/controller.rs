@@ -55,6 +55,27 @@ impl Gains {
     pub fn kd(&self) -> f64 {
         2.0 * self.damping * self.natural_frequency
     }
+
+    /// The longest sample period at which the sampled loop (zero-order
+    /// hold, a perfect model) is stable: `min(1/ζ, 4ζ) / ωn`.
+    ///
+    /// Per axis the error is a double integrator driven by the held command
+    /// `u_k = −Kp e_k − Kd ė_k`, so over one step `h`
+    ///
+    /// ```text
+    /// [e; ė]_{k+1} = [1 − Kp h²/2, h − Kd h²/2; −Kp h, 1 − Kd h] [e; ė]_k
+    /// ```
+    ///
+    /// whose characteristic polynomial is `z² − T z + D` with
+    /// `T = 2 − Kd h − Kp h²/2` and `D = 1 − Kd h + Kp h²/2`. Jury's
+    /// conditions for both roots inside the unit circle: `1 − T + D = Kp h²
+    /// > 0` (always), `1 + T + D = 4 − 2 Kd h > 0` and `|D| < 1`, which is
+    /// `Kp h < 2 Kd` (the lower side follows from the previous one). With
+    /// `Kp = ωn²`, `Kd = 2ζωn`: `ζ ωn h < 1` and `ωn h < 4ζ`.
+    pub fn max_stable_dt(&self) -> f64 {
+        let zeta = self.damping;
+        (1.0 / zeta).min(4.0 * zeta) / self.natural_frequency
+    }
 }
 
 impl Default for Gains {

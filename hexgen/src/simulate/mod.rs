@@ -31,12 +31,14 @@ mod record;
 mod rotation;
 mod summary;
 mod trajectory;
+mod waypoints;
 
 pub use controller::{ComputedTorque, Gains, pose_error};
 pub use plant::{ForceLaw, Plant};
 pub use record::{CSV_HEADER, write_csv};
 pub use summary::{Report, Summary};
 pub use trajectory::{Manoeuvre, Target, WORKSPACE_FRACTION};
+pub use waypoints::{Waypoints, WaypointsError};
 
 use std::fmt;
 
@@ -81,7 +83,7 @@ impl Config {
     };
 
     /// The number of steps, `T / dt`, which must be a whole number from 1
-    /// to [`MAX_STEPS`].
+    /// to [`MAX_STEPS`]; the gains must be positive.
     pub fn steps(&self) -> Result<usize, String> {
         let (duration, dt) = (self.duration, self.dt);
         if !(duration.is_finite() && duration > 0.0) {
@@ -92,6 +94,20 @@ impl Config {
         if !(dt.is_finite() && dt > 0.0) {
             return Err(format!(
                 "the time step must be a positive number of seconds, not {dt}"
+            ));
+        }
+        let Gains {
+            natural_frequency,
+            damping,
+        } = self.gains;
+        if !(natural_frequency.is_finite() && natural_frequency > 0.0) {
+            return Err(format!(
+                "the natural frequency must be a positive number of rad/s, not {natural_frequency}"
+            ));
+        }
+        if !(damping.is_finite() && damping > 0.0) {
+            return Err(format!(
+                "the damping ratio must be a positive number, not {damping}"
             ));
         }
         let ratio = duration / dt;
@@ -161,26 +177,21 @@ impl fmt::Display for Failure {
 pub enum SimulationError {
     /// The configuration is not usable.
     Config(String),
-    /// A model refused a state.
-    Model(Failure),
+    /// A model refused a state: why and when, and the run up to then (every
+    /// sample before the refusal).
+    Model { failure: Failure, run: Box<Run> },
 }
 
 impl fmt::Display for SimulationError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             SimulationError::Config(message) => write!(f, "{message}"),
-            SimulationError::Model(failure) => write!(f, "simulation stopped {failure}"),
+            SimulationError::Model { failure, .. } => write!(f, "simulation stopped {failure}"),
         }
     }
 }
 
 impl std::error::Error for SimulationError {}
-
-impl From<Failure> for SimulationError {
-    fn from(failure: Failure) -> Self {
-        SimulationError::Model(failure)
-    }
-}
 
 /// The recorded state at one sample time `t_k`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -216,55 +227,90 @@ pub fn leg_lengths(geometry: &Geometry, state: &PlatformState) -> [f64; 6] {
     })
 }
 
-/// Tracks [`Manoeuvre::new`]`(controller.geometry, T)` with a
-/// [`ComputedTorque`] over `controller.engine`'s IDM, the plant starting at
-/// rest at the manoeuvre's start (the controller's home) and moving by
-/// `plant.engine`'s DDM.
+/// A reference motion for the controller to track.
+pub trait Motion {
+    /// Where the platform should be at `t`, and how it should move.
+    fn at(&self, t: f64) -> Target;
+}
+
+impl Motion for Manoeuvre {
+    fn at(&self, t: f64) -> Target {
+        Manoeuvre::at(self, t)
+    }
+}
+
+impl Motion for Waypoints {
+    fn at(&self, t: f64) -> Target {
+        Waypoints::at(self, t)
+    }
+}
+
+/// Tracks [`Manoeuvre::new`]`(controller.geometry, T)`: [`track`] of the
+/// built-in manoeuvre.
 pub fn simulate(
     controller: Robot<'_>,
     plant: Robot<'_>,
     config: &Config,
 ) -> Result<Run, SimulationError> {
-    let steps = config.steps().map_err(SimulationError::Config)?;
     let manoeuvre = Manoeuvre::new(controller.geometry, config.duration);
+    track(controller, plant, &manoeuvre, config)
+}
+
+/// Tracks `motion` over `[0, T]` with a [`ComputedTorque`] over
+/// `controller.engine`'s IDM, the plant starting at rest at the motion's
+/// start and moving by `plant.engine`'s DDM.
+pub fn track(
+    controller: Robot<'_>,
+    plant: Robot<'_>,
+    motion: &dyn Motion,
+    config: &Config,
+) -> Result<Run, SimulationError> {
+    let steps = config.steps().map_err(SimulationError::Config)?;
     let law = ComputedTorque::new(controller.engine, config.gains);
     let robot = Plant::new(plant.engine);
     let forces_at = |time: f64, state: &PlatformState| {
-        law.forces(state, &manoeuvre.at(time))
+        law.forces(state, &motion.at(time))
             .map_err(|error| Failure {
                 time,
                 part: Part::Controller,
                 error,
             })
     };
-    let mut state = manoeuvre.at(0.0).state;
-    let mut samples = Vec::with_capacity(steps + 1);
+    let mut run = Run {
+        config: *config,
+        samples: Vec::with_capacity(steps + 1),
+        strokes: std::array::from_fn(|i| plant.geometry.legs[i].actuator.stroke),
+    };
+    let stop = |failure: Failure, run: Run| SimulationError::Model {
+        failure,
+        run: Box::new(run),
+    };
+    let mut state = motion.at(0.0).state;
     for k in 0..=steps {
         // k·dt rather than a running sum: no drift of the sample times.
         let time = k as f64 * config.dt;
-        let forces = forces_at(time, &state)?;
-        samples.push(Sample {
+        let forces = match forces_at(time, &state) {
+            Ok(forces) => forces,
+            Err(failure) => return Err(stop(failure, run)),
+        };
+        run.samples.push(Sample {
             time,
             state,
-            error: pose_error(&state, &manoeuvre.at(time).state),
+            error: pose_error(&state, &motion.at(time).state),
             forces,
             leg_lengths: leg_lengths(plant.geometry, &state),
         });
         if k == steps {
             break;
         }
-        state = match config.control {
-            Control::ZeroOrderHold => {
-                robot.step(time, &state, config.dt, &mut |_, _| Ok(forces))?
-            }
-            Control::Continuous => {
-                robot.step(time, &state, config.dt, &mut |t, s| forces_at(t, s))?
-            }
+        let next = match config.control {
+            Control::ZeroOrderHold => robot.step(time, &state, config.dt, &mut |_, _| Ok(forces)),
+            Control::Continuous => robot.step(time, &state, config.dt, &mut |t, s| forces_at(t, s)),
+        };
+        state = match next {
+            Ok(next) => next,
+            Err(failure) => return Err(stop(failure, run)),
         };
     }
-    Ok(Run {
-        config: *config,
-        samples,
-        strokes: std::array::from_fn(|i| plant.geometry.legs[i].actuator.stroke),
-    })
+    Ok(run)
 }

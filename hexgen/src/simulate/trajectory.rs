@@ -164,22 +164,29 @@ impl Manoeuvre {
     pub fn at(&self, t: f64) -> Target {
         let t = t.clamp(0.0, self.duration);
         let axes: [[f64; 3]; 6] = std::array::from_fn(|k| self.axes[k].at(t));
-        let [x, dx, ddx] = transpose3(&axes[..3]);
-        let [angle, rate, second] = transpose3(&axes[3..]);
-        let rpy: [f64; 3] = std::array::from_fn(|k| self.home_rpy[k] + angle[k]);
-        let (omega, alpha) = angular_rates(rpy, rate, second);
-        Target {
-            state: PlatformState {
-                position: std::array::from_fn(|k| self.home_position[k] + x[k]),
-                rotation: rpy_to_rotation(rpy),
-                velocity: dx,
-                angular_velocity: omega.into(),
-            },
-            accel: PlatformAcceleration {
-                acceleration: ddx,
-                angular_acceleration: alpha.into(),
-            },
-        }
+        target(self.home_position, self.home_rpy, &axes)
+    }
+}
+
+/// The target whose six axes (x, y, z in m, roll, pitch, yaw in rad, each
+/// `[value, rate, second rate]`) are offsets from the home pose
+/// `(position, rpy)`.
+pub(super) fn target(position: [f64; 3], rpy: [f64; 3], axes: &[[f64; 3]; 6]) -> Target {
+    let [x, dx, ddx] = transpose3(&axes[..3]);
+    let [angle, rate, second] = transpose3(&axes[3..]);
+    let rpy: [f64; 3] = std::array::from_fn(|k| rpy[k] + angle[k]);
+    let (omega, alpha) = angular_rates(rpy, rate, second);
+    Target {
+        state: PlatformState {
+            position: std::array::from_fn(|k| position[k] + x[k]),
+            rotation: rpy_to_rotation(rpy),
+            velocity: dx,
+            angular_velocity: omega.into(),
+        },
+        accel: PlatformAcceleration {
+            acceleration: ddx,
+            angular_acceleration: alpha.into(),
+        },
     }
 }
 
