@@ -51,12 +51,23 @@ enum Command {
         /// The simulated robot, when it differs from the model (e.g. a payload).
         #[arg(long)]
         plant: Option<PathBuf>,
-        /// Length of the manoeuvre (s).
-        #[arg(long, default_value_t = hexgen::simulate::Config::DEFAULT.duration)]
-        duration: f64,
+        /// The manoeuvre as a TOML file of waypoints (offsets from home; the
+        /// format is in `hexgen::simulate::Waypoints`); by default a built-in
+        /// flight-simulator manoeuvre inside the [workspace] box.
+        #[arg(long)]
+        manoeuvre: Option<PathBuf>,
+        /// Length of the run (s); by default 4 s, or the manoeuvre file's last time.
+        #[arg(long, allow_negative_numbers = true)]
+        duration: Option<f64>,
         /// Plant integration step and controller sample period (s).
-        #[arg(long, default_value_t = hexgen::simulate::Config::DEFAULT.dt)]
+        #[arg(long, allow_negative_numbers = true, default_value_t = hexgen::simulate::Config::DEFAULT.dt)]
         dt: f64,
+        /// Natural frequency of the tracking error's dynamics, fn = ωn / 2π (Hz).
+        #[arg(long, allow_negative_numbers = true, default_value_t = simulate::DEFAULT_FREQUENCY_HZ)]
+        natural_frequency: f64,
+        /// Damping ratio ζ of the tracking error's dynamics (1: critically damped).
+        #[arg(long, allow_negative_numbers = true, default_value_t = hexgen::simulate::Gains::DEFAULT.damping)]
+        damping: f64,
         /// Where simulation.csv and the SVG plots go.
         #[arg(long, default_value = "simulation")]
         out: PathBuf,
@@ -149,15 +160,21 @@ fn main() -> ExitCode {
         Command::Simulate {
             geometry,
             plant,
+            manoeuvre,
             duration,
             dt,
+            natural_frequency,
+            damping,
             out,
             engine,
         } => simulate::run(&simulate::Options {
             geometry,
             plant,
+            manoeuvre,
             duration,
             dt,
+            natural_frequency,
+            damping,
             out,
             engine,
         }),

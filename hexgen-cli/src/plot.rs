@@ -108,7 +108,11 @@ fn chart(
     });
     let y_range = padded(lo, hi);
     let format = label_format(&y_range);
-    let t_end = times.last().copied().unwrap_or(1.0);
+    // A run stopped after its first sample (t = 0) still gets an axis.
+    let t_end = match times.last() {
+        Some(&t) if t > 0.0 => t,
+        _ => 1.0,
+    };
     let mut chart = ChartBuilder::on(area)
         .caption(title, ("sans-serif", 22))
         .margin(14)

@@ -1,32 +1,50 @@
 //! `hexgen simulate`: computed-torque tracking of a manoeuvre, written as a
 //! CSV and three SVG plots, summarized on stdout.
 //!
-//! The controller's model is GEOMETRY, and the manoeuvre is planned in its
-//! `[home]` and `[workspace]`; the plant is `--plant` (GEOMETRY by default),
-//! starting at rest at that home. Both run on the `--engine` implementation,
-//! chosen by [`EngineName::build`]. Exit status: 0 when the run finished and its files
-//! are written; 1 when a model refused a state during the run (no file is
-//! left behind) or a file could not be written; 2 when a geometry file is
-//! refused, the engine is not available, or the duration and step do not fit
-//! together (message on stderr, no file written).
+//! The controller's model is GEOMETRY; the manoeuvre is `--manoeuvre`'s
+//! waypoints around its `[home]`, or by default a built-in one inside its
+//! `[workspace]`; the plant is `--plant` (GEOMETRY by default), starting at
+//! rest at the manoeuvre's start. Both run on the `--engine` implementation,
+//! chosen by [`EngineName::build`]. The controller samples at `--dt` with
+//! the gains `--natural-frequency` and `--damping`; a period at which that
+//! sampled loop is unstable ([`Gains::max_stable_dt`]) is refused.
+//!
+//! Exit status: 0 when the run finished and its files are written; 1 when a
+//! model refused a state during the run (the files hold the run up to then,
+//! and stderr says why and when) or a file could not be written; 2 when a
+//! geometry or manoeuvre file is refused or the duration, step and gains do
+//! not make a usable, stable run (message on stderr, no file written).
 
+use std::f64::consts::PI;
+use std::fmt;
 use std::fs::{self, File};
 use std::io::BufWriter;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use hexgen::Geometry;
-use hexgen::simulate::{self, Config, Report, Robot, Summary};
+use hexgen::simulate::{
+    self, Config, Control, Gains, Manoeuvre, Motion, Part, Robot, Run, SimulationError, Summary,
+    Waypoints,
+};
 
 use crate::EngineName;
+use crate::human::{number, quantity};
 use crate::plot;
+
+/// `Gains::DEFAULT`'s natural frequency in Hz.
+pub const DEFAULT_FREQUENCY_HZ: f64 = 4.0;
 
 /// What `hexgen simulate` was asked.
 pub struct Options {
     pub geometry: PathBuf,
     pub plant: Option<PathBuf>,
-    pub duration: f64,
+    pub manoeuvre: Option<PathBuf>,
+    pub duration: Option<f64>,
     pub dt: f64,
+    /// Hz.
+    pub natural_frequency: f64,
+    pub damping: f64,
     pub out: PathBuf,
     pub engine: EngineName,
 }
@@ -45,18 +63,61 @@ fn read(path: &Path) -> Result<Geometry, (u8, String)> {
     Geometry::from_path(path).map_err(|e| (2, e.to_string()))
 }
 
+/// The sampled loop must be stable at `dt` (a perfect model's error
+/// dynamics, [`Gains::max_stable_dt`]).
+fn stable(gains: &Gains, dt: f64) -> Result<(), String> {
+    let bound = gains.max_stable_dt();
+    if dt < bound {
+        return Ok(());
+    }
+    let zeta = gains.damping;
+    Err(format!(
+        "the sampled loop is unstable at dt = {} with these gains: ωn·dt = {} must be under \
+         min(1/ζ, 4ζ) = {} (ωn = 2π·{} Hz, ζ = {}); take --dt under {} or a lower \
+         --natural-frequency",
+        quantity(dt, "s"),
+        number(gains.natural_frequency * dt),
+        number((1.0 / zeta).min(4.0 * zeta)),
+        number(gains.natural_frequency / (2.0 * PI)),
+        number(zeta),
+        quantity(bound, "s"),
+    ))
+}
+
 fn simulate(options: &Options) -> Result<(), (u8, String)> {
     let model = read(&options.geometry)?;
     let plant = match &options.plant {
         Some(path) => read(path)?,
         None => model.clone(),
     };
+    let waypoints = match &options.manoeuvre {
+        Some(path) => Some(Waypoints::from_path(path, &model).map_err(|e| (2, e.to_string()))?),
+        None => None,
+    };
+    let duration = options.duration.unwrap_or_else(|| {
+        waypoints
+            .as_ref()
+            .map_or(Config::DEFAULT.duration, Waypoints::duration)
+    });
     let config = Config {
-        duration: options.duration,
+        duration,
         dt: options.dt,
-        ..Config::DEFAULT
+        gains: Gains {
+            natural_frequency: 2.0 * PI * options.natural_frequency,
+            damping: options.damping,
+        },
+        control: Control::ZeroOrderHold,
     };
     config.steps().map_err(|e| (2, e))?;
+    stable(&config.gains, config.dt).map_err(|e| (2, e))?;
+    let built_in;
+    let motion: &dyn Motion = match &waypoints {
+        Some(waypoints) => waypoints,
+        None => {
+            built_in = Manoeuvre::new(&model, duration);
+            &built_in
+        }
+    };
     let controller_engine = options.engine.build(model.clone());
     let plant_engine = options.engine.build(plant.clone());
     // The output directory and file first: a run can take a while.
@@ -65,7 +126,7 @@ fn simulate(options: &Options) -> Result<(), (u8, String)> {
     fs::create_dir_all(out).map_err(|e| failed(out, e))?;
     let csv = out.join("simulation.csv");
     let file = File::create(&csv).map_err(|e| failed(&csv, e))?;
-    let run = simulate::simulate(
+    let result = simulate::track(
         Robot {
             engine: controller_engine.as_ref(),
             geometry: &model,
@@ -74,27 +135,124 @@ fn simulate(options: &Options) -> Result<(), (u8, String)> {
             engine: plant_engine.as_ref(),
             geometry: &plant,
         },
+        motion,
         &config,
-    )
-    .map_err(|e| {
-        drop(fs::remove_file(&csv)); // still empty: leave nothing half-written
-        (1, e.to_string())
-    })?;
+    );
+    let (run, stop) = match result {
+        Ok(run) => (run, None),
+        Err(SimulationError::Model { failure, run }) => (*run, Some(failure)),
+        Err(SimulationError::Config(message)) => return Err((2, message)),
+    };
 
     simulate::write_csv(&run, BufWriter::new(file)).map_err(|e| failed(&csv, e))?;
-    plot::write_plots(&run, out).map_err(|e| failed(out, e))?;
-
-    let summary = Summary::of(&run);
+    let mut files = vec![csv.display().to_string()];
+    if !run.samples.is_empty() {
+        plot::write_plots(&run, out).map_err(|e| failed(out, e))?;
+        files.extend(
+            plot::PLOTS
+                .iter()
+                .map(|f| out.join(f).display().to_string()),
+        );
+    }
     println!("controller model: {}; plant: {}", model.name, plant.name);
-    println!(
-        "{}",
-        Report {
-            run: &run,
-            summary: &summary
-        }
-    );
-    let files = std::iter::once("simulation.csv").chain(plot::PLOTS);
-    let files: Vec<String> = files.map(|f| out.join(f).display().to_string()).collect();
+    if !run.samples.is_empty() {
+        println!("{}", Report(&run));
+    }
     println!("wrote {}", files.join(", "));
-    Ok(())
+    match stop {
+        None => Ok(()),
+        Some(failure) => {
+            let computed = match run.samples.last() {
+                Some(last) => format!(
+                    "the files hold the {} samples up to t = {}",
+                    run.samples.len(),
+                    quantity(last.time, "s")
+                ),
+                None => "no sample was computed".to_string(),
+            };
+            let who = match failure.part {
+                Part::Controller => "the controller's IDM",
+                Part::Plant => "the plant's DDM",
+            };
+            Err((
+                1,
+                format!(
+                    "the run stopped at t = {} of {}: {who} refused: {}; {computed}",
+                    quantity(failure.time, "s"),
+                    quantity(duration, "s"),
+                    failure.error
+                ),
+            ))
+        }
+    }
+}
+
+/// What a person reads of a run: its settings and [`Summary`]'s extremes,
+/// the errors in mm and mrad.
+struct Report<'a>(&'a Run);
+
+impl fmt::Display for Report<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let run = self.0;
+        let s = Summary::of(run);
+        let c = &run.config;
+        let control = match c.control {
+            Control::ZeroOrderHold => "zero-order hold",
+            Control::Continuous => "continuous control",
+        };
+        let length = |x: f64| quantity(x, "m");
+        let angle = |x: f64| quantity(x, "rad");
+        let time = |x: f64| quantity(x, "s");
+        // A stopped run covers less than its duration.
+        let covered = run.samples.last().map_or(0.0, |s| s.time);
+        let span = if covered < c.duration - 0.5 * c.dt {
+            format!("{} of {}", time(covered), time(c.duration))
+        } else {
+            time(c.duration)
+        };
+        writeln!(
+            f,
+            "simulated {span} at dt = {} ({} samples, {control}), gains fn = {} Hz, ζ = {}",
+            time(c.dt),
+            run.samples.len(),
+            number(c.gains.natural_frequency / (2.0 * PI)),
+            number(c.gains.damping)
+        )?;
+        writeln!(
+            f,
+            "max tracking error: {} (t = {}), {} (t = {})",
+            length(s.max_position_error.0),
+            time(s.max_position_error.1),
+            angle(s.max_orientation_error.0),
+            time(s.max_orientation_error.1)
+        )?;
+        let m = s.mean_error;
+        writeln!(
+            f,
+            "mean tracking error: [{}, {}, {}], [{}, {}, {}]",
+            length(m[0]),
+            length(m[1]),
+            length(m[2]),
+            angle(m[3]),
+            angle(m[4]),
+            angle(m[5])
+        )?;
+        writeln!(
+            f,
+            "max |force|: {} (leg {}, t = {})",
+            quantity(s.max_force.0, "N"),
+            s.max_force.1 + 1,
+            time(s.max_force.2)
+        )?;
+        write!(
+            f,
+            "leg lengths: {} (leg {}) to {} (leg {}); nearest stroke ends: {} above min, {} below max",
+            length(s.min_length.0),
+            s.min_length.1 + 1,
+            length(s.max_length.0),
+            s.max_length.1 + 1,
+            length(s.stroke_margins[0]),
+            length(s.stroke_margins[1])
+        )
+    }
 }

@@ -71,3 +71,253 @@ fn a_run_writes_the_csv_and_three_plots() {
     assert!(lengths.contains("stroke min 0.5 m") && lengths.contains("stroke max 0.9 m"));
     std::fs::remove_dir_all(&dir).expect("clean up");
 }
+
+/// `simulation.csv`'s rows, each as its numbers.
+fn rows(dir: &Path) -> Vec<Vec<f64>> {
+    let csv = std::fs::read_to_string(dir.join("simulation.csv")).expect("the CSV");
+    csv.lines()
+        .skip(1)
+        .map(|line| {
+            line.split(',')
+                .map(|x| x.parse().expect("a number"))
+                .collect()
+        })
+        .collect()
+}
+
+/// The sample with a ±0.30 m workspace box: the built-in manoeuvre leaves
+/// the strokes.
+fn wide_sample(dir: &Path) -> String {
+    let sample = std::fs::read_to_string(geometry("sample")).expect("sample");
+    let wide = sample.replace(
+        "translation = [0.05, 0.05, 0.05]",
+        "translation = [0.30, 0.30, 0.30]",
+    );
+    assert_ne!(wide, sample);
+    std::fs::create_dir_all(dir).expect("temp dir");
+    let file = dir.join("wide.toml");
+    std::fs::write(&file, wide).expect("written");
+    file.display().to_string()
+}
+
+/// A refusal mid-run: exit 1, the files hold every sample up to it, and
+/// stderr says which model refused, why and when.
+#[test]
+fn a_stop_writes_the_run_so_far_and_says_why_and_when() {
+    let dir = scratch("simulate-stop");
+    let wide = wide_sample(&dir);
+    let out = dir.join("out");
+    let out_arg = out.display().to_string();
+    let (code, stdout, stderr) = simulate(&[&wide, "--out", &out_arg, "--engine", "reference"]);
+    assert_eq!(code, 1, "{stderr}");
+    let rows = rows(&out);
+    let last = rows.last().expect("samples before the stop")[0];
+    assert!(
+        rows.len() > 100 && last < 4.0,
+        "{} rows to t = {last}",
+        rows.len()
+    );
+    for plot in ["forces.svg", "tracking_error.svg", "leg_lengths.svg"] {
+        assert!(out.join(plot).is_file(), "{plot}");
+    }
+    let message = stderr.trim_end();
+    assert!(
+        message.starts_with("error: the run stopped at t = "),
+        "{message}"
+    );
+    assert!(
+        message.contains(" of 4 s: the plant's DDM refused: leg "),
+        "{message}"
+    );
+    assert!(message.contains("outside its stroke"), "{message}");
+    assert!(
+        message.ends_with(&format!(
+            "the files hold the {} samples up to t = {}",
+            rows.len(),
+            seconds(last)
+        )),
+        "{message}"
+    );
+    assert!(
+        stdout.contains(&format!("simulated {} of 4 s", seconds(last))),
+        "{stdout}"
+    );
+    std::fs::remove_dir_all(&dir).expect("clean up");
+}
+
+/// `t` as the command prints a time of at least a second (`1.58 s`).
+fn seconds(t: f64) -> String {
+    let text = format!("{t:.2}");
+    let text = text.trim_end_matches('0').trim_end_matches('.');
+    format!("{text} s")
+}
+
+/// Bad settings are refused before anything is written: exit 2, the reason
+/// on stderr, no output folder.
+#[test]
+fn bad_settings_are_refused_by_name() {
+    let sample = geometry("sample");
+    let cases: [(&[&str], &str); 6] = [
+        (
+            &["--duration", "-1"],
+            "the duration must be a positive number of seconds, not -1",
+        ),
+        (
+            &["--dt", "-0.001"],
+            "the time step must be a positive number of seconds, not -0.001",
+        ),
+        (
+            &["--damping", "0"],
+            "the damping ratio must be a positive number, not 0",
+        ),
+        (
+            &["--natural-frequency", "-4"],
+            "the natural frequency must be a positive number of rad/s",
+        ),
+        (
+            &["--dt", "0.05", "--duration", "1"],
+            "the sampled loop is unstable at dt = 50 ms with these gains: ωn·dt = 1.26 must be under min(1/ζ, 4ζ) = 1 (ωn = 2π·4 Hz, ζ = 1); take --dt under 39.8 ms",
+        ),
+        (
+            &[
+                "--dt",
+                "0.015",
+                "--duration",
+                "0.3",
+                "--natural-frequency",
+                "10",
+                "--damping",
+                "0.2",
+            ],
+            "the sampled loop is unstable at dt = 15 ms with these gains: ωn·dt = 0.942 must be under min(1/ζ, 4ζ) = 0.8 (ωn = 2π·10 Hz, ζ = 0.2); take --dt under 12.7 ms",
+        ),
+    ];
+    for (args, reason) in cases {
+        let dir = scratch("simulate-refused");
+        let out = dir.display().to_string();
+        let all = [&[sample.as_str(), "--out", &out][..], args].concat();
+        let (code, stdout, stderr) = simulate(&all);
+        assert_eq!((code, stdout.as_str()), (2, ""), "{args:?}: {stderr}");
+        assert!(
+            stderr.starts_with(&format!("error: {reason}")),
+            "{args:?}: {stderr}"
+        );
+        assert!(!dir.exists(), "{args:?} wrote {}", dir.display());
+    }
+    // Under the bound (0.628 < 0.8), the same gains run.
+    let dir = scratch("simulate-stable");
+    let out = dir.display().to_string();
+    let args = [
+        "--dt",
+        "0.01",
+        "--duration",
+        "0.3",
+        "--natural-frequency",
+        "10",
+        "--damping",
+        "0.2",
+    ];
+    let (code, _, stderr) = simulate(
+        &[
+            &[sample.as_str(), "--out", &out, "--engine", "reference"][..],
+            &args,
+        ]
+        .concat(),
+    );
+    assert_eq!(code, 0, "{stderr}");
+    std::fs::remove_dir_all(&dir).expect("clean up");
+}
+
+/// The waypoints of a manoeuvre file are where the platform is at their
+/// times, and the gains chosen are the ones used.
+#[test]
+fn a_manoeuvre_file_and_gains_are_followed() {
+    let dir = scratch("simulate-waypoints");
+    let out = dir.display().to_string();
+    let sample = geometry("sample");
+    let manoeuvre = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../docs/simulation/manoeuvre.toml")
+        .display()
+        .to_string();
+    let args = [
+        sample.as_str(),
+        "--manoeuvre",
+        &manoeuvre,
+        "--out",
+        &out,
+        "--engine",
+        "reference",
+        "--dt",
+        "0.004",
+        "--natural-frequency",
+        "3",
+        "--damping",
+        "0.8",
+    ];
+    let (code, stdout, stderr) = simulate(&args);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(
+        stdout.contains(
+            "simulated 3.2 s at dt = 4 ms (801 samples, zero-order hold), gains fn = 3 Hz, ζ = 0.8"
+        ),
+        "{stdout}"
+    );
+    // No number for a person in scientific notation.
+    let scientific = |text: &str| {
+        let chars: Vec<char> = text.chars().collect();
+        chars
+            .windows(3)
+            .any(|w| w[0].is_ascii_digit() && w[1] == 'e' && (w[2] == '-' || w[2].is_ascii_digit()))
+    };
+    let report = stdout.split("\nwrote ").next().expect("the report");
+    assert!(!scientific(report), "{report}");
+    assert!(scientific("4.074e0 mm") && scientific("1e-6"));
+    let rows = rows(&dir);
+    assert_eq!(rows.len(), 801);
+    // (time, x, y, z, roll, pitch, yaw) at each waypoint: home + offsets.
+    let waypoints = [
+        (0.8, [0.0, 0.0, 0.64, 0.0, 0.0, 0.0]),
+        (1.6, [0.0, 0.03, 0.62, 8f64.to_radians(), 0.0, 0.0]),
+        (
+            2.4,
+            [-0.03, 0.0, 0.6, 0.0, -6f64.to_radians(), 5f64.to_radians()],
+        ),
+        (3.2, [0.0, 0.0, 0.6, 0.0, 0.0, 0.0]),
+    ];
+    for (time, pose) in waypoints {
+        let row = rows
+            .iter()
+            .find(|row| (row[0] - time).abs() < 1e-9)
+            .expect("a sample at the waypoint");
+        for (k, expected) in pose.iter().enumerate() {
+            assert!(
+                (row[1 + k] - expected).abs() < 1e-4,
+                "t = {time}, column {}: {} vs {expected}",
+                k + 1,
+                row[1 + k]
+            );
+        }
+    }
+    std::fs::remove_dir_all(&dir).expect("clean up");
+
+    // A bad file is refused with its line.
+    let dir = scratch("simulate-bad-waypoints");
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let bad = dir.join("bad.toml");
+    std::fs::write(
+        &bad,
+        "[[waypoint]]\ntime = 0.0\n\n[[waypoint]]\ntime = -1.0\n",
+    )
+    .expect("written");
+    let bad = bad.display().to_string();
+    let out = dir.join("out").display().to_string();
+    let (code, _, stderr) = simulate(&[sample.as_str(), "--manoeuvre", &bad, "--out", &out]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(
+        stderr.starts_with(&format!(
+            "error: {bad}:4: waypoint 2: time -1 s is not after"
+        )),
+        "{stderr}"
+    );
+    std::fs::remove_dir_all(&dir).expect("clean up");
+}

@@ -36,7 +36,7 @@ mod waypoints;
 pub use controller::{ComputedTorque, Gains, pose_error};
 pub use plant::{ForceLaw, Plant};
 pub use record::{CSV_HEADER, write_csv};
-pub use summary::{Report, Summary};
+pub use summary::Summary;
 pub use trajectory::{Manoeuvre, Target, WORKSPACE_FRACTION};
 pub use waypoints::{Waypoints, WaypointsError};
 

@@ -1,9 +1,7 @@
 //! The few numbers that say how a run went: worst tracking error, largest
 //! force, the legs' range against their strokes.
 
-use std::fmt;
-
-use super::{Control, Run};
+use super::Run;
 
 /// The extremes of a [`Run`].
 #[derive(Clone, Debug, PartialEq)]
@@ -68,62 +66,5 @@ impl Summary {
             }
         }
         summary
-    }
-}
-
-/// Shown by `hexgen simulate`: mm and mrad for the errors.
-pub struct Report<'a> {
-    pub run: &'a Run,
-    pub summary: &'a Summary,
-}
-
-impl fmt::Display for Report<'_> {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let (run, s) = (self.run, self.summary);
-        let c = &run.config;
-        let control = match c.control {
-            Control::ZeroOrderHold => "zero-order hold",
-            Control::Continuous => "continuous control",
-        };
-        writeln!(
-            f,
-            "simulated {} s at dt = {} s ({} samples, {control}), gains wn = {:.2} rad/s, zeta = {}",
-            c.duration,
-            c.dt,
-            run.samples.len(),
-            c.gains.natural_frequency,
-            c.gains.damping
-        )?;
-        writeln!(
-            f,
-            "max tracking error: {:.3e} mm (t = {:.3} s), {:.3e} mrad (t = {:.3} s)",
-            s.max_position_error.0 * 1e3,
-            s.max_position_error.1,
-            s.max_orientation_error.0 * 1e3,
-            s.max_orientation_error.1
-        )?;
-        let m = s.mean_error.map(|x| x * 1e3);
-        writeln!(
-            f,
-            "mean tracking error: [{:.3e}, {:.3e}, {:.3e}] mm, [{:.3e}, {:.3e}, {:.3e}] mrad",
-            m[0], m[1], m[2], m[3], m[4], m[5]
-        )?;
-        writeln!(
-            f,
-            "max |force|: {:.2} N (leg {}, t = {:.3} s)",
-            s.max_force.0,
-            s.max_force.1 + 1,
-            s.max_force.2
-        )?;
-        write!(
-            f,
-            "leg lengths: {:.4} m (leg {}) to {:.4} m (leg {}); nearest stroke ends: {:.4} m above min, {:.4} m below max",
-            s.min_length.0,
-            s.min_length.1 + 1,
-            s.max_length.0,
-            s.max_length.1 + 1,
-            s.stroke_margins[0],
-            s.stroke_margins[1]
-        )
     }
 }
