@@ -278,13 +278,28 @@ position = [0.01, 0.0, -0.02]
         }
     }
 
-    /// Central differences of the pose against the analytic rates, inside
-    /// segments and across a waypoint.
+    /// Central differences of the pose against the analytic rates inside
+    /// segments; across a waypoint the acceleration is continuous (zero on
+    /// both sides) though the jerk jumps, so it vanishes like the distance.
     #[test]
     fn the_rates_are_the_derivatives_of_the_pose() {
         let waypoints = Waypoints::parse(HEAVE_AND_ROLL, "heave.toml", &sample()).expect("valid");
+        for h in [1e-4, 1e-6] {
+            for side in [waypoints.at(1.0 - h), waypoints.at(1.0 + h)] {
+                let a = side
+                    .accel
+                    .acceleration
+                    .into_iter()
+                    .chain(side.accel.angular_acceleration);
+                assert!(
+                    a.clone().all(|x| x.abs() < 1e2 * h),
+                    "{h}: {:?}",
+                    a.collect::<Vec<_>>()
+                );
+            }
+        }
         let h = 1e-5;
-        for t in [0.21, 0.77, 1.0, 1.63, 2.2] {
+        for t in [0.21, 0.77, 1.63, 2.2] {
             let (before, now, after) = (waypoints.at(t - h), waypoints.at(t), waypoints.at(t + h));
             let close = |what: &str, numeric: [f64; 3], analytic: [f64; 3]| {
                 for (n, a) in numeric.iter().zip(analytic) {
