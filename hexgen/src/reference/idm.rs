@@ -2,7 +2,7 @@
 
 use nalgebra::{Matrix6, Vector3, Vector6};
 
-use super::leg::{self, LegRates};
+use super::leg::{self, LegPose, LegRates};
 use super::platform::PlacedPlatform;
 use super::{Pose, Real, lift, lift3, lower, lower3};
 use crate::geometry::Geometry;
@@ -29,6 +29,18 @@ pub(super) fn platform_rcond<T: Real>(matrix: &Matrix6<T>) -> T {
     }
 }
 
+/// The 6x6 matrix whose column i is `[u_i; (r_i × u_i) / ρ]`: the wrench
+/// about `p` of a unit axial force in leg i, its moment rows over the
+/// platform radius `ρ` (`radius`), whose conditioning [`platform_rcond`]
+/// measures (scale-free, like the answer of the system solved with it).
+pub(super) fn axial_wrenches<T: Real>(legs: &[LegPose<T>; 6], radius: T) -> Matrix6<T> {
+    let columns: [Vector6<T>; 6] = std::array::from_fn(|i| wrench_about_p(&legs[i].r, &legs[i].u));
+    Matrix6::from_fn(|row, col| {
+        let x = columns[col][row];
+        if row < 3 { x } else { x / radius }
+    })
+}
+
 /// The IDM at a checked pose (`method.md`, "Platform equilibrium").
 pub(super) fn idm<T: Real>(
     geometry: &Geometry,
@@ -41,14 +53,9 @@ pub(super) fn idm<T: Real>(
     let alpha = lift3(input.accel.angular_acceleration);
     let gravity = lift3(geometry.gravity);
 
-    // Column i is [u_i; r_i × u_i]: the wrench about p of a unit axial force;
-    // the system is solved with its moment rows over the platform radius ρ,
-    // the matrix whose rcond `limits` defines (scale-free, like its answer).
     let radius: T = lift(limits::platform_radius(geometry));
     let per_radius = |row: usize, x: T| if row < 3 { x } else { x / radius };
-    let columns: [Vector6<T>; 6] =
-        std::array::from_fn(|i| wrench_about_p(&pose.legs[i].r, &pose.legs[i].u));
-    let matrix = Matrix6::from_fn(|row, col| per_radius(row, columns[col][row]));
+    let matrix = axial_wrenches(&pose.legs, radius);
     let rcond = lower(platform_rcond(&matrix));
     limits::verdict(&[(Check::Platform, rcond)])?;
 

@@ -35,6 +35,7 @@ mod ddm;
 mod fk;
 mod idm;
 mod leg;
+mod measures;
 mod platform;
 
 #[cfg(test)]
@@ -50,6 +51,7 @@ use crate::state::{
 };
 
 use leg::LegPose;
+pub use measures::Measures;
 
 /// The scalars the reference computes over: f64, or any real field that
 /// nalgebra's factorizations accept.

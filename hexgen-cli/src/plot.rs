@@ -11,7 +11,7 @@ use std::path::Path;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::Run;
+use hexgen::simulate::{Run, Sample};
 
 /// The files [`write_plots`] writes, in its order.
 pub const PLOTS: [&str; 3] = ["forces.svg", "tracking_error.svg", "leg_lengths.svg"];
@@ -108,7 +108,11 @@ fn chart(
     });
     let y_range = padded(lo, hi);
     let format = label_format(&y_range);
-    let t_end = times.last().copied().unwrap_or(1.0);
+    // A run stopped after its first sample (t = 0) still gets an axis.
+    let t_end = match times.last() {
+        Some(&t) if t > 0.0 => t,
+        _ => 1.0,
+    };
     let mut chart = ChartBuilder::on(area)
         .caption(title, ("sans-serif", 22))
         .margin(14)
@@ -160,7 +164,7 @@ fn times(run: &Run) -> Vec<f64> {
 }
 
 /// One curve per leg of `value(sample)[leg] · scale`.
-fn per_leg(run: &Run, value: impl Fn(&super::Sample) -> [f64; 6]) -> Vec<Curve> {
+fn per_leg(run: &Run, value: impl Fn(&Sample) -> [f64; 6]) -> Vec<Curve> {
     (0..6)
         .map(|leg| Curve {
             label: format!("leg {}", leg + 1),

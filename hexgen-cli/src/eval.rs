@@ -22,7 +22,7 @@ use hexgen::model::{Ddm, Idm};
 use hexgen::{Engine, Geometry};
 use serde::Serialize;
 
-use super::{EngineName, Model};
+use crate::{EngineName, Model};
 use input::LineError;
 
 pub fn run(model: Model, path: &Path, engine: EngineName) -> ExitCode {
