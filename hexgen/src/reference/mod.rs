@@ -1,7 +1,8 @@
 //! The generic numeric reference: nalgebra, f64, any geometry at run time.
 //!
 //! [`Reference`] computes both dynamic models of a 6-UPS platform by the
-//! Khalil-Guegan method, exactly as `method.md` writes it, with plain loops
+//! Khalil-Guegan method of `method.md` (the platform's balance about its
+//! origin `p` rather than its centre of mass `G`), with plain loops
 //! over the legs:
 //!
 //! - per leg ([`leg`]): the inverse geometric and kinematic models (`q`, `q̇`,
