@@ -10,4 +10,15 @@ fn main() {
         .geometry(root.join("geometries/sample-payload.toml"))
         .compile()
         .unwrap_or_else(|error| panic!("{error}"));
+    // What a controller reads: the IDM's forces, the DDM's platform acceleration.
+    let controller =
+        Path::new(&std::env::var_os("OUT_DIR").expect("set by Cargo")).join("controller");
+    std::fs::create_dir_all(&controller).unwrap_or_else(|error| panic!("{error}"));
+    hexgen::Builder::new()
+        .geometry(root.join("geometries/sample.toml"))
+        .outputs("idm", &["forces"])
+        .outputs("ddm", &["acceleration", "angular_acceleration"])
+        .out_dir(controller)
+        .compile()
+        .unwrap_or_else(|error| panic!("{error}"));
 }

@@ -5,7 +5,9 @@
 //! `geometries/asymmetric.toml` and `geometries/sample-payload.toml` (the
 //! sample carrying a payload, the plant of the closed-loop simulation); each
 //! becomes `$OUT_DIR/<name>.rs`, one
-//! `pub mod` that this file includes. The crate is `no_std` without
+//! `pub mod` that this file includes; [`controller::sample`] is the same
+//! geometry with only what a controller reads (`hexgen::Builder::outputs`).
+//! The crate is `no_std` without
 //! `alloc`: it needs only `core` and `libm` (square roots, `atan2`,
 //! `asin`), so the same code runs on a microcontroller.
 //!
@@ -26,3 +28,10 @@
 include!(concat!(env!("OUT_DIR"), "/sample.rs"));
 include!(concat!(env!("OUT_DIR"), "/asymmetric.rs"));
 include!(concat!(env!("OUT_DIR"), "/sample_payload.rs"));
+
+/// The sample's models with only what a controller reads: the IDM computes
+/// the forces alone (no joint angles, no spherical forces), the DDM the
+/// platform's acceleration alone (no joint accelerations).
+pub mod controller {
+    include!(concat!(env!("OUT_DIR"), "/controller/sample.rs"));
+}

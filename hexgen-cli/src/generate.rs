@@ -5,9 +5,9 @@
 //! stderr where the code went, what it costs (lines, operations per call,
 //! generation time) and how to include it: by the file's absolute path,
 //! since `include!` resolves a relative path from the file that includes
-//! it. Exit status: 0 when written, 2 when the geometry file is refused
-//! (message on stderr, nothing on stdout), 1 when the output fails (a
-//! closed pipe quietly).
+//! it. Exit status: 0 when written, 2 when the geometry file or an
+//! `--outputs` choice is refused (message on stderr, nothing on stdout), 1
+//! when the output fails (a closed pipe quietly).
 
 use std::io::{self, Write};
 use std::path::Path;
@@ -15,7 +15,7 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use hexgen::Geometry;
-use hexgen::emit::{self, Cost, Math, Options, Precision};
+use hexgen::emit::{self, Cost, Math, Options, Outputs, Precision};
 use hexgen::symbolic::OpCounts;
 
 use crate::{MathName, PrecisionName};
@@ -25,8 +25,19 @@ pub fn run(
     output: Option<&Path>,
     math: MathName,
     precision: PrecisionName,
+    outputs: &[String],
 ) -> ExitCode {
     let started = Instant::now();
+    let outputs = match outputs
+        .iter()
+        .try_fold(Outputs::all(), |chosen, text| chosen.keep_text(text))
+    {
+        Ok(outputs) => outputs,
+        Err(error) => {
+            eprintln!("error: --outputs: {error}");
+            return ExitCode::from(2);
+        }
+    };
     let geometry = match Geometry::from_path(path) {
         Ok(geometry) => geometry,
         Err(error) => {
@@ -45,6 +56,7 @@ pub fn run(
             PrecisionName::Both => Precision::Both,
         },
         source: Some(path.display().to_string()),
+        outputs,
         ..Options::default()
     };
     let (code, cost) = emit::render_with_cost(&geometry, &options);

@@ -89,6 +89,10 @@ enum Command {
         /// Which float types the functions are emitted for.
         #[arg(long, value_enum, default_value_t = PrecisionName::Both)]
         precision: PrecisionName,
+        /// Only these outputs of a model, e.g. `idm=forces` (repeat for
+        /// another model); by default every output of every model.
+        #[arg(long, value_name = "MODEL=OUTPUT[,OUTPUT…]")]
+        outputs: Vec<String>,
     },
     /// Count the operations of both models: emitted, and the generic reference's.
     Ops {
@@ -185,7 +189,8 @@ fn main() -> ExitCode {
             output,
             math,
             precision,
-        } => generate::run(&geometry, output.as_deref(), math, precision),
+            outputs,
+        } => generate::run(&geometry, output.as_deref(), math, precision, &outputs),
         Command::Ops { geometry, format } => ops::run(&geometry, format),
     }
 }

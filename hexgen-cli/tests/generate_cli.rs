@@ -169,3 +169,45 @@ fn a_mass_the_models_cannot_compute_is_refused_by_generate_and_check() {
     let check_stderr = String::from_utf8(check.stderr).expect("UTF-8 messages");
     assert!(check_stderr.contains(&at), "{check_stderr}");
 }
+
+#[test]
+fn outputs_on_demand_are_emit_s_and_a_bad_name_exits_2() {
+    let path = geometry("sample");
+    let shown = path.display().to_string();
+    let (code, printed, stderr) = generate(&[
+        &shown,
+        "--outputs",
+        "idm=forces",
+        "--outputs",
+        "ddm=acceleration,angular_acceleration",
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    let outputs = emit::Outputs::all()
+        .keep("idm", &["forces"])
+        .and_then(|o| o.keep("ddm", &["acceleration", "angular_acceleration"]))
+        .expect("known names");
+    let options = Options {
+        source: Some(shown.clone()),
+        outputs,
+        ..Options::default()
+    };
+    let geometry = Geometry::from_path(&path).expect("valid");
+    assert!(
+        printed == emit::render(&geometry, &options),
+        "not emit::render's"
+    );
+    assert!(printed != emit::render(&geometry, &Options::default()));
+    for (bad, says) in [
+        (
+            "idm=force",
+            "model `idm` has no output `force`: its outputs are forces, ",
+        ),
+        ("idn=forces", "no model `idn`: the models are idm, ddm"),
+        ("idm", "`idm` is not MODEL=OUTPUT[,OUTPUT…]"),
+    ] {
+        let (code, printed, stderr) = generate(&[&shown, "--outputs", bad]);
+        assert_eq!(code, 2, "{bad}: {stderr}");
+        assert!(printed.is_empty(), "{bad}: nothing on stdout");
+        assert!(stderr.contains(says), "{bad}: {stderr}");
+    }
+}

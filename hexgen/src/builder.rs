@@ -13,12 +13,14 @@
 //! unchanged geometry does not rebuild the crate), which the crate includes
 //! with `include!(concat!(env!("OUT_DIR"), "/sample.rs"));` to get `pub mod
 //! sample`. The crate depends on `libm` unless `.math(Math::Std)`.
+//! `.outputs("idm", &["forces"])` emits an IDM that computes the forces
+//! alone (no joint angles, no spherical forces).
 //! [`Builder::generate`] hands the code back instead of writing it.
 
 use std::fmt;
 use std::path::{Path, PathBuf};
 
-use crate::emit::{self, Math, Options, Precision};
+use crate::emit::{self, Math, Options, Outputs, OutputsError, Precision};
 use crate::geometry::{Geometry, GeometryError};
 
 /// Generates the modules of geometry files into a directory.
@@ -28,6 +30,8 @@ pub struct Builder {
     out_dir: Option<PathBuf>,
     math: Math,
     precision: Precision,
+    /// `(model, output keys)` as given, checked by [`Builder::generate`].
+    outputs: Vec<(String, Vec<String>)>,
 }
 
 /// Why [`Builder::compile`] failed.
@@ -44,6 +48,8 @@ pub enum BuildError {
     /// Neither [`Builder::out_dir`] nor `OUT_DIR` (set by Cargo for build
     /// scripts) says where to write.
     NoOutDir,
+    /// An output choice names what no model has (or names nothing).
+    Outputs(OutputsError),
     /// Writing a module failed.
     Write {
         path: PathBuf,
@@ -69,6 +75,7 @@ impl fmt::Display for BuildError {
                 f,
                 "OUT_DIR is not set: call `.out_dir(…)` outside a build script"
             ),
+            BuildError::Outputs(error) => write!(f, "{error}"),
             BuildError::Write { path, error } => {
                 write!(f, "cannot write {}: {error}", path.display())
             }
@@ -80,6 +87,7 @@ impl std::error::Error for BuildError {
     fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
         match self {
             BuildError::Geometry(error) => Some(error),
+            BuildError::Outputs(error) => Some(error),
             BuildError::Write { error, .. } => Some(error),
             _ => None,
         }
@@ -116,6 +124,17 @@ impl Builder {
         self
     }
 
+    /// Model `model` (`"idm"`) computes only the outputs `outputs`
+    /// (`&["forces"]`, its output struct's keys), and its output struct
+    /// holds only them: what is not needed for them leaves the code. Every
+    /// output of every model by default. Names are checked by
+    /// [`Builder::generate`] ([`emit::Outputs::keep`]).
+    pub fn outputs(mut self, model: &str, outputs: &[&str]) -> Self {
+        let outputs = outputs.iter().map(|s| (*s).to_string()).collect();
+        self.outputs.push((model.to_string(), outputs));
+        self
+    }
+
     /// The directory to write to, instead of `$OUT_DIR`.
     pub fn out_dir(mut self, dir: impl AsRef<Path>) -> Self {
         self.out_dir = Some(dir.as_ref().to_path_buf());
@@ -127,6 +146,11 @@ impl Builder {
     /// added. Prints `cargo:rerun-if-changed` for each file, so that Cargo
     /// reruns the build script when one is edited.
     pub fn generate(&self) -> Result<Vec<(String, String)>, BuildError> {
+        let mut outputs = Outputs::all();
+        for (model, kept) in &self.outputs {
+            let kept: Vec<&str> = kept.iter().map(String::as_str).collect();
+            outputs = outputs.keep(model, &kept).map_err(BuildError::Outputs)?;
+        }
         let mut modules: Vec<(String, &PathBuf, Geometry)> = Vec::new();
         for path in &self.geometries {
             println!("cargo:rerun-if-changed={}", path.display());
@@ -150,6 +174,7 @@ impl Builder {
                     module_name: Some(module.clone()),
                     source: Some(shown(path)),
                     track: None,
+                    outputs: outputs.clone(),
                 };
                 let code = emit::render(&geometry, &options);
                 (module, code)

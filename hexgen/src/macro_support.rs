@@ -1,9 +1,10 @@
 //! The work of `hexgen_macros::hexapod!`, on `proc_macro2` tokens so that it
 //! is tested outside a macro.
 //!
-//! `hexapod!("path/to/geometry.toml")`, with optional `math = libm | std`
-//! and `precision = f64 | f32 | both` (a firmware crate asks for `f32`
-//! only): the path is relative to the calling crate's `CARGO_MANIFEST_DIR`. The
+//! `hexapod!("path/to/geometry.toml")`, with optional `math = libm | std`,
+//! `precision = f64 | f32 | both` (a firmware crate asks for `f32`
+//! only) and, per model, the outputs it computes (`idm = [forces]`;
+//! [`emit::Outputs`]): the path is relative to the calling crate's `CARGO_MANIFEST_DIR`. The
 //! expansion is the module of [`emit::models`] (named after the geometry),
 //! with `const _: &[u8] = include_bytes!("<absolute path>");` inside so that
 //! editing the file rebuilds the crate. A refused geometry is a
@@ -13,9 +14,10 @@ use std::path::Path;
 
 use proc_macro2::TokenStream;
 use syn::parse::{ParseStream, Parser};
-use syn::{Ident, LitStr, Token};
+use syn::punctuated::Punctuated;
+use syn::{Ident, LitStr, Token, bracketed};
 
-use crate::emit::{self, Math, Options, Precision};
+use crate::emit::{self, Math, Options, Outputs, Precision};
 use crate::geometry::{Geometry, GeometryError};
 
 /// The macro's arguments.
@@ -23,12 +25,14 @@ struct Arguments {
     path: LitStr,
     math: Math,
     precision: Precision,
+    outputs: Outputs,
 }
 
 fn arguments(input: ParseStream<'_>) -> syn::Result<Arguments> {
     let path: LitStr = input.parse()?;
     let mut math = Math::default();
     let mut precision = Precision::default();
+    let mut outputs = Outputs::all();
     while !input.is_empty() {
         input.parse::<Token![,]>()?;
         if input.is_empty() {
@@ -36,6 +40,18 @@ fn arguments(input: ParseStream<'_>) -> syn::Result<Arguments> {
         }
         let key: Ident = input.parse()?;
         input.parse::<Token![=]>()?;
+        if input.peek(syn::token::Bracket) {
+            // `idm = [forces, …]`: the outputs of model `idm`.
+            let list;
+            let bracket = bracketed!(list in input);
+            let kept = Punctuated::<Ident, Token![,]>::parse_terminated(&list)?;
+            let kept: Vec<String> = kept.iter().map(Ident::to_string).collect();
+            let kept: Vec<&str> = kept.iter().map(String::as_str).collect();
+            outputs = outputs
+                .keep(&key.to_string(), &kept)
+                .map_err(|e| syn::Error::new(bracket.span.join(), e.to_string()))?;
+            continue;
+        }
         let value: Ident = input.parse()?;
         let unexpected = |what: &str| Err(syn::Error::new(value.span(), what));
         match (key.to_string().as_str(), value.to_string().as_str()) {
@@ -49,7 +65,8 @@ fn arguments(input: ParseStream<'_>) -> syn::Result<Arguments> {
             _ => {
                 return Err(syn::Error::new(
                     key.span(),
-                    "expected `math = libm | std` or `precision = f64 | f32 | both`",
+                    "expected `math = libm | std`, `precision = f64 | f32 | both` \
+                     or `MODEL = [OUTPUT, …]`",
                 ));
             }
         }
@@ -58,6 +75,7 @@ fn arguments(input: ParseStream<'_>) -> syn::Result<Arguments> {
         path,
         math,
         precision,
+        outputs,
     })
 }
 
@@ -75,6 +93,7 @@ fn expand(input: TokenStream, manifest_dir: Option<&Path>) -> syn::Result<TokenS
         path,
         math,
         precision,
+        outputs,
     } = arguments.parse2(input)?;
     let Some(manifest_dir) = manifest_dir else {
         return Err(syn::Error::new(
@@ -93,6 +112,7 @@ fn expand(input: TokenStream, manifest_dir: Option<&Path>) -> syn::Result<TokenS
         precision,
         source: Some(written),
         track: Some(file),
+        outputs,
         ..Options::default()
     };
     Ok(emit::models(&geometry, &options))
@@ -146,6 +166,38 @@ mod tests {
         );
         let both = hexapod(quote!("geometries/sample.toml"), Some(&root())).to_string();
         assert!(both.contains("fn idm (") && both.contains("fn idm_f32"));
+    }
+
+    #[test]
+    fn outputs_on_demand_leave_only_the_chosen_fields() {
+        let tokens = hexapod(
+            quote!("geometries/sample.toml", idm = [forces], math = std),
+            Some(&root()),
+        );
+        let code = tokens.to_string();
+        let idm_output = code
+            .split("pub struct IdmOutput")
+            .nth(1)
+            .and_then(|rest| rest.split("pub struct").next())
+            .expect("the IDM's output struct");
+        assert!(idm_output.contains("pub forces"), "{idm_output}");
+        assert!(!idm_output.contains("joint_positions"), "{idm_output}");
+        assert!(!code.contains(". atan2 ("), "no joint angle is computed");
+        let full = hexapod(quote!("geometries/sample.toml", math = std), Some(&root()));
+        assert!(
+            full.to_string().contains(". atan2 ("),
+            "the full IDM has them"
+        );
+        assert!(code.contains("pub joint_accelerations"), "the DDM's stay");
+        let unknown = hexapod(
+            quote!("geometries/sample.toml", idm = [force]),
+            Some(&root()),
+        )
+        .to_string();
+        assert!(
+            unknown.contains("compile_error") && unknown.contains("no output `force`"),
+            "{unknown}"
+        );
     }
 
     #[test]

@@ -254,6 +254,10 @@ hexgen_macros::hexapod!("geometries/sample-large.toml");
 adapter!(GeneratedSample, hexgen_generated::sample);
 adapter!(GeneratedAsymmetric, hexgen_generated::asymmetric);
 adapter!(GeneratedSamplePayload, hexgen_generated::sample_payload);
+adapter!(
+    GeneratedSampleController,
+    hexgen_generated::controller::sample
+);
 adapter!(GeneratedSampleMassless, sample_massless);
 adapter!(GeneratedAsymmetricMassless, asymmetric_massless);
 adapter!(GeneratedSampleMicro, sample_micro);

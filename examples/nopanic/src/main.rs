@@ -2,6 +2,7 @@
 //!
 //! Each wrapper below calls one generated function, `idm`, `ddm`,
 //! `idm_f32` and `ddm_f32` of both example geometries (`hexgen-generated`)
+//! and of the sample with only a controller's outputs (`controller::sample`),
 //! and the firmware's control step. With the feature `prove` each carries
 //! dtolnay's `#[no_panic]`: a guard whose `Drop`, run only if the body
 //! unwinds, calls a symbol that exists nowhere. If the optimiser cannot
@@ -30,14 +31,13 @@
 use std::hint::black_box;
 
 use hexgen_firmware::Controller;
-use hexgen_generated::{asymmetric, sample};
 
 /// Wrappers `idm`, `ddm`, `idm_f32`, `ddm_f32` of one generated module.
 macro_rules! wrappers {
-    ($module:ident) => {
-        pub mod $module {
+    ($name:ident, $($module:ident)::+) => {
+        pub mod $name {
             use generated::{DdmInput, DdmOutput, Error, IdmInput, IdmOutput};
-            use hexgen_generated::$module as generated;
+            use hexgen_generated::$($module)::+ as generated;
 
             #[cfg_attr(feature = "prove", no_panic::no_panic)]
             #[inline(never)]
@@ -69,8 +69,9 @@ macro_rules! wrappers {
 mod wrapped {
     use hexgen_firmware::Controller;
 
-    wrappers!(sample);
-    wrappers!(asymmetric);
+    wrappers!(sample, sample);
+    wrappers!(asymmetric, asymmetric);
+    wrappers!(controller, controller::sample);
 
     /// The firmware's whole step: table look-up, IDM, fault policy.
     #[cfg_attr(feature = "prove", no_panic::no_panic)]
@@ -89,30 +90,30 @@ fn main() {
 fn exercise(sample_height: f64, asymmetric_height: f64) -> String {
     let mut line = String::new();
     macro_rules! run {
-        ($module:ident, $height:expr) => {{
-            use $module::{DdmInput, IdmInput};
+        ($name:ident, $($module:ident)::+, $height:expr) => {{
+            use hexgen_generated::$($module)::+::{DdmInput, IdmInput};
             let rotation = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
             let idm_input = black_box(IdmInput {
                 position: [0.0, 0.0, $height],
                 rotation,
                 ..IdmInput::default()
             });
-            let idm = wrapped::$module::idm(&idm_input);
+            let idm = wrapped::$name::idm(&idm_input);
             let forces = idm.map(|out| out.forces).unwrap_or_default();
-            let ddm = wrapped::$module::ddm(&black_box(DdmInput {
+            let ddm = wrapped::$name::ddm(&black_box(DdmInput {
                 position: idm_input.position,
                 rotation,
                 forces,
                 ..DdmInput::default()
             }));
             #[allow(clippy::cast_possible_truncation)]
-            let f32_idm = wrapped::$module::idm_f32(&black_box(IdmInput {
+            let f32_idm = wrapped::$name::idm_f32(&black_box(IdmInput {
                 position: [0.0, 0.0, $height as f32],
                 rotation: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
                 ..IdmInput::default()
             }));
             #[allow(clippy::cast_possible_truncation)]
-            let f32_ddm = wrapped::$module::ddm_f32(&black_box(DdmInput {
+            let f32_ddm = wrapped::$name::ddm_f32(&black_box(DdmInput {
                 position: [0.0, 0.0, $height as f32],
                 rotation: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
                 forces: forces.map(|f| f as f32),
@@ -120,7 +121,7 @@ fn exercise(sample_height: f64, asymmetric_height: f64) -> String {
             }));
             line.push_str(&format!(
                 "{}: idm {:?}, ddm {:?}, idm_f32 {:?}, ddm_f32 {:?}; ",
-                stringify!($module),
+                stringify!($name),
                 forces,
                 ddm.map(|out| out.acceleration),
                 f32_idm.map(|out| out.forces),
@@ -128,8 +129,9 @@ fn exercise(sample_height: f64, asymmetric_height: f64) -> String {
             ));
         }};
     }
-    run!(sample, sample_height);
-    run!(asymmetric, asymmetric_height);
+    run!(sample, sample, sample_height);
+    run!(asymmetric, asymmetric, asymmetric_height);
+    run!(controller, controller::sample, sample_height);
     let mut controller = Controller::new();
     let forces = wrapped::control_step(&mut controller, black_box(3));
     line.push_str(&format!("firmware step 3: {forces:?}"));

@@ -52,9 +52,10 @@ pub(super) fn thresholds() -> TokenStream {
 }
 
 /// A model's two plain structs, generic over the float type, from its
-/// description; each with its numbers as one flat array in field order
+/// description, the output with the blocks `outputs` (all of them, or
+/// those chosen); each with its numbers as one flat array in field order
 /// (`eval.md`'s order), for logging, a foreign caller or a test harness.
-pub(super) fn structs<M: Model>() -> TokenStream {
+pub(super) fn structs<M: Model>(outputs: &[Block]) -> TokenStream {
     let one = |name: Ident, doc: &str, blocks: Vec<Block>| {
         let doc = super::doc(doc.trim_end());
         let fields = blocks.iter().map(|block| {
@@ -115,11 +116,13 @@ pub(super) fn structs<M: Model>() -> TokenStream {
         M::Input::<f64>::doc(),
         M::Input::<f64>::block_list(),
     );
-    let output = one(
-        format_ident!("{}Output", M::TYPES),
-        M::Output::<f64>::doc(),
-        M::Output::<f64>::block_list(),
-    );
+    let all = M::Output::<f64>::block_list();
+    let doc = if outputs == all.as_slice() {
+        M::Output::<f64>::doc().to_string()
+    } else {
+        format!("{}{}", M::Output::<f64>::doc(), super::chosen(outputs))
+    };
+    let output = one(format_ident!("{}Output", M::TYPES), &doc, outputs.to_vec());
     quote!(#input #output)
 }
 

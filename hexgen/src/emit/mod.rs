@@ -28,9 +28,11 @@ mod items;
 mod lower;
 mod model;
 mod name;
+mod outputs;
 mod pose;
 
 pub use name::module_name;
+pub use outputs::{Outputs, OutputsError};
 
 use std::path::PathBuf;
 
@@ -40,6 +42,7 @@ use quote::{format_ident, quote};
 use crate::expand::{self, Expanded};
 use crate::geometry::Geometry;
 use crate::model::{Ddm, Idm, Model};
+use crate::numbers::{Block, Numbers};
 use crate::symbolic::{Dag, Node, OpCounts, Rules};
 use float::Float;
 
@@ -93,6 +96,8 @@ pub struct Options {
     /// module, emitted as `const _: &[u8] = include_bytes!("…");` (the
     /// macro passes the geometry file's absolute path).
     pub track: Option<PathBuf>,
+    /// Which outputs each model computes ([`Outputs::all`] by default).
+    pub outputs: Outputs,
 }
 
 /// The module of `geometry`'s models, as tokens: `pub mod NAME { … }`.
@@ -104,7 +109,8 @@ pub fn models(geometry: &Geometry, options: &Options) -> TokenStream {
 struct Emitted {
     name: &'static str,
     expanded: Expanded,
-    structs: TokenStream,
+    /// Its input and output structs, the output's with the given blocks.
+    structs: fn(&[Block]) -> TokenStream,
     function: fn(&Geometry, &Expanded, Float, Math) -> TokenStream,
 }
 
@@ -113,10 +119,27 @@ impl Emitted {
         Emitted {
             name: M::NAME,
             expanded: expand::expand::<M>(geometry, Rules::all()),
-            structs: items::structs::<M>(),
+            structs: items::structs::<M>,
             function: model::function::<M>,
         }
     }
+
+    /// Its graph with only the outputs `outputs` keeps.
+    fn selected(&self, outputs: &Outputs) -> std::borrow::Cow<'_, Expanded> {
+        match outputs.of(self.name) {
+            Some(kept) => std::borrow::Cow::Owned(self.expanded.keep(kept)),
+            None => std::borrow::Cow::Borrowed(&self.expanded),
+        }
+    }
+}
+
+/// Each model's name and output blocks, in the module's order: what
+/// [`Outputs`] checks names against.
+fn output_blocks() -> Vec<(&'static str, Vec<Block>)> {
+    fn of<M: Model>() -> (&'static str, Vec<Block>) {
+        (M::NAME, M::Output::<f64>::block_list())
+    }
+    vec![of::<Idm>(), of::<Ddm>()]
 }
 
 /// The pipeline behind every way in (the Builder, `hexapod!`, `hexgen
@@ -155,11 +178,16 @@ impl<'g> Module<'g> {
 
     /// What each model costs per call.
     pub fn cost(&self) -> Cost {
+        self.cost_of(&Outputs::all())
+    }
+
+    /// What each model costs per call with only `outputs` computed.
+    pub fn cost_of(&self, outputs: &Outputs) -> Cost {
         Cost {
             models: self
                 .models
                 .iter()
-                .map(|m| (m.name, m.expanded.dag.op_counts()))
+                .map(|m| (m.name, m.selected(outputs).dag.op_counts()))
                 .collect(),
         }
     }
@@ -172,7 +200,11 @@ impl<'g> Module<'g> {
             .clone()
             .unwrap_or_else(|| module_name(&geometry.name));
         let name = format_ident!("{name}");
-        let doc = self::doc(&module_doc(geometry, options, &self.cost()));
+        let doc = self::doc(&module_doc(
+            geometry,
+            options,
+            &self.cost_of(&options.outputs),
+        ));
         let track = options.track.as_ref().map(|path| {
             let path = path.display().to_string();
             quote!(
@@ -181,13 +213,18 @@ impl<'g> Module<'g> {
         });
         let thresholds = items::thresholds();
         let home = pose::home(geometry);
-        let structs = self.models.iter().map(|m| &m.structs);
+        let selected: Vec<_> = self
+            .models
+            .iter()
+            .map(|m| (m, m.selected(&options.outputs)))
+            .collect();
+        let structs = selected.iter().map(|(m, e)| (m.structs)(&e.blocks));
         let error = items::error();
-        let uses_sign = self.models.iter().any(|m| uses_sign(&m.expanded.dag));
+        let uses_sign = selected.iter().any(|(_, e)| uses_sign(&e.dag));
         let mut functions = TokenStream::new();
         for &float in options.precision.floats() {
-            for m in &self.models {
-                functions.extend((m.function)(geometry, &m.expanded, float, options.math));
+            for (m, expanded) in &selected {
+                functions.extend((m.function)(geometry, expanded, float, options.math));
             }
             functions.extend(pose::helpers(float, options.math));
             if uses_sign {
@@ -232,7 +269,7 @@ pub fn render(geometry: &Geometry, options: &Options) -> String {
 /// [`render`], and the op counts of the models it emitted.
 pub fn render_with_cost(geometry: &Geometry, options: &Options) -> (String, Cost) {
     let module = Module::expand(geometry);
-    (module.render(options), module.cost())
+    (module.render(options), module.cost_of(&options.outputs))
 }
 
 /// A blank line between the module's items, which prettyplease packs
@@ -252,6 +289,16 @@ fn space_items(code: &str) -> String {
         out.push('\n');
     }
     out
+}
+
+/// The doc line of a function or struct whose outputs were chosen: ` Only
+/// the outputs chosen at generation: `forces`.`
+fn chosen(blocks: &[Block]) -> String {
+    let keys: Vec<String> = blocks.iter().map(|b| format!("`{}`", b.key)).collect();
+    format!(
+        " Only the outputs chosen at generation: {}.\n",
+        keys.join(", ")
+    )
 }
 
 /// One `#[doc]` attribute per line, so that the formatted code shows `///`
@@ -281,7 +328,20 @@ fn module_doc(geometry: &Geometry, options: &Options, cost: &Cost) -> String {
     let costs: String = cost
         .models
         .iter()
-        .map(|(name, counts)| format!("\n - {}: {}.", name.to_uppercase(), self::cost(counts)))
+        .map(|(name, counts)| {
+            let only = match options.outputs.of(name) {
+                Some(kept) => {
+                    let kept: Vec<String> = kept.iter().map(|key| format!("`{key}`")).collect();
+                    format!(" Only {}.", kept.join(", "))
+                }
+                None => String::new(),
+            };
+            format!(
+                "\n - {}: {}.{only}",
+                name.to_uppercase(),
+                self::cost(counts)
+            )
+        })
         .collect();
     format!(
         " The dynamic models of the hexapod `{name}`{source},\n \
@@ -313,4 +373,57 @@ fn cost(c: &OpCounts) -> String {
         c.square_roots,
         c.calls
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn outputs_are_checked_against_every_model_of_a_module() {
+        let geometry = crate::geometry::Geometry::from_toml_str(
+            include_str!("../../../geometries/sample.toml"),
+            "sample.toml",
+        )
+        .expect("the sample");
+        let module = Module::expand(&geometry);
+        let emitted: Vec<(&str, Vec<Block>)> = module
+            .models
+            .iter()
+            .map(|m| (m.name, m.expanded.blocks.clone()))
+            .collect();
+        assert_eq!(output_blocks(), emitted);
+    }
+
+    #[test]
+    fn kept_outputs_leave_the_rest_out_of_the_code_and_the_cost() {
+        let geometry = crate::geometry::Geometry::from_toml_str(
+            include_str!("../../../geometries/sample.toml"),
+            "sample.toml",
+        )
+        .expect("the sample");
+        let outputs = Outputs::all().keep("idm", &["forces"]).expect("known");
+        let options = Options {
+            outputs: outputs.clone(),
+            ..Options::default()
+        };
+        let module = Module::expand(&geometry);
+        let (all, kept) = (module.cost(), module.cost_of(&outputs));
+        let (all_idm, kept_idm) = (all.of("idm").unwrap(), kept.of("idm").unwrap());
+        assert!(kept_idm.operations() < all_idm.operations());
+        assert_eq!(kept.of("ddm"), all.of("ddm"), "the DDM keeps everything");
+        let code = module.render(&options);
+        let idm = code
+            .split("pub fn idm(")
+            .nth(1)
+            .and_then(|rest| rest.split("\n    }\n").next())
+            .expect("the f64 IDM");
+        assert!(!idm.contains("atan2") && !idm.contains("asin"), "{idm}");
+        assert!(idm.contains("forces: ["), "{idm}");
+        assert!(!idm.contains("joint_positions"), "{idm}");
+        assert_eq!(
+            module.render(&Options::default()),
+            render(&geometry, &Options::default())
+        );
+    }
 }

@@ -46,7 +46,7 @@ pub(super) fn function<M: Model>(
     let mut values = lowered.outputs[..expanded.outputs]
         .iter()
         .map(|e| e.clone().into_tokens());
-    let fields = M::Output::<f64>::block_list().into_iter().map(|block| {
+    let fields = expanded.blocks.iter().map(|block| {
         let key = ident(block.key);
         let value = nested(&block.shape, &mut values);
         quote!(#key: #value)
@@ -67,8 +67,13 @@ pub(super) fn function<M: Model>(
              bounds and thresholds too) rounded to `f32`."
         }
     };
+    let chosen = if expanded.blocks == M::Output::<f64>::block_list() {
+        String::new()
+    } else {
+        format!("\n\n{}", super::chosen(&expanded.blocks).trim_end())
+    };
     let doc = super::doc(&format!(
-        " {} (`{}`).{precision}\n\n # Errors\n\n The first failed check, in the order of [`Error`].",
+        " {} (`{}`).{chosen}{precision}\n\n # Errors\n\n The first failed check, in the order of [`Error`].",
         M::SUMMARY,
         geometry.name,
     ));

@@ -31,6 +31,37 @@ pub struct Expanded {
     pub checks: Vec<Check>,
     /// How many graph outputs the output struct holds.
     pub outputs: usize,
+    /// The output struct's blocks the graph computes, in field order: all
+    /// of them unless [`Expanded::keep`] chose some.
+    pub blocks: Vec<Block>,
+}
+
+impl Expanded {
+    /// The graph of only the output blocks named in `keep` (by their
+    /// `eval.md` keys; the checks' measures always stay), with only the
+    /// nodes they need: the forces without the joint angles' `atan2` and
+    /// `asin`, say. Blocks keep their field order; a key that is not a block
+    /// of the output is ignored (the caller checks names, as
+    /// `emit::Outputs` does).
+    pub fn keep(&self, keep: &[&str]) -> Expanded {
+        let blocks: Vec<Block> = self
+            .blocks
+            .iter()
+            .filter(|block| keep.contains(&block.key))
+            .cloned()
+            .collect();
+        let kept = |name: &str| {
+            let key = name.split('[').next().unwrap_or(name);
+            key == "checks" || blocks.iter().any(|block| block.key == key)
+        };
+        Expanded {
+            model: self.model,
+            dag: self.dag.keep(kept),
+            checks: self.checks.clone(),
+            outputs: blocks.iter().map(Block::len).sum(),
+            blocks,
+        }
+    }
 }
 
 /// Expands model `M` of `geometry`, simplified by `rules`.
@@ -43,10 +74,8 @@ pub fn expand<M: Model>(geometry: &Geometry, rules: Rules) -> Expanded {
     let input = M::Input::<Expr<'_>>::from_numbers(paths.iter().map(|path| graph.input(path)))
         .unwrap_or_else(|| unreachable!("one input per number of the struct"));
     let answer = M::equations(geometry, &input);
-    let names = M::Output::<Expr<'_>>::block_list()
-        .iter()
-        .flat_map(Block::paths)
-        .collect::<Vec<_>>();
+    let blocks = M::Output::<Expr<'_>>::block_list();
+    let names = blocks.iter().flat_map(Block::paths).collect::<Vec<_>>();
     let values = answer.output.to_numbers();
     for (name, &value) in names.iter().zip(&values) {
         graph.output(name, value);
@@ -59,6 +88,7 @@ pub fn expand<M: Model>(geometry: &Geometry, rules: Rules) -> Expanded {
         dag: graph.dag(),
         checks: answer.checks.iter().map(|&(check, _)| check).collect(),
         outputs: values.len(),
+        blocks,
     }
 }
 
