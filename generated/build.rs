@@ -21,4 +21,13 @@ fn main() {
         .out_dir(controller)
         .compile()
         .unwrap_or_else(|error| panic!("{error}"));
+    // Four states per call: every function, and `idm_batch`, `ddm_batch`, ….
+    let batch = Path::new(&std::env::var_os("OUT_DIR").expect("set by Cargo")).join("batch");
+    std::fs::create_dir_all(&batch).unwrap_or_else(|error| panic!("{error}"));
+    hexgen::Builder::new()
+        .geometry(root.join("geometries/sample.toml"))
+        .batch(true)
+        .out_dir(batch)
+        .compile()
+        .unwrap_or_else(|error| panic!("{error}"));
 }

@@ -18,7 +18,7 @@ struct Bench<'a, 'c> {
 }
 
 impl Visitor for Bench<'_, '_> {
-    fn visit<I, O, F: Fn(&I) -> O>(&mut self, inputs: &[I], call: F) {
+    fn visit<I, O, F: Fn(&I) -> O>(&mut self, inputs: &[I], _: usize, call: F) {
         self.group.bench_function(&self.id, |b| {
             let mut next = 0;
             b.iter(|| {
@@ -42,6 +42,8 @@ fn models(c: &mut Criterion) {
             for function in Function::all()
                 .into_iter()
                 .filter(|f| f.geometry == name && f.model == model)
+                // Criterion's time is per call; `hexgen-measure time` gives the batch's per state.
+                .filter(|f| f.engine.states_per_call() == 1)
             {
                 let mut bench = Bench {
                     group: &mut group,

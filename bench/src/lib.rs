@@ -83,12 +83,62 @@ pub enum Model {
 /// What computes a model.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum EngineKind {
-    /// The generated function over f64.
+    /// The generated function over f64 (`hexgen_generated`: libm, every output).
     F64,
     /// The generated function over f32.
     F32,
+    /// Over f64, with std's math (`--math std`; [`std_math`]).
+    F64Std,
+    /// Over f32, with std's math.
+    F32Std,
+    /// Over f64, only a controller's outputs (`hexgen_generated::controller`).
+    F64Controller,
+    /// Over f32, only a controller's outputs.
+    F32Controller,
+    /// `idm_batch` over f64 (`hexgen_generated::batch`): four states per
+    /// call, its numbers per state.
+    F64Batch,
+    /// `idm_batch_f32`.
+    F32Batch,
     /// The generic reference (nalgebra, f64).
     Reference,
+}
+
+impl EngineKind {
+    /// Every engine, the sample's order: the generated variants, then the reference.
+    pub const ALL: [EngineKind; 9] = [
+        EngineKind::F64,
+        EngineKind::F32,
+        EngineKind::F64Std,
+        EngineKind::F32Std,
+        EngineKind::F64Controller,
+        EngineKind::F32Controller,
+        EngineKind::F64Batch,
+        EngineKind::F32Batch,
+        EngineKind::Reference,
+    ];
+
+    /// Whether it is generated code over f32.
+    pub fn is_f32(self) -> bool {
+        matches!(
+            self,
+            EngineKind::F32 | EngineKind::F32Std | EngineKind::F32Controller | EngineKind::F32Batch
+        )
+    }
+
+    /// States per call: 4 for a batch function, 1 otherwise.
+    pub fn states_per_call(self) -> usize {
+        match self {
+            EngineKind::F64Batch | EngineKind::F32Batch => 4,
+            _ => 1,
+        }
+    }
+}
+
+/// The sample's models generated with `math = std` (by this crate's build
+/// script: `hexgen-generated` is `no_std`).
+pub mod std_math {
+    include!(concat!(env!("OUT_DIR"), "/std/sample.rs"));
 }
 
 /// One measured function: `GEOMETRY/MODEL/ENGINE`.
@@ -100,12 +150,19 @@ pub struct Function {
 }
 
 impl Function {
-    /// Every measured function, geometry by geometry, IDM before DDM.
+    /// Every measured function, geometry by geometry, IDM before DDM: every
+    /// engine on the sample, the default builds and the reference on the
+    /// others.
     pub fn all() -> Vec<Function> {
         let mut all = Vec::new();
         for geometry in GEOMETRIES {
+            let engines: &[EngineKind] = if geometry == "sample" {
+                &EngineKind::ALL
+            } else {
+                &[EngineKind::F64, EngineKind::F32, EngineKind::Reference]
+            };
             for model in [Model::Idm, Model::Ddm] {
-                for engine in [EngineKind::F64, EngineKind::F32, EngineKind::Reference] {
+                for &engine in engines {
                     all.push(Function {
                         geometry,
                         model,
@@ -132,6 +189,12 @@ impl fmt::Display for EngineKind {
         f.write_str(match self {
             EngineKind::F64 => "f64",
             EngineKind::F32 => "f32",
+            EngineKind::F64Std => "f64-std",
+            EngineKind::F32Std => "f32-std",
+            EngineKind::F64Controller => "f64-controller",
+            EngineKind::F32Controller => "f32-controller",
+            EngineKind::F64Batch => "f64-batch",
+            EngineKind::F32Batch => "f32-batch",
             EngineKind::Reference => "reference",
         })
     }
@@ -165,7 +228,7 @@ mod tests {
     #[test]
     fn every_function_name_reads_back() {
         let all = Function::all();
-        assert_eq!(all.len(), 12);
+        assert_eq!(all.len(), 24);
         for function in all {
             assert_eq!(function.to_string().parse::<Function>(), Ok(function));
         }

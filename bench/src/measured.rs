@@ -12,9 +12,10 @@ use hexgen::{Engine, Geometry};
 use super::{EngineKind, Function, Model, Workload};
 
 /// What a measurement does with one function: gets its inputs (one per
-/// state, already in the function's own types) and the function itself.
+/// call, already in the function's own types), how many states each call
+/// answers (4 for a batch function), and the function itself.
 pub trait Visitor {
-    fn visit<I, O, F: Fn(&I) -> O>(&mut self, inputs: &[I], call: F);
+    fn visit<I, O, F: Fn(&I) -> O>(&mut self, inputs: &[I], states_per_call: usize, call: F);
 }
 
 #[inline(never)]
@@ -29,12 +30,12 @@ pub fn reference_ddm(engine: &Reference, input: &DdmInput) -> Result<DdmOutput, 
 
 /// The wrappers and input conversions of one generated module.
 macro_rules! generated {
-    ($module:ident) => {
-        pub mod $module {
+    ($name:ident, $($module:ident)::+) => {
+        pub mod $name {
             //! The generated module's functions, each behind a wrapper.
 
             use hexgen::state::{DdmInput, IdmInput};
-            use hexgen_generated::$module as m;
+            use $($module)::+ as m;
 
             #[inline(never)]
             pub fn idm(input: &m::IdmInput<f64>) -> Result<m::IdmOutput<f64>, m::Error> {
@@ -54,6 +55,15 @@ macro_rules! generated {
             #[inline(never)]
             pub fn ddm_f32(input: &m::DdmInput<f32>) -> Result<m::DdmOutput<f32>, m::Error> {
                 m::ddm_f32(input)
+            }
+
+            /// The module's inputs for `inputs` in groups of four (the
+            /// last ones dropped if their number is not a multiple of four).
+            pub fn batches<I: Copy>(inputs: &[I]) -> Vec<[I; 4]> {
+                inputs
+                    .chunks_exact(4)
+                    .map(|four| [four[0], four[1], four[2], four[3]])
+                    .collect()
             }
 
             /// The module's IDM input for `input`, each number `convert`ed.
@@ -84,8 +94,59 @@ macro_rules! generated {
     };
 }
 
-generated!(sample);
-generated!(asymmetric);
+generated!(sample, hexgen_generated::sample);
+generated!(asymmetric, hexgen_generated::asymmetric);
+generated!(sample_std, crate::std_math::sample);
+generated!(sample_controller, hexgen_generated::controller::sample);
+generated!(sample_batch, hexgen_generated::batch::sample);
+
+/// The batch functions of `hexgen_generated::batch::sample`, each behind a wrapper.
+pub mod batch {
+    use hexgen_generated::batch::sample as m;
+
+    #[inline(never)]
+    pub fn idm(states: &[m::IdmInput<f64>; 4]) -> [Result<m::IdmOutput<f64>, m::Error>; 4] {
+        m::idm_batch(states)
+    }
+
+    #[inline(never)]
+    pub fn idm_f32(states: &[m::IdmInput<f32>; 4]) -> [Result<m::IdmOutput<f32>, m::Error>; 4] {
+        m::idm_batch_f32(states)
+    }
+
+    #[inline(never)]
+    pub fn ddm(states: &[m::DdmInput<f64>; 4]) -> [Result<m::DdmOutput<f64>, m::Error>; 4] {
+        m::ddm_batch(states)
+    }
+
+    #[inline(never)]
+    pub fn ddm_f32(states: &[m::DdmInput<f32>; 4]) -> [Result<m::DdmOutput<f32>, m::Error>; 4] {
+        m::ddm_batch_f32(states)
+    }
+}
+
+/// Hands a batch function to the visitor: the inputs in groups of four.
+fn visit_batch(model: Model, f32: bool, w: &Workload, v: &mut impl Visitor) {
+    use sample_batch::{batches, ddm_input, idm_input};
+    match (model, f32) {
+        (Model::Idm, false) => {
+            let inputs: Vec<_> = w.idm.iter().map(|i| idm_input(i, to_f64)).collect();
+            v.visit(&batches(&inputs), 4, batch::idm);
+        }
+        (Model::Idm, true) => {
+            let inputs: Vec<_> = w.idm.iter().map(|i| idm_input(i, to_f32)).collect();
+            v.visit(&batches(&inputs), 4, batch::idm_f32);
+        }
+        (Model::Ddm, false) => {
+            let inputs: Vec<_> = w.ddm.iter().map(|i| ddm_input(i, to_f64)).collect();
+            v.visit(&batches(&inputs), 4, batch::ddm);
+        }
+        (Model::Ddm, true) => {
+            let inputs: Vec<_> = w.ddm.iter().map(|i| ddm_input(i, to_f32)).collect();
+            v.visit(&batches(&inputs), 4, batch::ddm_f32);
+        }
+    }
+}
 
 fn to_f64(x: f64) -> f64 {
     x
@@ -96,44 +157,44 @@ fn to_f32(x: f64) -> f32 {
     x as f32
 }
 
-/// Hands one generated module's function to the visitor.
+/// Hands one generated module's function to the visitor, over f32 if
+/// `$f32`.
 macro_rules! visit_generated {
-    ($module:ident, $model:expr, $engine:expr, $workload:expr, $visitor:expr) => {{
+    ($module:ident, $model:expr, $f32:expr, $workload:expr, $visitor:expr) => {{
         let (w, v) = ($workload, $visitor);
-        match ($model, $engine) {
-            (Model::Idm, EngineKind::F64) => {
+        match ($model, $f32) {
+            (Model::Idm, false) => {
                 let inputs: Vec<_> = w
                     .idm
                     .iter()
                     .map(|i| $module::idm_input(i, to_f64))
                     .collect();
-                v.visit(&inputs, $module::idm);
+                v.visit(&inputs, 1, $module::idm);
             }
-            (Model::Idm, EngineKind::F32) => {
+            (Model::Idm, true) => {
                 let inputs: Vec<_> = w
                     .idm
                     .iter()
                     .map(|i| $module::idm_input(i, to_f32))
                     .collect();
-                v.visit(&inputs, $module::idm_f32);
+                v.visit(&inputs, 1, $module::idm_f32);
             }
-            (Model::Ddm, EngineKind::F64) => {
+            (Model::Ddm, false) => {
                 let inputs: Vec<_> = w
                     .ddm
                     .iter()
                     .map(|i| $module::ddm_input(i, to_f64))
                     .collect();
-                v.visit(&inputs, $module::ddm);
+                v.visit(&inputs, 1, $module::ddm);
             }
-            (Model::Ddm, EngineKind::F32) => {
+            (Model::Ddm, true) => {
                 let inputs: Vec<_> = w
                     .ddm
                     .iter()
                     .map(|i| $module::ddm_input(i, to_f32))
                     .collect();
-                v.visit(&inputs, $module::ddm_f32);
+                v.visit(&inputs, 1, $module::ddm_f32);
             }
-            (_, EngineKind::Reference) => unreachable!("the reference is not generated"),
         }
     }};
 }
@@ -149,17 +210,41 @@ pub fn visit(
     match (function.geometry, function.model, function.engine) {
         (_, Model::Idm, EngineKind::Reference) => {
             let reference = Reference::new(geometry.clone());
-            visitor.visit(&workload.idm, |input| reference_idm(&reference, input));
+            visitor.visit(&workload.idm, 1, |input| reference_idm(&reference, input));
         }
         (_, Model::Ddm, EngineKind::Reference) => {
             let reference = Reference::new(geometry.clone());
-            visitor.visit(&workload.ddm, |input| reference_ddm(&reference, input));
+            visitor.visit(&workload.ddm, 1, |input| reference_ddm(&reference, input));
         }
-        ("sample", model, engine) => visit_generated!(sample, model, engine, workload, visitor),
-        ("asymmetric", model, engine) => {
-            visit_generated!(asymmetric, model, engine, workload, visitor)
+        ("sample", model, EngineKind::F64 | EngineKind::F32) => {
+            visit_generated!(sample, model, function.engine.is_f32(), workload, visitor)
         }
-        (other, ..) => return Err(format!("no generated module `{other}`")),
+        ("sample", model, EngineKind::F64Std | EngineKind::F32Std) => {
+            visit_generated!(
+                sample_std,
+                model,
+                function.engine.is_f32(),
+                workload,
+                visitor
+            )
+        }
+        ("sample", model, EngineKind::F64Controller | EngineKind::F32Controller) => {
+            let f32 = function.engine.is_f32();
+            visit_generated!(sample_controller, model, f32, workload, visitor)
+        }
+        ("sample", model, EngineKind::F64Batch | EngineKind::F32Batch) => {
+            visit_batch(model, function.engine.is_f32(), workload, visitor);
+        }
+        ("asymmetric", model, EngineKind::F64 | EngineKind::F32) => {
+            visit_generated!(
+                asymmetric,
+                model,
+                function.engine.is_f32(),
+                workload,
+                visitor
+            )
+        }
+        (other, _, engine) => return Err(format!("no generated module `{other}` for {engine}")),
     }
     Ok(())
 }

@@ -6,7 +6,9 @@
 //! sample carrying a payload, the plant of the closed-loop simulation); each
 //! becomes `$OUT_DIR/<name>.rs`, one
 //! `pub mod` that this file includes; [`controller::sample`] is the same
-//! geometry with only what a controller reads (`hexgen::Builder::outputs`).
+//! geometry with only what a controller reads (`hexgen::Builder::outputs`),
+//! [`batch::sample`] the same with the batch functions too
+//! (`hexgen::Builder::batch`: `idm_batch`, four states per call).
 //! The crate is `no_std` without
 //! `alloc`: it needs only `core` and `libm` (square roots, `atan2`,
 //! `asin`), so the same code runs on a microcontroller.
@@ -34,4 +36,10 @@ include!(concat!(env!("OUT_DIR"), "/sample_payload.rs"));
 /// platform's acceleration alone (no joint accelerations).
 pub mod controller {
     include!(concat!(env!("OUT_DIR"), "/controller/sample.rs"));
+}
+
+/// The sample's models with their batch functions: `idm_batch`,
+/// `ddm_batch` (and `_f32`), each on four states per call.
+pub mod batch {
+    include!(concat!(env!("OUT_DIR"), "/batch/sample.rs"));
 }

@@ -26,6 +26,7 @@ pub fn run(
     math: MathName,
     precision: PrecisionName,
     outputs: &[String],
+    batch: bool,
 ) -> ExitCode {
     let started = Instant::now();
     let outputs = match outputs
@@ -57,6 +58,7 @@ pub fn run(
         },
         source: Some(path.display().to_string()),
         outputs,
+        batch,
         ..Options::default()
     };
     let (code, cost) = emit::render_with_cost(&geometry, &options);

@@ -93,6 +93,10 @@ enum Command {
         /// another model); by default every output of every model.
         #[arg(long, value_name = "MODEL=OUTPUT[,OUTPUT…]")]
         outputs: Vec<String>,
+        /// Also emit each model's batch function (`idm_batch`: four states
+        /// per call, side by side in SIMD lanes).
+        #[arg(long)]
+        batch: bool,
     },
     /// Count the operations of both models: emitted, and the generic reference's.
     Ops {
@@ -190,7 +194,15 @@ fn main() -> ExitCode {
             math,
             precision,
             outputs,
-        } => generate::run(&geometry, output.as_deref(), math, precision, &outputs),
+            batch,
+        } => generate::run(
+            &geometry,
+            output.as_deref(),
+            math,
+            precision,
+            &outputs,
+            batch,
+        ),
         Command::Ops { geometry, format } => ops::run(&geometry, format),
     }
 }

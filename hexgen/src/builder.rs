@@ -32,6 +32,7 @@ pub struct Builder {
     precision: Precision,
     /// `(model, output keys)` as given, checked by [`Builder::generate`].
     outputs: Vec<(String, Vec<String>)>,
+    batch: bool,
 }
 
 /// Why [`Builder::compile`] failed.
@@ -135,6 +136,13 @@ impl Builder {
         self
     }
 
+    /// Also emit the batch functions (`idm_batch`, …: four states per
+    /// call, side by side in SIMD lanes). Off by default.
+    pub fn batch(mut self, batch: bool) -> Self {
+        self.batch = batch;
+        self
+    }
+
     /// The directory to write to, instead of `$OUT_DIR`.
     pub fn out_dir(mut self, dir: impl AsRef<Path>) -> Self {
         self.out_dir = Some(dir.as_ref().to_path_buf());
@@ -175,6 +183,7 @@ impl Builder {
                     source: Some(shown(path)),
                     track: None,
                     outputs: outputs.clone(),
+                    batch: self.batch,
                 };
                 let code = emit::render(&geometry, &options);
                 (module, code)

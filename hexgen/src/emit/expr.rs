@@ -105,6 +105,10 @@ impl Expression {
 pub(super) struct Builder {
     pub(super) float: Float,
     pub(super) math: Math,
+    /// Whether every value is a `[T; 4]` of lanes (a batch function): each
+    /// operation is then a call of the `lanes` module's function of its
+    /// name (`add(a, b)`, `sqrt(a)`) and a constant is `splat(c)`.
+    pub(super) lanes: bool,
 }
 
 /// A binary arithmetic operator.
@@ -117,8 +121,49 @@ pub(super) enum Binary {
 }
 
 impl Builder {
+    /// The constant `value`: a literal, or in lanes `splat(value)`.
+    pub(super) fn constant(&self, value: f64) -> Expression {
+        let literal = Expression::constant(value, self.float);
+        if !self.lanes {
+            return literal;
+        }
+        let tokens = literal.tokens;
+        Expression {
+            tokens: quote!(splat(#tokens)),
+            prec: Prec::Atom,
+            typed: true,
+            constant: Some(value),
+            variable: None,
+        }
+    }
+
+    /// A typed constant that is not a literal (`f64::INFINITY`), in lanes
+    /// `splat(f64::INFINITY)`.
+    pub(super) fn special(&self, tokens: TokenStream) -> Expression {
+        if self.lanes {
+            atom(quote!(splat(#tokens)))
+        } else {
+            Expression::special(tokens)
+        }
+    }
+
+    /// `name(args…)` of the `lanes` module.
+    fn lane_call(&self, name: &str, args: &[&Expression]) -> Expression {
+        let name = Ident::new(name, Span::call_site());
+        self.call(quote!(#name), args)
+    }
+
     /// `a op b`.
     pub(super) fn binary(&self, op: Binary, a: &Expression, b: &Expression) -> Expression {
+        if self.lanes {
+            let name = match op {
+                Binary::Add => "add",
+                Binary::Sub => "sub",
+                Binary::Mul => "mul",
+                Binary::Div => "div",
+            };
+            return self.lane_call(name, &[a, b]);
+        }
         let suffix = !(a.typed || b.typed);
         let (prec, right) = match op {
             Binary::Add | Binary::Sub => (Prec::Sum, Prec::Product),
@@ -144,6 +189,9 @@ impl Builder {
     /// `-a`. A unary operand is parenthesised too, so `-(-a)` never reads
     /// as `--a`.
     pub(super) fn neg(&self, a: &Expression) -> Expression {
+        if self.lanes {
+            return self.lane_call("neg", &[a]);
+        }
         let operand = a.operand(Prec::Atom, self.float, !a.typed);
         Expression {
             tokens: quote!(-#operand),
@@ -161,6 +209,12 @@ impl Builder {
         receiver: &Expression,
         args: &[&Expression],
     ) -> Expression {
+        if self.lanes {
+            let all: Vec<&Expression> = std::iter::once(receiver)
+                .chain(args.iter().copied())
+                .collect();
+            return self.lane_call(method, &all);
+        }
         // A method of a bare literal needs its type; the receiver's type
         // then types the arguments.
         let receiver = receiver.operand(Prec::Atom, self.float, !receiver.typed);
@@ -178,6 +232,9 @@ impl Builder {
 
     /// `√a`, `atan2(y, x)` or `asin(a)` through the chosen [`Math`].
     pub(super) fn math(&self, function: &str, args: &[&Expression]) -> Expression {
+        if self.lanes {
+            return self.lane_call(function, args);
+        }
         match (self.math, args) {
             (Math::Std, [receiver, rest @ ..]) => self.method(function, receiver, rest),
             _ => {

@@ -30,7 +30,10 @@ fn non_finite_constant(
         Node::Sub(a, b) => constant(a)? - constant(b)?,
         _ => return None,
     };
-    builder.float.non_finite(value).map(Expression::special)
+    builder
+        .float
+        .non_finite(value)
+        .map(|tokens| builder.special(tokens))
 }
 
 /// The order the nodes are computed in: depth first from the outputs, in
@@ -97,7 +100,7 @@ pub(super) fn lower(dag: &Dag, inputs: &[Ident], builder: &Builder) -> Lowered {
             })
         };
         let expr = match *node {
-            Node::Const(c) => Expression::constant(c.value(), builder.float),
+            Node::Const(c) => builder.constant(c.value()),
             Node::Input(k) => Expression::name(&inputs[k]),
             Node::Add(a, b) => builder.binary(Binary::Add, &operand(a), &operand(b)),
             Node::Sub(a, b) => builder.binary(Binary::Sub, &operand(a), &operand(b)),
@@ -106,7 +109,12 @@ pub(super) fn lower(dag: &Dag, inputs: &[Ident], builder: &Builder) -> Lowered {
             Node::Neg(a) => builder.neg(&operand(a)),
             Node::Sqrt(a) => builder.math("sqrt", &[&operand(a)]),
             Node::Sign(a) => {
-                let sign = format_ident!("sign{}", builder.float.fn_suffix());
+                let suffix = if builder.lanes {
+                    ""
+                } else {
+                    builder.float.fn_suffix()
+                };
+                let sign = format_ident!("sign{suffix}");
                 builder.call(quote!(#sign), &[&operand(a)])
             }
             Node::Abs(a) => builder.method("abs", &operand(a), &[]),
@@ -176,7 +184,15 @@ mod tests {
         let inputs = ["position[0]", "position[1]", "position[2]"].map(|name| graph.input(name));
         graph.output("y", model(inputs));
         let variables = ["p0", "p1", "p2"].map(|name| Ident::new(name, Span::call_site()));
-        let lowered = lower(&graph.dag(), &variables, &Builder { float, math });
+        let lowered = lower(
+            &graph.dag(),
+            &variables,
+            &Builder {
+                float,
+                math,
+                lanes: false,
+            },
+        );
         let text: String = lowered.statements.iter().map(ToString::to_string).collect();
         text.replace(' ', "")
     }
@@ -274,6 +290,7 @@ mod tests {
         let builder = Builder {
             float: Float::F64,
             math: Math::Std,
+            lanes: false,
         };
         let variables = ["p0", "p1", "p2"].map(|name| Ident::new(name, Span::call_site()));
         let lowered = lower(&graph.dag(), &variables, &builder);

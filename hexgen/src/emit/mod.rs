@@ -25,6 +25,7 @@
 mod expr;
 mod float;
 mod items;
+mod lanes;
 mod lower;
 mod model;
 mod name;
@@ -98,6 +99,9 @@ pub struct Options {
     pub track: Option<PathBuf>,
     /// Which outputs each model computes ([`Outputs::all`] by default).
     pub outputs: Outputs,
+    /// Also emit `idm_batch`, … (`idm_batch_f32`, …): each model on four
+    /// states per call, the states side by side in SIMD lanes. Off by default.
+    pub batch: bool,
 }
 
 /// The module of `geometry`'s models, as tokens: `pub mod NAME { … }`.
@@ -112,6 +116,8 @@ struct Emitted {
     /// Its input and output structs, the output's with the given blocks.
     structs: fn(&[Block]) -> TokenStream,
     function: fn(&Geometry, &Expanded, Float, Math) -> TokenStream,
+    /// Its batch function over four states.
+    batch: fn(&Geometry, &Expanded, Float, Math) -> TokenStream,
 }
 
 impl Emitted {
@@ -121,6 +127,7 @@ impl Emitted {
             expanded: expand::expand::<M>(geometry, Rules::all()),
             structs: items::structs::<M>,
             function: model::function::<M>,
+            batch: lanes::function::<M>,
         }
     }
 
@@ -225,6 +232,12 @@ impl<'g> Module<'g> {
         for &float in options.precision.floats() {
             for (m, expanded) in &selected {
                 functions.extend((m.function)(geometry, expanded, float, options.math));
+            }
+            if options.batch {
+                for (m, expanded) in &selected {
+                    functions.extend((m.batch)(geometry, expanded, float, options.math));
+                }
+                functions.extend(lanes::helpers(float, options.math, uses_sign));
             }
             functions.extend(pose::helpers(float, options.math));
             if uses_sign {

@@ -41,7 +41,12 @@ pub(super) fn function<M: Model>(
         })
         .collect();
     let variables: Vec<Ident> = names.into_iter().flatten().collect();
-    let lowered = lower(&expanded.dag, &variables, &Builder { float, math });
+    let builder = Builder {
+        float,
+        math,
+        lanes: false,
+    };
+    let lowered = lower(&expanded.dag, &variables, &builder);
 
     let mut values = lowered.outputs[..expanded.outputs]
         .iter()
@@ -95,7 +100,7 @@ pub(super) fn function<M: Model>(
 }
 
 /// `Ident` of a Rust name we made.
-fn ident(name: &str) -> Ident {
+pub(super) fn ident(name: &str) -> Ident {
     Ident::new(name, Span::call_site())
 }
 
@@ -121,7 +126,7 @@ pub(super) fn field_type(block: &Block) -> TokenStream {
 }
 
 /// The lints that straight-line code over constants trips by nature.
-fn lints(float: Float) -> TokenStream {
+pub(super) fn lints(float: Float) -> TokenStream {
     let cast = match float {
         Float::F64 => quote!(),
         // The f64 thresholds are compared in f32.
@@ -142,10 +147,11 @@ fn lints(float: Float) -> TokenStream {
 /// The model's checks in [`limits::in_order`]'s order: every leg's stroke
 /// at once (the error names each leg out), then the others in the model's
 /// order. Written so that a NaN fails.
-fn verdict(expanded: &Expanded, float: Float, lowered: &Lowered) -> TokenStream {
+pub(super) fn verdict(expanded: &Expanded, float: Float, lowered: &Lowered) -> TokenStream {
     let builder = Builder {
         float,
         math: Math::Std,
+        lanes: false,
     };
     let measures: Vec<(Check, &Expression)> = expanded
         .checks
@@ -202,7 +208,7 @@ fn verdict(expanded: &Expanded, float: Float, lowered: &Lowered) -> TokenStream 
 
 /// `NonFiniteResult` unless every output is finite. Literals are finite,
 /// so only variables are tested, each once.
-fn finite<'a>(outputs: impl Iterator<Item = &'a Expression>) -> TokenStream {
+pub(super) fn finite<'a>(outputs: impl Iterator<Item = &'a Expression>) -> TokenStream {
     let mut seen: Vec<String> = Vec::new();
     let mut terms = Vec::new();
     for output in outputs {

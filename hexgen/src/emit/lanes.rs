@@ -1,0 +1,346 @@
+//! The batch functions: one model on four states per call
+//! ([`Options::batch`](super::Options::batch)).
+//!
+//! Every number of the graph is a `[T; 4]`, one lane per state, and every
+//! operation a call of the `lanes` module's function of its name
+//! (`add(a, b)`, `sqrt(a)`, `splat(c)` for a constant): four independent
+//! scalar operations on plain arrays, which the compiler packs into SIMD
+//! instructions (two SSE2 or one AVX per operation on x86-64), without a
+//! shuffle between them, since each lane is a column of its own. Each lane
+//! is the scalar function's very operations in the same order, so
+//! `idm_batch(&states)[k]` is `idm(&states[k])`, bit for bit, its error
+//! included: the checks run per lane, after the lanes are computed (a
+//! refused state computes NaNs or garbage in its own lane only).
+
+use proc_macro2::{Ident, TokenStream};
+use quote::{format_ident, quote};
+
+use super::Math;
+use super::expr::{Builder, Expression};
+use super::float::Float;
+use super::lower::{Lowered, lower};
+use super::model::{finite, ident, lints, nested, verdict};
+use super::name::variables;
+use crate::expand::Expanded;
+use crate::geometry::Geometry;
+use crate::model::Model;
+use crate::numbers::Numbers;
+use crate::symbolic::Node;
+
+/// States per batch call.
+pub(super) const LANES: usize = 4;
+
+/// The `lanes` module (`lanes_f32` for `f32`): each graph operation over
+/// `[T; 4]`, lane by lane, with the scalar functions' math.
+pub(super) fn helpers(float: Float, math: Math, uses_sign: bool) -> TokenStream {
+    let ty = float.ty();
+    let module = format_ident!("lanes{}", float.fn_suffix());
+    let sign = format_ident!("sign{}", float.fn_suffix());
+    let scalar = |function: &str| -> TokenStream {
+        match math {
+            Math::Std => {
+                let function = Ident::new(function, proc_macro2::Span::call_site());
+                quote!(#ty::#function)
+            }
+            Math::Libm => {
+                let function = format_ident!("{}", float.libm(function));
+                quote!(::libm::#function)
+            }
+        }
+    };
+    let (sqrt, asin, sin, cos, atan2) = (
+        scalar("sqrt"),
+        scalar("asin"),
+        scalar("sin"),
+        scalar("cos"),
+        scalar("atan2"),
+    );
+    // `sign` exists only in a module whose models use it.
+    let sign_lanes = uses_sign.then(|| {
+        quote! {
+            #[inline(always)]
+            pub(super) fn sign(a: Lanes) -> Lanes {
+                map(a, super::#sign)
+            }
+        }
+    });
+    quote! {
+        /// Lane-wise operations over four numbers, one per state of a
+        /// batch: plain arrays the compiler turns into SIMD instructions.
+        #[allow(dead_code)]
+        mod #module {
+            /// One number of each of the four states.
+            pub(super) type Lanes = [#ty; 4];
+
+            #[inline(always)]
+            fn map(a: Lanes, f: impl Fn(#ty) -> #ty) -> Lanes {
+                let [a0, a1, a2, a3] = a;
+                [f(a0), f(a1), f(a2), f(a3)]
+            }
+
+            #[inline(always)]
+            fn zip(a: Lanes, b: Lanes, f: impl Fn(#ty, #ty) -> #ty) -> Lanes {
+                let ([a0, a1, a2, a3], [b0, b1, b2, b3]) = (a, b);
+                [f(a0, b0), f(a1, b1), f(a2, b2), f(a3, b3)]
+            }
+
+            #[inline(always)]
+            pub(super) fn splat(x: #ty) -> Lanes {
+                [x; 4]
+            }
+
+            #[inline(always)]
+            pub(super) fn add(a: Lanes, b: Lanes) -> Lanes {
+                zip(a, b, |x, y| x + y)
+            }
+
+            #[inline(always)]
+            pub(super) fn sub(a: Lanes, b: Lanes) -> Lanes {
+                zip(a, b, |x, y| x - y)
+            }
+
+            #[inline(always)]
+            pub(super) fn mul(a: Lanes, b: Lanes) -> Lanes {
+                zip(a, b, |x, y| x * y)
+            }
+
+            #[inline(always)]
+            pub(super) fn div(a: Lanes, b: Lanes) -> Lanes {
+                zip(a, b, |x, y| x / y)
+            }
+
+            #[inline(always)]
+            pub(super) fn neg(a: Lanes) -> Lanes {
+                map(a, |x| -x)
+            }
+
+            #[inline(always)]
+            pub(super) fn abs(a: Lanes) -> Lanes {
+                map(a, #ty::abs)
+            }
+
+            #[inline(always)]
+            pub(super) fn min(a: Lanes, b: Lanes) -> Lanes {
+                zip(a, b, #ty::min)
+            }
+
+            #[inline(always)]
+            pub(super) fn max(a: Lanes, b: Lanes) -> Lanes {
+                zip(a, b, #ty::max)
+            }
+
+            #[inline(always)]
+            pub(super) fn copysign(a: Lanes, b: Lanes) -> Lanes {
+                zip(a, b, #ty::copysign)
+            }
+
+            #sign_lanes
+
+            #[inline(always)]
+            pub(super) fn sqrt(a: Lanes) -> Lanes {
+                map(a, #sqrt)
+            }
+
+            #[inline(always)]
+            pub(super) fn asin(a: Lanes) -> Lanes {
+                map(a, #asin)
+            }
+
+            #[inline(always)]
+            pub(super) fn sin(a: Lanes) -> Lanes {
+                map(a, #sin)
+            }
+
+            #[inline(always)]
+            pub(super) fn cos(a: Lanes) -> Lanes {
+                map(a, #cos)
+            }
+
+            #[inline(always)]
+            pub(super) fn atan2(y: Lanes, x: Lanes) -> Lanes {
+                zip(y, x, #atan2)
+            }
+        }
+    }
+}
+
+/// The `lanes` functions a graph calls, in a fixed order.
+fn used(expanded: &Expanded) -> Vec<&'static str> {
+    let mut used: Vec<&'static str> = expanded
+        .dag
+        .nodes()
+        .iter()
+        .filter_map(|node| match node {
+            Node::Input(_) => None,
+            Node::Const(_) => Some("splat"),
+            Node::Add(..) => Some("add"),
+            Node::Sub(..) => Some("sub"),
+            Node::Mul(..) => Some("mul"),
+            Node::Div(..) => Some("div"),
+            Node::Neg(_) => Some("neg"),
+            Node::Sqrt(_) => Some("sqrt"),
+            Node::Sign(_) => Some("sign"),
+            Node::Abs(_) => Some("abs"),
+            Node::Copysign(..) => Some("copysign"),
+            Node::Min(..) => Some("min"),
+            Node::Max(..) => Some("max"),
+            Node::Atan2(..) => Some("atan2"),
+            Node::Asin(_) => Some("asin"),
+            Node::Sin(_) => Some("sin"),
+            Node::Cos(_) => Some("cos"),
+        })
+        .collect();
+    used.sort_unstable();
+    used.dedup();
+    used
+}
+
+/// `pub fn idm_batch(states: &[IdmInput<f64>; 4]) -> [Result<IdmOutput<f64>, Error>; 4]`
+/// (or `idm_batch_f32`) for model `M`, and the per-lane verdict it calls.
+pub(super) fn function<M: Model>(
+    geometry: &Geometry,
+    expanded: &Expanded,
+    float: Float,
+    math: Math,
+) -> TokenStream {
+    let ty = float.ty();
+    let lanes: Vec<Ident> = (0..LANES).map(|k| format_ident!("s{k}")).collect();
+    // Each input number: its lanes' scalars (`p0_0 … p0_3`), gathered into `p0`.
+    // Only the numbers the graph reads are gathered (`_` in the patterns
+    // for the others); each lane's verdict checks all of them finite.
+    let mut read = vec![false; expanded.dag.inputs().len()];
+    for node in expanded.dag.nodes() {
+        if let Node::Input(k) = *node {
+            read[k] = true;
+        }
+    }
+    let inputs = M::Input::<f64>::block_list();
+    let mut destructure = Vec::new();
+    let mut gathered: Vec<Ident> = Vec::new();
+    let mut gather = Vec::new();
+    for block in &inputs {
+        let names = variables(block);
+        let first = gathered.len();
+        let key = ident(block.key);
+        for (k, lane) in lanes.iter().enumerate() {
+            let mut items = names.iter().enumerate().map(|(n, name)| {
+                if read[first + n] {
+                    let name = format_ident!("{name}_{k}");
+                    quote!(#name)
+                } else {
+                    quote!(_)
+                }
+            });
+            let pattern = nested(&block.shape, &mut items);
+            destructure.push(quote!(let #pattern = #lane.#key;));
+        }
+        for (n, name) in names.iter().enumerate() {
+            gathered.push(ident(name));
+            if read[first + n] {
+                let name = ident(name);
+                let lanes = (0..LANES).map(|k| format_ident!("{name}_{k}"));
+                gather.push(quote!(let #name = [#(#lanes),*];));
+            }
+        }
+    }
+
+    let builder = Builder {
+        float,
+        math,
+        lanes: true,
+    };
+    let lowered = lower(&expanded.dag, &gathered, &builder);
+    let statements = &lowered.statements;
+    let values = |range: &[Expression]| -> Vec<TokenStream> {
+        range.iter().map(|e| e.clone().into_tokens()).collect()
+    };
+    let outputs = values(&lowered.outputs[..expanded.outputs]);
+    let checks = values(&lowered.outputs[expanded.outputs..]);
+    let module = format_ident!("lanes{}", float.fn_suffix());
+    let used = used(expanded).into_iter().map(ident);
+    let verdict_name = format_ident!("{}_verdict{}", M::NAME, float.fn_suffix());
+    // Lane k of an array of lanes: `outputs.map(|[_, x, _, _]| x)`.
+    let answers = (0..LANES).map(|k| {
+        let pattern = (0..LANES).map(|j| if j == k { quote!(x) } else { quote!(_) });
+        let pattern = quote!([#(#pattern),*]);
+        let lane = &lanes[k];
+        quote!(#verdict_name(#lane, outputs.map(|#pattern| x), checks.map(|#pattern| x)))
+    });
+
+    let name = format_ident!("{}_batch{}", M::NAME, float.fn_suffix());
+    let scalar = format_ident!("{}{}", M::NAME, float.fn_suffix());
+    let input_type = format_ident!("{}Input", M::TYPES);
+    let output_type = format_ident!("{}Output", M::TYPES);
+    let doc = super::doc(&format!(
+        " [`{scalar}`] on four states at once (`{}`): answer `k` is\n \
+         `{scalar}(&states[k])`, bit for bit. Every number is computed for the four\n \
+         states side by side, in arrays the compiler turns into SIMD instructions;\n \
+         each state's checks then run on its own numbers.",
+        geometry.name,
+    ));
+    let allow = lints(float);
+    let verdict = verdict_function::<M>(expanded, float, &lowered);
+    quote! {
+        #doc
+        #allow
+        pub fn #name(states: &[#input_type<#ty>; 4]) -> [Result<#output_type<#ty>, Error>; 4] {
+            use #module::{#(#used),*};
+            let [#(#lanes),*] = states;
+            #(#destructure)*
+            #(#gather)*
+            #(#statements)*
+            let outputs = [#(#outputs),*];
+            let checks = [#(#checks),*];
+            [#(#answers),*]
+        }
+
+        #verdict
+    }
+}
+
+/// `fn idm_verdict(state, outputs, checks)`: one lane's answer, its checks
+/// in the scalar function's order, over the lane's numbers.
+fn verdict_function<M: Model>(expanded: &Expanded, float: Float, lowered: &Lowered) -> TokenStream {
+    let ty = float.ty();
+    let output_names: Vec<Ident> = (0..expanded.outputs)
+        .map(|k| format_ident!("o{k}"))
+        .collect();
+    let check_count = lowered.outputs.len() - expanded.outputs;
+    let check_names: Vec<Ident> = (0..check_count).map(|k| format_ident!("c{k}")).collect();
+    let named = Lowered {
+        statements: Vec::new(),
+        outputs: output_names
+            .iter()
+            .chain(&check_names)
+            .map(Expression::name)
+            .collect(),
+    };
+    let checks = verdict(expanded, float, &named);
+    let finite_output = finite(named.outputs[..expanded.outputs].iter());
+    let name = format_ident!("{}_verdict{}", M::NAME, float.fn_suffix());
+    let input_type = format_ident!("{}Input", M::TYPES);
+    let output_type = format_ident!("{}Output", M::TYPES);
+    let (outputs, checks_len) = (
+        proc_macro2::Literal::usize_unsuffixed(expanded.outputs),
+        proc_macro2::Literal::usize_unsuffixed(check_count),
+    );
+    let allow = lints(float);
+    quote! {
+        /// One state's answer from its lane of a batch.
+        #allow
+        fn #name(
+            state: &#input_type<#ty>,
+            outputs: [#ty; #outputs],
+            checks: [#ty; #checks_len],
+        ) -> Result<#output_type<#ty>, Error> {
+            if !state.to_array().iter().all(|x| x.is_finite()) {
+                return Err(Error::NonFiniteInput);
+            }
+            let [#(#check_names),*] = checks;
+            #checks
+            let [#(#output_names),*] = outputs;
+            #finite_output
+            Ok(#output_type::from_array(outputs))
+        }
+    }
+}
