@@ -9,7 +9,8 @@ use hexgen::emit::{self, Math, Options, Precision};
 use hexgen::{Builder, Geometry};
 use hexgen_tests::{EXAMPLES, example, geometry_path};
 
-/// Every combination of options, rendered for every example.
+/// Every combination of options, rendered for every example; the batch
+/// functions and chosen outputs with both maths.
 fn renders() -> Vec<(String, String)> {
     let mut out = Vec::new();
     for name in EXAMPLES {
@@ -24,10 +25,28 @@ fn renders() -> Vec<(String, String)> {
                 let what = format!("{name} {math:?} {precision:?}");
                 out.push((what, emit::render(&geometry, &options)));
             }
+            let outputs = emit::Outputs::all()
+                .keep("idm", &["forces"])
+                .expect("known");
+            let options = Options {
+                math,
+                batch: true,
+                outputs,
+                ..Options::default()
+            };
+            let what = format!("{name} {math:?} batch, forces only");
+            out.push((what, emit::render(&geometry, &options)));
         }
     }
     out
 }
+
+/// The one `unsafe` the code may hold, in the libm `sqrt` helpers: SSE
+/// intrinsics in a block compiled only for AVX (`emit::Math::Libm`).
+const SQRT_INTRINSICS: [&str; 2] = [
+    "unsafe { _mm_cvtsd_f64(_mm_sqrt_pd(_mm_set_sd(x))) }",
+    "unsafe { _mm_cvtss_f32(_mm_sqrt_ps(_mm_set_ss(x))) }",
+];
 
 /// The code without its comments (`//`, `///` lines).
 fn code(source: &str) -> String {
@@ -84,6 +103,12 @@ fn emitted_code_has_no_panic_allocation_or_indexing() {
     ];
     for (what, source) in renders() {
         let code = code(&source);
+        let code = SQRT_INTRINSICS
+            .iter()
+            .fold(code.to_string(), |code, allowed| {
+                code.replace(allowed, "/* sqrt */")
+            });
+        let code = code.as_str();
         for word in forbidden {
             assert!(
                 !code.contains(word),
@@ -123,6 +148,8 @@ fn emitted_code_has_no_panic_allocation_or_indexing() {
             "clippy::unreadable_literal",
             "clippy::similar_names",
             "clippy::too_many_lines",
+            // The batch functions' `lanes` module: what a model does not use.
+            "dead_code",
         ];
         for (at, _) in code.match_indices("#[allow(") {
             let end = at + code[at..].find(")]").expect("a closed attribute");

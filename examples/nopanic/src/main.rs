@@ -3,7 +3,8 @@
 //! Each wrapper below calls one generated function, `idm`, `ddm`,
 //! `idm_f32` and `ddm_f32` of both example geometries (`hexgen-generated`)
 //! and of the sample with only a controller's outputs (`controller::sample`),
-//! and the firmware's control step. With the feature `prove` each carries
+//! the batch functions (`batch::sample`: `idm_batch`, …), and the
+//! firmware's control step. With the feature `prove` each carries
 //! dtolnay's `#[no_panic]`: a guard whose `Drop`, run only if the body
 //! unwinds, calls a symbol that exists nowhere. If the optimiser cannot
 //! delete every unwinding path, the link fails naming the wrapper:
@@ -73,6 +74,38 @@ mod wrapped {
     wrappers!(asymmetric, asymmetric);
     wrappers!(controller, controller::sample);
 
+    /// The batch functions of `hexgen_generated::batch::sample`.
+    pub mod batch {
+        use hexgen_generated::batch::sample::{
+            DdmInput, DdmOutput, Error, IdmInput, IdmOutput, ddm_batch, ddm_batch_f32, idm_batch,
+            idm_batch_f32,
+        };
+
+        #[cfg_attr(feature = "prove", no_panic::no_panic)]
+        #[inline(never)]
+        pub fn idm(states: &[IdmInput<f64>; 4]) -> [Result<IdmOutput<f64>, Error>; 4] {
+            idm_batch(states)
+        }
+
+        #[cfg_attr(feature = "prove", no_panic::no_panic)]
+        #[inline(never)]
+        pub fn ddm(states: &[DdmInput<f64>; 4]) -> [Result<DdmOutput<f64>, Error>; 4] {
+            ddm_batch(states)
+        }
+
+        #[cfg_attr(feature = "prove", no_panic::no_panic)]
+        #[inline(never)]
+        pub fn idm_f32(states: &[IdmInput<f32>; 4]) -> [Result<IdmOutput<f32>, Error>; 4] {
+            idm_batch_f32(states)
+        }
+
+        #[cfg_attr(feature = "prove", no_panic::no_panic)]
+        #[inline(never)]
+        pub fn ddm_f32(states: &[DdmInput<f32>; 4]) -> [Result<DdmOutput<f32>, Error>; 4] {
+            ddm_batch_f32(states)
+        }
+    }
+
     /// The firmware's whole step: table look-up, IDM, fault policy.
     #[cfg_attr(feature = "prove", no_panic::no_panic)]
     #[inline(never)]
@@ -132,6 +165,44 @@ fn exercise(sample_height: f64, asymmetric_height: f64) -> String {
     run!(sample, sample, sample_height);
     run!(asymmetric, asymmetric, asymmetric_height);
     run!(controller, controller::sample, sample_height);
+    {
+        use hexgen_generated::batch::sample::{DdmInput, IdmInput};
+        let heights = black_box([0.58, 0.6, 0.62, 2.0]);
+        let states = heights.map(|height| IdmInput {
+            position: [0.0, 0.0, height],
+            rotation: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+            ..IdmInput::default()
+        });
+        let forces =
+            wrapped::batch::idm(&states).map(|out| out.map(|o| o.forces).unwrap_or_default());
+        let ddm = wrapped::batch::ddm(&black_box(std::array::from_fn(|k| DdmInput {
+            position: states[k].position,
+            rotation: states[k].rotation,
+            forces: forces[k],
+            ..DdmInput::default()
+        })));
+        #[allow(clippy::cast_possible_truncation)]
+        let f32_states = states.map(|s| IdmInput {
+            position: s.position.map(|x| x as f32),
+            rotation: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+            ..IdmInput::default()
+        });
+        let f32_idm = wrapped::batch::idm_f32(&f32_states);
+        #[allow(clippy::cast_possible_truncation)]
+        let f32_ddm = wrapped::batch::ddm_f32(&black_box(std::array::from_fn(|k| DdmInput {
+            position: f32_states[k].position,
+            rotation: f32_states[k].rotation,
+            forces: forces[k].map(|f| f as f32),
+            ..DdmInput::default()
+        })));
+        line.push_str(&format!(
+            "batch: idm {:?}, ddm {:?}, idm_f32 {:?}, ddm_f32 {:?}; ",
+            forces,
+            ddm.map(|out| out.map(|o| o.acceleration)),
+            f32_idm.map(|out| out.map(|o| o.forces)),
+            f32_ddm.map(|out| out.map(|o| o.acceleration)),
+        ));
+    }
     let mut controller = Controller::new();
     let forces = wrapped::control_step(&mut controller, black_box(3));
     line.push_str(&format!("firmware step 3: {forces:?}"));

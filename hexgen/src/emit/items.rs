@@ -218,3 +218,44 @@ pub(super) fn sign(float: Float) -> TokenStream {
         }
     }
 }
+
+/// `sqrt` over `float` for [`Math::Libm`](super::Math::Libm): libm's, but
+/// on x86-64 with AVX the target's own `vsqrtsd` (`vsqrtss`). libm's is an
+/// inline legacy-SSE `sqrtsd`, and legacy SSE inside AVX code costs a
+/// transition between the two register states at every call: the IDM
+/// twice as slow under `-C target-cpu=x86-64-v3` (docs/performance.md).
+pub(super) fn sqrt(float: Float) -> TokenStream {
+    let name = format_ident!("sqrt{}", float.fn_suffix());
+    let ty = float.ty();
+    let libm = format_ident!("{}", float.libm("sqrt"));
+    let (cvt, set, sqrt) = match float {
+        Float::F64 => (
+            quote!(_mm_cvtsd_f64),
+            quote!(_mm_set_sd),
+            quote!(_mm_sqrt_pd),
+        ),
+        Float::F32 => (
+            quote!(_mm_cvtss_f32),
+            quote!(_mm_set_ss),
+            quote!(_mm_sqrt_ps),
+        ),
+    };
+    quote! {
+        /// `√x`: libm's, but on x86-64 with AVX one `vsqrtsd` of the AVX
+        /// encoding (libm's inline `sqrtsd` is legacy SSE, whose mixing
+        /// with AVX code stalls). The `unsafe` only calls SSE intrinsics
+        /// in code compiled for AVX, which implies SSE2: nothing to uphold.
+        #[inline(always)]
+        fn #name(x: #ty) -> #ty {
+            #[cfg(all(target_arch = "x86_64", target_feature = "avx"))]
+            {
+                use core::arch::x86_64::{#cvt, #set, #sqrt};
+                unsafe { #cvt(#sqrt(#set(x))) }
+            }
+            #[cfg(not(all(target_arch = "x86_64", target_feature = "avx")))]
+            {
+                ::libm::#libm(x)
+            }
+        }
+    }
+}

@@ -48,8 +48,15 @@ pub(super) fn helpers(float: Float, math: Math, uses_sign: bool) -> TokenStream 
             }
         }
     };
-    let (sqrt, asin, sin, cos, atan2) = (
-        scalar("sqrt"),
+    // libm's square root through the module's `sqrt` (`items::sqrt`).
+    let sqrt = match math {
+        Math::Std => scalar("sqrt"),
+        Math::Libm => {
+            let sqrt = format_ident!("sqrt{}", float.fn_suffix());
+            quote!(super::#sqrt)
+        }
+    };
+    let (asin, sin, cos, atan2) = (
         scalar("asin"),
         scalar("sin"),
         scalar("cos"),

@@ -4,6 +4,7 @@
 use proc_macro2::{Ident, TokenStream};
 use quote::{format_ident, quote};
 
+use super::Math;
 use super::expr::{Binary, Builder, Expression};
 use crate::symbolic::{Dag, Node, NodeId};
 
@@ -107,6 +108,11 @@ pub(super) fn lower(dag: &Dag, inputs: &[Ident], builder: &Builder) -> Lowered {
             Node::Mul(a, b) => builder.binary(Binary::Mul, &operand(a), &operand(b)),
             Node::Div(a, b) => builder.binary(Binary::Div, &operand(a), &operand(b)),
             Node::Neg(a) => builder.neg(&operand(a)),
+            // libm's square root through the module's `sqrt` (`items::sqrt`).
+            Node::Sqrt(a) if builder.math == Math::Libm && !builder.lanes => {
+                let sqrt = format_ident!("sqrt{}", builder.float.fn_suffix());
+                builder.call(quote!(#sqrt), &[&operand(a)])
+            }
             Node::Sqrt(a) => builder.math("sqrt", &[&operand(a)]),
             Node::Sign(a) => {
                 let suffix = if builder.lanes {
@@ -168,7 +174,6 @@ mod tests {
     use proc_macro2::Span;
 
     use super::*;
-    use crate::emit::Math;
     use crate::emit::float::Float;
     use crate::scalar::Scalar;
     use crate::symbolic::{Expr, Graph, Rules};
@@ -255,11 +260,11 @@ mod tests {
         };
         assert_eq!(
             libm(Float::F64),
-            "letx0=::libm::sqrt(p0+p1)+::libm::asin(p2)+::libm::atan2(p0,p1);"
+            "letx0=sqrt(p0+p1)+::libm::asin(p2)+::libm::atan2(p0,p1);"
         );
         assert_eq!(
             libm(Float::F32),
-            "letx0=::libm::sqrtf(p0+p1)+::libm::asinf(p2)+::libm::atan2f(p0,p1);"
+            "letx0=sqrt_f32(p0+p1)+::libm::asinf(p2)+::libm::atan2f(p0,p1);"
         );
         assert_eq!(f64_std(|[a, _, _]| a.sign()), "letx0=sign(p0);");
         assert_eq!(

@@ -53,7 +53,9 @@ use float::Float;
 pub enum Math {
     /// `::libm::sqrt`, `::libm::atan2`, `::libm::asin` (and `sqrtf`, …
     /// for `f32`): the crate using the code depends on `libm`, a `no_std`
-    /// crate, so the code runs on firmware without `std`.
+    /// crate, so the code runs on firmware without `std`. Square roots go
+    /// through the module's `sqrt`, which on x86-64 with AVX is the
+    /// target's `vsqrtsd` instead (libm's legacy-SSE `sqrtsd` stalls there).
     #[default]
     Libm,
     /// The inherent methods `x.sqrt()`, `y.atan2(x)`, `x.asin()`: no
@@ -243,6 +245,9 @@ impl<'g> Module<'g> {
             if uses_sign {
                 functions.extend(items::sign(float));
             }
+            if options.math == Math::Libm && selected.iter().any(|(_, e)| uses_sqrt(&e.dag)) {
+                functions.extend(items::sqrt(float));
+            }
         }
         quote! {
             #doc
@@ -325,6 +330,10 @@ fn uses_sign(dag: &Dag) -> bool {
     dag.nodes().iter().any(|n| matches!(n, Node::Sign(_)))
 }
 
+fn uses_sqrt(dag: &Dag) -> bool {
+    dag.nodes().iter().any(|n| matches!(n, Node::Sqrt(_)))
+}
+
 /// What the module is, where it came from, what it costs.
 fn module_doc(geometry: &Geometry, options: &Options, cost: &Cost) -> String {
     let source = match &options.source {
@@ -334,7 +343,8 @@ fn module_doc(geometry: &Geometry, options: &Options, cost: &Cost) -> String {
     let math = match options.math {
         Math::Libm => {
             "Square roots, `atan2` and `asin` come from the `libm` crate: the code\n \
-             needs only `core` and `libm`."
+             needs only `core` and `libm` (on x86-64 with AVX, square roots are the\n \
+             target's `vsqrtsd` instead, through `core::arch`)."
         }
         Math::Std => "Square roots, `atan2` and `asin` are `std`'s methods.",
     };
