@@ -15,6 +15,7 @@
 //! - `hexgen-measure table DIR CRITERION_DIR`: the markdown report of what
 //!   the script collected in `DIR` and criterion wrote in `CRITERION_DIR`.
 
+mod configurations;
 mod generation;
 mod table;
 

@@ -282,6 +282,7 @@ pub fn run(dir: &Path, criterion: &Path) -> Result<(), String> {
     out.push('\n');
     run.ops_section(&mut out);
     run.speed_section(&mut out);
+    crate::configurations::section(dir, &mut out);
     run.code_section(&mut out);
     run.cost_section(&mut out);
     print!("{out}");
