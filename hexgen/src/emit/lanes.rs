@@ -281,8 +281,8 @@ pub(super) fn function<M: Model>(
     let doc = super::doc(&format!(
         " [`{scalar}`] on four states at once (`{}`): answer `k` is\n \
          `{scalar}(&states[k])`, bit for bit. Every number is computed for the four\n \
-         states side by side, in arrays the compiler turns into SIMD instructions;\n \
-         each state's checks then run on its own numbers.",
+         states side by side, in arrays the compiler turns into SIMD instructions,\n \
+         then each state's checks run on its own numbers.",
         geometry.name,
     ));
     let allow = lints(float);
