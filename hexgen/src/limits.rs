@@ -23,6 +23,24 @@ use crate::geometry::Geometry;
 /// Invariant: `s` and `u` are unit vectors, so the sine is a pure number.
 pub const U_JOINT_MIN_SINE: f64 = 1e-6;
 
+/// A PUS leg is singular when `|n·s|`, the cosine of the angle between its
+/// rod and its rail, falls below this (`legs.md`): the slider cannot push
+/// the rod, and the actuator's force and the slider's rate scale as
+/// `1/|n·s|`.
+///
+/// Invariant: `n` and `s` are unit vectors, so the cosine is a pure number.
+pub const RAIL_MIN_COSINE: f64 = 1e-6;
+
+/// A RUS leg is singular when `|n·(s × e_c)|`, the cosine of the angle
+/// between its rod and the direction its crank's tip moves, falls below
+/// this (`legs.md`): the rod lies in the plane of its crank and motor axis,
+/// where the closure's two roots meet; the motor's torque and the crank's
+/// rate scale as `1/|n·(s × e_c)|`.
+///
+/// Invariant: `n`, `s` and `e_c` are unit vectors, so the cosine is a pure
+/// number.
+pub const CRANK_MIN_COSINE: f64 = 1e-6;
+
 /// The platform is singular when the 6x6 matrix whose column i is
 /// `[u_i; (r_i × u_i) / ρ]` (leg directions and their moments about the
 /// platform origin `p`, `r_i = R b_i`, over the platform's radius
@@ -69,6 +87,11 @@ pub mod f32 {
     pub const PLATFORM_MIN_RCOND: f64 = 1e-4;
     /// [`super::DDM_MIN_PIVOT`] for f32.
     pub const DDM_MIN_PIVOT: f64 = 1e-3;
+    /// [`super::RAIL_MIN_COSINE`] for f32 (as [`U_JOINT_MIN_SINE`], a
+    /// cosine of unit vectors).
+    pub const RAIL_MIN_COSINE: f64 = 1e-3;
+    /// [`super::CRANK_MIN_COSINE`] for f32.
+    pub const CRANK_MIN_COSINE: f64 = 1e-3;
     /// [`super::ROTATION_TOLERANCE`] for f32: a rotation computed in f32
     /// (from roll, pitch and yaw, say) is orthonormal to about 1e-7.
     pub const ROTATION_TOLERANCE: f64 = 1e-5;
@@ -113,8 +136,9 @@ pub struct Threshold {
     pub doc: &'static str,
 }
 
-/// Every threshold, in the order generated code declares them.
-pub const THRESHOLDS: [Threshold; 3] = [
+/// Every threshold, in the order generated code declares them (the first
+/// [`UPS_THRESHOLDS`] are those of a U-P-S leg and the platform).
+pub const THRESHOLDS: [Threshold; 5] = [
     Threshold {
         name: "U_JOINT_MIN_SINE",
         f64: U_JOINT_MIN_SINE,
@@ -137,7 +161,25 @@ pub const THRESHOLDS: [Threshold; 3] = [
         doc: "The DDM's platform mass matrix is singular when a pivot of its `LDLᵀ` \
               factorisation over its own diagonal entry is below this.",
     },
+    Threshold {
+        name: "RAIL_MIN_COSINE",
+        f64: RAIL_MIN_COSINE,
+        f32: f32::RAIL_MIN_COSINE,
+        doc: "A PUS leg is singular when `|n·s|`, the cosine of the angle between its rod \
+              and its rail, is below this.",
+    },
+    Threshold {
+        name: "CRANK_MIN_COSINE",
+        f64: CRANK_MIN_COSINE,
+        f32: f32::CRANK_MIN_COSINE,
+        doc: "A RUS leg is singular when `|n·(s × e_c)|`, the cosine of the angle between \
+              its rod and the direction its crank's tip moves, is below this.",
+    },
 ];
+
+/// How many of [`THRESHOLDS`] (the first) a model of U-P-S legs uses; the
+/// others belong to the leg kinds of `legs.md`.
+pub const UPS_THRESHOLDS: usize = 3;
 
 /// The unit of a leg's actuated coordinate.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -166,23 +208,38 @@ pub enum Check {
     Platform,
     /// The DDM's mass matrix: its pivot ratio at least [`DDM_MIN_PIVOT`].
     MassMatrix,
+    /// Leg `leg` (RUS, PUS) reaches its S joint: the closure's radicand over
+    /// `ℓ²` (the square of the leg's rail or crank cosine where it reaches)
+    /// is at least 0. Checked before every stroke: where it fails, the
+    /// actuated coordinate does not exist.
+    Reach { leg: usize },
+    /// Leg `leg`'s (PUS) rail: `|n·s|` at least [`RAIL_MIN_COSINE`].
+    Rail { leg: usize },
+    /// Leg `leg`'s (RUS) crank: `|n·(s × e_c)|` at least [`CRANK_MIN_COSINE`].
+    Crank { leg: usize },
 }
 
 impl Check {
     /// The threshold a measure must reach, if the check is one.
     pub fn threshold(&self) -> Option<&'static Threshold> {
         match self {
-            Check::Stroke { .. } => None,
+            Check::Stroke { .. } | Check::Reach { .. } => None,
             Check::UJoint { .. } => Some(&THRESHOLDS[0]),
             Check::Platform => Some(&THRESHOLDS[1]),
             Check::MassMatrix => Some(&THRESHOLDS[2]),
+            Check::Rail { .. } => Some(&THRESHOLDS[3]),
+            Check::Crank { .. } => Some(&THRESHOLDS[4]),
         }
     }
 
     /// The leg it is about, if any.
     pub fn leg(&self) -> Option<usize> {
         match *self {
-            Check::Stroke { leg, .. } | Check::UJoint { leg } => Some(leg),
+            Check::Stroke { leg, .. }
+            | Check::UJoint { leg }
+            | Check::Reach { leg }
+            | Check::Rail { leg }
+            | Check::Crank { leg } => Some(leg),
             Check::Platform | Check::MassMatrix => None,
         }
     }
@@ -191,6 +248,7 @@ impl Check {
     pub fn passes(&self, value: f64) -> bool {
         match (self, self.threshold()) {
             (Check::Stroke { stroke, .. }, _) => stroke[0] <= value && value <= stroke[1],
+            (Check::Reach { .. }, _) => value >= 0.0,
             (_, Some(threshold)) => value >= threshold.f64,
             (_, None) => unreachable!("every other check has a threshold"),
         }
@@ -214,6 +272,9 @@ impl Check {
             Check::UJoint { leg } => ModelError::UJointSingular { leg, sine: value },
             Check::Platform => ModelError::PlatformSingular { rcond: value },
             Check::MassMatrix => ModelError::MassMatrixSingular,
+            Check::Reach { leg } => ModelError::Unreachable { leg },
+            Check::Rail { leg } => ModelError::RailSingular { leg, cosine: value },
+            Check::Crank { leg } => ModelError::CrankSingular { leg, cosine: value },
         }
     }
 }
@@ -241,7 +302,9 @@ pub enum RefusalFields {
 }
 
 /// Every refusal, in the order generated code declares (and checks) them.
-pub const REFUSALS: [Refusal; 7] = [
+/// A model of U-P-S legs declares those of [`UPS_REFUSALS`] only (the
+/// others belong to the leg kinds of `legs.md`), in this order.
+pub const REFUSALS: [Refusal; 10] = [
     Refusal {
         variant: "NonFiniteInput",
         doc: "An input number is NaN or infinite.",
@@ -257,6 +320,13 @@ pub const REFUSALS: [Refusal; 7] = [
         fields: RefusalFields::None,
     },
     Refusal {
+        variant: "Unreachable",
+        doc: "Leg `leg`'s (0-based) rod cannot reach its S joint: no position of its actuator closes the leg (RUS, PUS).",
+        message: "cannot reach the platform",
+        plural: "",
+        fields: RefusalFields::Leg,
+    },
+    Refusal {
         variant: "OutOfStroke",
         doc: "These legs' actuated coordinates are outside their strokes (for a U-P-S leg, its length).",
         message: "outside its stroke",
@@ -267,6 +337,20 @@ pub const REFUSALS: [Refusal; 7] = [
         variant: "UJointSingular",
         doc: "Leg `leg`'s (0-based) U joint is at or near its singularity (`|s × u|` below [`U_JOINT_MIN_SINE`]).",
         message: "U joint singular",
+        plural: "",
+        fields: RefusalFields::Leg,
+    },
+    Refusal {
+        variant: "RailSingular",
+        doc: "Leg `leg`'s (0-based, PUS) rod is at or near orthogonal to its rail (`|n·s|` below [`RAIL_MIN_COSINE`]).",
+        message: "rod orthogonal to its rail",
+        plural: "",
+        fields: RefusalFields::Leg,
+    },
+    Refusal {
+        variant: "CrankSingular",
+        doc: "Leg `leg`'s (0-based, RUS) rod is at or near the plane of its crank and motor axis (`|n·(s × e_c)|` below [`CRANK_MIN_COSINE`]).",
+        message: "rod in the plane of its crank",
         plural: "",
         fields: RefusalFields::Leg,
     },
@@ -297,12 +381,24 @@ impl Check {
     /// The refusal a failure of this check is.
     pub fn refusal(&self) -> &'static Refusal {
         match self {
-            Check::Stroke { .. } => &REFUSALS[2],
-            Check::UJoint { .. } => &REFUSALS[3],
-            Check::Platform => &REFUSALS[4],
-            Check::MassMatrix => &REFUSALS[5],
+            Check::Reach { .. } => &REFUSALS[2],
+            Check::Stroke { .. } => &REFUSALS[3],
+            Check::UJoint { .. } => &REFUSALS[4],
+            Check::Rail { .. } => &REFUSALS[5],
+            Check::Crank { .. } => &REFUSALS[6],
+            Check::Platform => &REFUSALS[7],
+            Check::MassMatrix => &REFUSALS[8],
         }
     }
+}
+
+/// Whether a refusal is one a model of U-P-S legs can give (declared in
+/// every generated module); the others only where a leg of another kind is.
+pub fn ups_refusal(refusal: &Refusal) -> bool {
+    !matches!(
+        refusal.variant,
+        "Unreachable" | "RailSingular" | "CrankSingular"
+    )
 }
 
 /// Checks with their measures, in the order they are made.
@@ -317,8 +413,16 @@ pub fn in_order<T>(checks: &[(Check, T)]) -> (Ordered<'_, T>, Ordered<'_, T>) {
         .partition(|(check, _)| matches!(check, Check::Stroke { .. }))
 }
 
-/// The first failure of `checks` in [`in_order`]'s order, or `Ok`.
+/// The first failure of `checks` in [`in_order`]'s order, or `Ok`; before
+/// them, the first leg that cannot reach its S joint ([`Check::Reach`]:
+/// its actuated coordinate, hence its stroke check, does not exist).
 pub fn verdict(checks: &[(Check, f64)]) -> Result<(), ModelError> {
+    if let Some(&(check, value)) = checks
+        .iter()
+        .find(|(check, value)| matches!(check, Check::Reach { .. }) && !check.passes(*value))
+    {
+        return Err(check.error(value));
+    }
     let (strokes, others) = in_order(checks);
     let out: Vec<StrokeMiss> = strokes
         .into_iter()
@@ -395,6 +499,15 @@ pub enum ModelError {
     UJointSingular { leg: usize, sine: f64 },
     /// The platform is at (or near, per [`PLATFORM_MIN_RCOND`]) a singularity.
     PlatformSingular { rcond: f64 },
+    /// Leg `leg`'s (RUS, PUS) rod cannot reach its S joint.
+    Unreachable { leg: usize },
+    /// Leg `leg`'s (PUS) rod is (within [`RAIL_MIN_COSINE`]) orthogonal to its rail.
+    RailSingular { leg: usize, cosine: f64 },
+    /// Leg `leg`'s (RUS) rod lies (within [`CRANK_MIN_COSINE`]) in the plane of
+    /// its crank and motor axis.
+    CrankSingular { leg: usize, cosine: f64 },
+    /// This engine does not compute models of this kind of leg yet.
+    LegKindNotSupported { leg: usize, kind: &'static str },
     /// The direct model's mass matrix is not positive definite.
     MassMatrixSingular,
     /// The result overflowed to a non-finite number.
@@ -448,6 +561,26 @@ impl fmt::Display for ModelError {
             ModelError::PlatformSingular { rcond } => write!(
                 f,
                 "singular platform configuration: rcond = {rcond:e} < {PLATFORM_MIN_RCOND:e}"
+            ),
+            ModelError::Unreachable { leg } => write!(
+                f,
+                "leg {} cannot reach the platform: no position of its actuator puts its rod's end at the S joint",
+                leg + 1
+            ),
+            ModelError::RailSingular { leg, cosine } => write!(
+                f,
+                "leg {} rod orthogonal to its rail: |n . s| = {cosine:e} < {RAIL_MIN_COSINE:e}",
+                leg + 1
+            ),
+            ModelError::CrankSingular { leg, cosine } => write!(
+                f,
+                "leg {} rod in the plane of its crank and motor axis: |n . (s x e_c)| = {cosine:e} < {CRANK_MIN_COSINE:e}",
+                leg + 1
+            ),
+            ModelError::LegKindNotSupported { leg, kind } => write!(
+                f,
+                "this engine does not compute {kind} legs yet (leg {} is one)",
+                leg + 1
             ),
             ModelError::MassMatrixSingular => {
                 write!(

@@ -23,6 +23,9 @@ pub enum Refusal {
     /// Which legs are out, in leg order.
     OutOfStroke([bool; 6]),
     UJointSingular(usize),
+    Unreachable(usize),
+    RailSingular(usize),
+    CrankSingular(usize),
     PlatformSingular,
     MassMatrixSingular,
     NonFiniteResult,
@@ -42,6 +45,9 @@ impl Refusal {
                 Refusal::OutOfStroke(out)
             }
             ModelError::UJointSingular { leg, .. } => Refusal::UJointSingular(*leg),
+            ModelError::Unreachable { leg } => Refusal::Unreachable(*leg),
+            ModelError::RailSingular { leg, .. } => Refusal::RailSingular(*leg),
+            ModelError::CrankSingular { leg, .. } => Refusal::CrankSingular(*leg),
             ModelError::PlatformSingular { .. } => Refusal::PlatformSingular,
             ModelError::MassMatrixSingular => Refusal::MassMatrixSingular,
             ModelError::NonFiniteResult => Refusal::NonFiniteResult,
@@ -49,7 +55,8 @@ impl Refusal {
             ModelError::FkSingular { .. } => Refusal::PlatformSingular,
             ModelError::AccelerationsWithoutRates
             | ModelError::FkNotConverged { .. }
-            | ModelError::NotSupported { .. } => {
+            | ModelError::NotSupported { .. }
+            | ModelError::LegKindNotSupported { .. } => {
                 panic!("not a refusal of the IDM or the DDM: {error}")
             }
         }
@@ -151,6 +158,15 @@ fn unknown_numbers(refusal: Refusal) -> ModelError {
         Refusal::UJointSingular(leg) => ModelError::UJointSingular {
             leg,
             sine: f64::NAN,
+        },
+        Refusal::Unreachable(leg) => ModelError::Unreachable { leg },
+        Refusal::RailSingular(leg) => ModelError::RailSingular {
+            leg,
+            cosine: f64::NAN,
+        },
+        Refusal::CrankSingular(leg) => ModelError::CrankSingular {
+            leg,
+            cosine: f64::NAN,
         },
         Refusal::PlatformSingular => ModelError::PlatformSingular { rcond: f64::NAN },
         Refusal::MassMatrixSingular => ModelError::MassMatrixSingular,

@@ -13,7 +13,9 @@ use crate::numbers::{Block, Numbers};
 /// The thresholds of [`crate::limits`], as public constants of the module:
 /// the f64 ones, and (`*_F32`, as `f32`) those of the f32 functions.
 pub(super) fn thresholds() -> TokenStream {
-    let f64s = limits::THRESHOLDS.iter().map(|t| {
+    // Only the thresholds of U-P-S legs: the models emit no other kind yet.
+    let thresholds = &limits::THRESHOLDS[..limits::UPS_THRESHOLDS];
+    let f64s = thresholds.iter().map(|t| {
         let name = format_ident!("{}", t.name);
         let value = Float::F64.literal(t.f64, false).0;
         let doc = format!(" {} (`hexgen::limits::{}`)", t.doc, t.name);
@@ -22,7 +24,7 @@ pub(super) fn thresholds() -> TokenStream {
             pub const #name: f64 = #value;
         }
     });
-    let f32s = limits::THRESHOLDS.iter().map(|t| {
+    let f32s = thresholds.iter().map(|t| {
         let name = format_ident!("{}_F32", t.name);
         let value = Float::F32.literal(t.f32, false).0;
         let doc = format!(
@@ -128,7 +130,11 @@ pub(super) fn structs<M: Model>() -> TokenStream {
 /// its `Display` (legs counted from 1 there, as in the geometry file; `leg`
 /// itself is 0-based).
 pub(super) fn error() -> TokenStream {
-    let refusals = &limits::REFUSALS;
+    // Only the refusals of U-P-S legs: the models emit no other kind yet.
+    let refusals: Vec<_> = limits::REFUSALS
+        .iter()
+        .filter(|r| limits::ups_refusal(r))
+        .collect();
     let variants = refusals.iter().map(|r| {
         let variant = format_ident!("{}", r.variant);
         let doc = format!(" {}", r.doc);

@@ -54,26 +54,32 @@ impl Compiled {
 /// Both models of one geometry, expanded once and interpreted per call.
 /// Not `Sync`: the interpreter's registers are reused between calls.
 pub struct Interpreted {
-    idm: Compiled,
-    ddm: Compiled,
+    /// The two models, or why the symbolic models cannot describe this
+    /// geometry ([`crate::model::supported`]), which every call answers.
+    models: Result<(Compiled, Compiled), ModelError>,
 }
 
 impl Interpreted {
     /// Expands both models of `geometry` with every simplification rule.
     pub fn new(geometry: Geometry) -> Self {
-        Interpreted {
-            idm: Compiled::new(expand::<Idm>(&geometry, Rules::all())),
-            ddm: Compiled::new(expand::<Ddm>(&geometry, Rules::all())),
-        }
+        let models = crate::model::supported(&geometry).map(|()| {
+            (
+                Compiled::new(expand::<Idm>(&geometry, Rules::all())),
+                Compiled::new(expand::<Ddm>(&geometry, Rules::all())),
+            )
+        });
+        Interpreted { models }
     }
 }
 
 impl Engine for Interpreted {
     fn idm(&self, input: &IdmInput) -> Result<IdmOutput, ModelError> {
-        self.idm.answer::<Idm>(input)
+        let (idm, _) = self.models.as_ref().map_err(Clone::clone)?;
+        idm.answer::<Idm>(input)
     }
 
     fn ddm(&self, input: &DdmInput) -> Result<DdmOutput, ModelError> {
-        self.ddm.answer::<Ddm>(input)
+        let (_, ddm) = self.models.as_ref().map_err(Clone::clone)?;
+        ddm.answer::<Ddm>(input)
     }
 }

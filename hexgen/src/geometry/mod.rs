@@ -11,17 +11,20 @@
 //! in `validate.rs`.
 
 mod error;
+mod kind;
 mod read;
 mod spanned;
 mod validate;
 mod vector;
 
 pub use error::GeometryError;
+pub use kind::{LegKind, Pus, Rus};
 
 use std::path::Path;
 
-/// A validated Gough-Stewart platform (6-UPS). SI units; angles in degrees
-/// only where the field name ends in `_deg`.
+/// A validated hexapod: a Gough-Stewart platform (6-UPS), or one whose legs
+/// are of the other kinds of `legs.md` (RUS, PUS; mixed or not). SI units;
+/// angles in degrees only where the field name ends in `_deg`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Geometry {
     /// The `name` key.
@@ -48,24 +51,38 @@ pub struct Body {
     pub inertia: [[f64; 3]; 3],
 }
 
-/// One U-P-S leg, with every default of the file resolved.
+/// One leg, with every default of the file resolved. The fields are those
+/// of a U-P-S leg (`geometry.md`); a leg of another kind (`legs.md`) has
+/// its own keys in [`Leg::kind`], and the common fields read as that kind's
+/// (each field says how).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Leg {
-    /// `A`: centre of the U joint, in F0.
+    /// `A`: centre of the U joint (UPS), of the motor's axis (RUS), or the
+    /// rail's origin (PUS), in F0.
     pub base: [f64; 3],
     /// `b`: centre of the S joint, in Fp.
     pub platform: [f64; 3],
-    /// `s`: the first U-joint axis, fixed in the base; unit, in F0.
+    /// `s`: the first U-joint axis; unit, in F0. Fixed in the base (UPS),
+    /// the motor's axis `crank_axis` (RUS), the slider's `s_u` (PUS).
     pub u_axis: [f64; 3],
-    /// `u0`: the leg direction at `q1 = q2 = 0`; unit, orthogonal to `s`, in F0.
+    /// `u0`: the leg direction at `q1 = q2 = 0`; unit, orthogonal to `s`,
+    /// in F0 (UPS). PUS: the rod's `n0` at `q2 = q3 = 0`; RUS: the crank's
+    /// `e1` at `q1 = 0`.
     pub zero_direction: [f64; 3],
-    /// Cylinder: leg frame with origin `A`.
+    /// Cylinder: leg frame with origin `A` (UPS; massless for the other
+    /// kinds, whose first body is in [`Leg::kind`]).
     pub cylinder: Body,
-    /// Rod: leg frame with origin `B`.
+    /// Rod: leg frame with origin `B` (UPS), or the rod frame with origin
+    /// `C` (RUS, PUS: `legs.md`).
     pub rod: Body,
+    /// The actuator on the actuated joint (`q3` UPS, `q1` RUS and PUS); a
+    /// RUS leg's `stroke` is its range in radians.
     pub actuator: Actuator,
-    /// Viscous friction on the passive joints `q1`, `q2` (N·m·s/rad).
+    /// Viscous friction on the passive joints: `q1`, `q2` (UPS), `q2`, `q3`
+    /// (RUS, PUS) (N·m·s/rad).
     pub u_joint_viscous: [f64; 2],
+    /// The leg's kind and the keys only that kind has.
+    pub kind: LegKind,
 }
 
 /// The prismatic actuator of a leg.
@@ -102,7 +119,8 @@ impl Geometry {
     /// source in error messages (a file path, or e.g. `"<stdin>"`).
     pub fn from_toml_str(src: &str, origin: &str) -> Result<Geometry, GeometryError> {
         let source = spanned::Source::new(src, origin);
-        let (geometry, places) = read::read(src, &source)?;
+        let (mut geometry, places) = read::read(src, &source)?;
+        validate::branches(&mut geometry, &places, &source)?;
         validate::at_home(&geometry, &places, &source)?;
         Ok(geometry)
     }

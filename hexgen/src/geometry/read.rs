@@ -12,7 +12,7 @@ use toml::de::DeTable;
 use super::spanned::{At, Place, Source, Table};
 use super::validate;
 use super::vector::{cross, normalize};
-use super::{Actuator, Body, Geometry, GeometryError, Home, Leg, Workspace};
+use super::{Actuator, Body, Geometry, GeometryError, Home, Leg, LegKind, Pus, Rus, Workspace};
 
 /// Where the values that [`validate::at_home`] judges were written.
 pub(super) struct Places {
@@ -22,13 +22,60 @@ pub(super) struct Places {
 }
 
 pub(super) struct LegPlaces {
+    /// The `[[legs]]` entry itself.
+    pub entry: Place,
     pub base: Place,
     pub platform: Place,
-    /// The given `u_axis`, or the leg's own line when it is the default.
+    /// The given `u_axis` (a RUS leg's `crank_axis`), or the leg's own line
+    /// when it is the default.
     pub u_axis: Place,
     pub u_axis_given: bool,
-    /// The stroke in effect: the leg's own, or the `[leg.actuator]` default.
+    /// The stroke in effect (a RUS leg's `range_deg`): the leg's own, or
+    /// the `[leg.actuator]` default.
     pub stroke: Place,
+    /// The `rod_length` in effect (RUS, PUS), else the entry.
+    pub rod_length: Place,
+}
+
+/// A kind as the file names it, before its keys are read.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Kind {
+    Ups,
+    Rus,
+    Pus,
+}
+
+impl Kind {
+    const ALL: [Kind; 3] = [Kind::Ups, Kind::Rus, Kind::Pus];
+
+    fn name(self) -> &'static str {
+        match self {
+            Kind::Ups => "UPS",
+            Kind::Rus => "RUS",
+            Kind::Pus => "PUS",
+        }
+    }
+
+    /// The kinds a kind-specific key belongs to (`actuator.stroke` and
+    /// `actuator.range_deg` for the actuator's table).
+    fn owners(key: &str) -> &'static [Kind] {
+        match key {
+            "u_axis" | "actuator.stroke" => &[Kind::Ups, Kind::Pus],
+            "cylinder" => &[Kind::Ups],
+            "crank_axis" | "crank_zero" | "crank_length" | "crank" | "actuator.range_deg" => {
+                &[Kind::Rus]
+            }
+            "slide_axis" | "slider" => &[Kind::Pus],
+            "rod_length" | "branch" => &[Kind::Rus, Kind::Pus],
+            _ => &Kind::ALL,
+        }
+    }
+}
+
+/// `"RUS and PUS"` for a list of kinds.
+fn kind_names(kinds: &[Kind]) -> String {
+    let names: Vec<&str> = kinds.iter().map(|k| k.name()).collect();
+    names.join(" and ")
 }
 
 const TOP_LEVEL: [&str; 7] = [
@@ -40,7 +87,22 @@ const TOP_LEVEL: [&str; 7] = [
     "home",
     "workspace",
 ];
-const LEG_TABLES: [&str; 4] = ["cylinder", "rod", "actuator", "u_joint"];
+const LEG_TABLES: [&str; 6] = ["cylinder", "crank", "slider", "rod", "actuator", "u_joint"];
+/// The keys of `[leg]` that are not tables.
+const LEG_DEFAULT_KEYS: [&str; 3] = ["kind", "rod_length", "crank_length"];
+/// The keys of one `[[legs]]` entry that are not tables.
+const LEG_KEYS: [&str; 10] = [
+    "kind",
+    "base",
+    "platform",
+    "u_axis",
+    "crank_axis",
+    "crank_zero",
+    "slide_axis",
+    "crank_length",
+    "rod_length",
+    "branch",
+];
 const DEFAULT_GRAVITY: [f64; 3] = [0.0, 0.0, -9.81];
 
 /// A body as one table gives it; a missing key may come from a default.
@@ -57,15 +119,23 @@ struct ActuatorRaw {
     viscous: Option<At<f64>>,
     coulomb: Option<At<f64>>,
     stroke: Option<At<[f64; 2]>>,
+    range_deg: Option<At<[f64; 2]>>,
 }
 
 /// The tables a leg may have: `[leg.*]` defaults or one leg's overrides.
 #[derive(Default)]
 struct LegTables {
+    kind: Option<At<Kind>>,
+    rod_length: Option<At<f64>>,
+    crank_length: Option<At<f64>>,
     cylinder: BodyRaw,
+    crank: BodyRaw,
+    slider: BodyRaw,
     rod: BodyRaw,
     actuator: ActuatorRaw,
     u_joint_viscous: Option<At<[f64; 2]>>,
+    /// The kind-specific keys and tables given here ([`Kind::owners`]).
+    kind_keys: Vec<(&'static str, Place)>,
 }
 
 pub(super) fn read(src: &str, source: &Source) -> Result<(Geometry, Places), GeometryError> {
@@ -93,7 +163,9 @@ pub(super) fn read(src: &str, source: &Source) -> Result<(Geometry, Places), Geo
     let platform = platform(&root)?;
     let defaults = match root.table("leg")? {
         Some(table) => {
-            table.allow(&LEG_TABLES)?;
+            let mut known = LEG_DEFAULT_KEYS.to_vec();
+            known.extend(LEG_TABLES);
+            table.allow(&known)?;
             leg_tables(&table)?
         }
         None => LegTables::default(),
@@ -158,6 +230,20 @@ fn legs(root: &Table, defaults: &LegTables) -> Result<([Leg; 6], [LegPlaces; 6])
         leg(e6, defaults)?,
     ];
     let legs = merged.each_ref().map(|(leg, _)| *leg);
+    // A kind-specific default that no leg's kind has is a mistake.
+    for (key, place) in &defaults.kind_keys {
+        let owners = Kind::owners(key);
+        let used = legs.iter().any(|leg| owners.contains(&kind_of(&leg.kind)));
+        if !used {
+            return Err(root.source().refuse(
+                place,
+                format!(
+                    "`{key}` is a key of {} legs, and no leg of this file is one",
+                    kind_names(owners)
+                ),
+            ));
+        }
+    }
     Ok((legs, merged.map(|(_, place)| place)))
 }
 
@@ -190,33 +276,48 @@ fn workspace(root: &Table) -> Result<Workspace, GeometryError> {
 /// One `[[legs]]` entry with the defaults merged in.
 fn leg(entry: &Table, defaults: &LegTables) -> Result<(Leg, LegPlaces), GeometryError> {
     let source = entry.source();
-    let mut known = vec!["base", "platform", "u_axis"];
+    let mut known = LEG_KEYS.to_vec();
     known.extend(LEG_TABLES);
     entry.allow(&known)?;
+    let own = leg_tables(entry)?;
+    let kind = match (&own.kind, &defaults.kind) {
+        (Some(at), _) | (None, Some(at)) => at.value,
+        (None, None) => Kind::Ups,
+    };
+    let name = &entry.place().key;
+    for (key, place) in &own.kind_keys {
+        let owners = Kind::owners(key);
+        if !owners.contains(&kind) {
+            return Err(source.refuse(
+                place,
+                format!(
+                    "`{key}` is a key of {} legs; `{name}` is a {} leg",
+                    kind_names(owners),
+                    kind.name()
+                ),
+            ));
+        }
+    }
     let base = entry.required("base", entry.vector::<3>("base")?)?;
     let platform = entry.required("platform", entry.vector::<3>("platform")?)?;
-    let (u_axis, u_axis_place, u_axis_given) = match entry.direction::<3>("u_axis")? {
-        Some(given) => {
-            let axis =
-                validate::unit_axis(given.value).map_err(|m| source.refuse(&given.place, m))?;
-            (axis, given.place, true)
-        }
-        None => {
-            let place = entry.place_of("u_axis");
-            let axis =
-                validate::default_u_axis(base.value).map_err(|m| source.refuse(&place, m))?;
-            (axis, place, false)
-        }
-    };
-    let own = leg_tables(entry)?;
 
     // A key missing from both the leg and the defaults is reported at the leg.
     let missing = |table: &str, key: &str| {
+        let (path, default) = if table.is_empty() {
+            (key.to_string(), "leg".to_string())
+        } else {
+            (format!("{table}.{key}"), format!("leg.{table}"))
+        };
+        let own = if table.is_empty() {
+            name.clone()
+        } else {
+            format!("{name}.{table}")
+        };
         source.refuse(
-            &entry.place_of(&format!("{table}.{key}")),
+            &entry.place_of(&path),
             format!(
-                "missing key `{key}`: neither `{}.{table}` nor the default `leg.{table}` gives it",
-                entry.place().key
+                "missing key `{key}` of a {} leg: neither `{own}` nor the default `{default}` gives it",
+                kind.name()
             ),
         )
     };
@@ -228,42 +329,161 @@ fn leg(entry: &Table, defaults: &LegTables) -> Result<(Leg, LegPlaces), Geometry
                 .ok_or_else(|| missing(table, "inertia"))?,
         })
     };
-    let cylinder = merged_body("cylinder", &own.cylinder, &defaults.cylinder)?;
     let rod = merged_body("rod", &own.rod, &defaults.rod)?;
     let (mine, theirs) = (&own.actuator, &defaults.actuator);
     let or_zero = |a, b| merge(a, b).unwrap_or(0.0);
-    let stroke = mine
-        .stroke
-        .as_ref()
-        .or(theirs.stroke.as_ref())
-        .ok_or_else(|| missing("actuator", "stroke"))?;
+    let (stroke_key, stroke) = if kind == Kind::Rus {
+        (
+            "range_deg",
+            mine.range_deg.as_ref().or(theirs.range_deg.as_ref()),
+        )
+    } else {
+        ("stroke", mine.stroke.as_ref().or(theirs.stroke.as_ref()))
+    };
+    let stroke = stroke.ok_or_else(|| missing("actuator", stroke_key))?;
     let actuator = Actuator {
         inertia: or_zero(&mine.inertia, &theirs.inertia),
         viscous: or_zero(&mine.viscous, &theirs.viscous),
         coulomb: or_zero(&mine.coulomb, &theirs.coulomb),
-        stroke: stroke.value,
+        stroke: if kind == Kind::Rus {
+            stroke.value.map(f64::to_radians)
+        } else {
+            stroke.value
+        },
     };
     let u_joint_viscous =
         merge(&own.u_joint_viscous, &defaults.u_joint_viscous).unwrap_or([0.0; 2]);
+    let merged_length = |key: &str, mine: &Option<At<f64>>, theirs: &Option<At<f64>>| {
+        mine.as_ref()
+            .or(theirs.as_ref())
+            .cloned()
+            .ok_or_else(|| missing("", key))
+    };
+    let axis = |key: &str| -> Result<Option<At<[f64; 3]>>, GeometryError> {
+        match entry.direction::<3>(key)? {
+            Some(given) => {
+                let value =
+                    validate::unit_axis(given.value).map_err(|m| source.refuse(&given.place, m))?;
+                Ok(Some(At {
+                    value,
+                    place: given.place,
+                }))
+            }
+            None => Ok(None),
+        }
+    };
+    let required_axis = |key: &str| {
+        axis(key)?.ok_or_else(|| {
+            source.refuse(
+                &entry.place_of(key),
+                format!(
+                    "missing key `{key}` in table `{name}` (a {} leg)",
+                    kind.name()
+                ),
+            )
+        })
+    };
+    let branch = match entry.integer("branch")? {
+        Some(at) => match at.value {
+            1 => Some(1.0),
+            -1 => Some(-1.0),
+            other => {
+                return Err(source.refuse(&at.place, format!("`branch` is 1 or -1, not {other}")));
+            }
+        },
+        None => None,
+    };
+    let none = Body {
+        mass: 0.0,
+        com: [0.0; 3],
+        inertia: [[0.0; 3]; 3],
+    };
+
+    let mut places = LegPlaces {
+        entry: entry.place(),
+        base: base.place.clone(),
+        platform: platform.place.clone(),
+        u_axis: entry.place_of("u_axis"),
+        u_axis_given: false,
+        stroke: stroke.place.clone(),
+        rod_length: entry.place(),
+    };
+    let (u_axis, zero, cylinder, leg_kind) = match kind {
+        Kind::Ups => {
+            let u_axis = match axis("u_axis")? {
+                Some(given) => {
+                    (places.u_axis, places.u_axis_given) = (given.place, true);
+                    given.value
+                }
+                None => validate::default_u_axis(base.value)
+                    .map_err(|m| source.refuse(&places.u_axis, m))?,
+            };
+            let cylinder = merged_body("cylinder", &own.cylinder, &defaults.cylinder)?;
+            (u_axis, zero_direction(u_axis), cylinder, LegKind::Ups)
+        }
+        Kind::Rus => {
+            let crank_axis = required_axis("crank_axis")?;
+            let crank_zero = required_axis("crank_zero")?;
+            let crank_zero_value = validate::crank_zero(crank_axis.value, crank_zero.value)
+                .map_err(|m| source.refuse(&crank_zero.place, m))?;
+            (places.u_axis, places.u_axis_given) = (crank_axis.place.clone(), true);
+            let crank_length =
+                merged_length("crank_length", &own.crank_length, &defaults.crank_length)?;
+            let rod_length = merged_length("rod_length", &own.rod_length, &defaults.rod_length)?;
+            places.rod_length = rod_length.place;
+            let rus = Rus {
+                crank_axis: crank_axis.value,
+                crank_zero: crank_zero_value,
+                crank_length: crank_length.value,
+                rod_length: rod_length.value,
+                crank: merged_body("crank", &own.crank, &defaults.crank)?,
+                branch: branch.unwrap_or(0.0),
+            };
+            (crank_axis.value, crank_zero_value, none, LegKind::Rus(rus))
+        }
+        Kind::Pus => {
+            let slide_axis = required_axis("slide_axis")?;
+            let u_axis = match axis("u_axis")? {
+                Some(given) => {
+                    (places.u_axis, places.u_axis_given) = (given.place, true);
+                    given.value
+                }
+                None => validate::default_slider_u_axis(slide_axis.value)
+                    .map_err(|m| source.refuse(&places.u_axis, m))?,
+            };
+            let rod_length = merged_length("rod_length", &own.rod_length, &defaults.rod_length)?;
+            places.rod_length = rod_length.place;
+            let pus = Pus {
+                slide_axis: slide_axis.value,
+                rod_length: rod_length.value,
+                slider: merged_body("slider", &own.slider, &defaults.slider)?,
+                branch: branch.unwrap_or(0.0),
+            };
+            (u_axis, zero_direction(u_axis), none, LegKind::Pus(pus))
+        }
+    };
 
     let leg = Leg {
         base: base.value,
         platform: platform.value,
         u_axis,
-        zero_direction: zero_direction(u_axis),
+        zero_direction: zero,
         cylinder,
         rod,
         actuator,
         u_joint_viscous,
-    };
-    let places = LegPlaces {
-        base: base.place,
-        platform: platform.place,
-        u_axis: u_axis_place,
-        u_axis_given,
-        stroke: stroke.place.clone(),
+        kind: leg_kind,
     };
     Ok((leg, places))
+}
+
+/// The reader's kind of a resolved leg.
+fn kind_of(kind: &LegKind) -> Kind {
+    match kind {
+        LegKind::Ups => Kind::Ups,
+        LegKind::Rus(_) => Kind::Rus,
+        LegKind::Pus(_) => Kind::Pus,
+    }
 }
 
 /// One key merged: the leg's own value, else the default.
@@ -271,29 +491,83 @@ fn merge<T: Copy>(own: &Option<At<T>>, default: &Option<At<T>>) -> Option<T> {
     own.as_ref().or(default.as_ref()).map(|at| at.value)
 }
 
-/// The `cylinder`, `rod`, `actuator` and `u_joint` tables under `table`.
+/// The `kind`, the lengths and the `cylinder`, `crank`, `slider`, `rod`,
+/// `actuator` and `u_joint` tables under `table` (`[leg]` or one leg).
 fn leg_tables(table: &Table) -> Result<LegTables, GeometryError> {
     let source = table.source();
-    let body_at = |key| -> Result<BodyRaw, GeometryError> {
+    let mut kind_keys = Vec::new();
+    let mut body_at = |key: &'static str| -> Result<BodyRaw, GeometryError> {
         match table.table(key)? {
-            Some(t) => body(&t),
+            Some(t) => {
+                kind_keys.push((key, table.place_of(key)));
+                body(&t)
+            }
             None => Ok(BodyRaw::default()),
         }
     };
+    let (cylinder, crank, slider) = (body_at("cylinder")?, body_at("crank")?, body_at("slider")?);
     let mut tables = LegTables {
-        cylinder: body_at("cylinder")?,
+        cylinder,
+        crank,
+        slider,
         rod: body_at("rod")?,
         ..LegTables::default()
     };
+    if let Some(at) = table.string("kind")? {
+        let kind = Kind::ALL
+            .into_iter()
+            .find(|k| k.name() == at.value)
+            .ok_or_else(|| {
+                source.refuse(
+                    &at.place,
+                    format!(
+                        "unknown leg kind `{}`: expected \"UPS\", \"RUS\" or \"PUS\"",
+                        at.value.escape_debug()
+                    ),
+                )
+            })?;
+        tables.kind = Some(At {
+            value: kind,
+            place: at.place,
+        });
+    }
+    for (key, slot) in [
+        ("rod_length", &mut tables.rod_length),
+        ("crank_length", &mut tables.crank_length),
+    ] {
+        *slot = source.check(table.number(key)?, validate::positive_length)?;
+    }
+    for key in ["u_axis", "crank_axis", "crank_zero", "slide_axis", "branch"] {
+        if table.has(key) {
+            kind_keys.push((key, table.place_of(key)));
+        }
+    }
+    for (key, given) in [
+        ("rod_length", &tables.rod_length),
+        ("crank_length", &tables.crank_length),
+    ] {
+        if let Some(at) = given {
+            kind_keys.push((key, at.place.clone()));
+        }
+    }
     if let Some(t) = table.table("actuator")? {
-        t.allow(&["inertia", "viscous", "coulomb", "stroke"])?;
+        t.allow(&["inertia", "viscous", "coulomb", "stroke", "range_deg"])?;
         let number = |key, what| source.check(t.number(key)?, validate::non_negative(what));
         tables.actuator = ActuatorRaw {
             inertia: number("inertia", "actuator inertia")?,
             viscous: number("viscous", "viscous friction")?,
             coulomb: number("coulomb", "Coulomb friction")?,
             stroke: source.check(t.vector("stroke")?, validate::stroke)?,
+            range_deg: source.check(t.vector("range_deg")?, validate::range_deg)?,
         };
+        for (key, given) in [
+            ("actuator.stroke", &tables.actuator.stroke),
+            ("actuator.range_deg", &tables.actuator.range_deg),
+        ] {
+            if let Some(at) = given {
+                kind_keys.push((key, at.place.clone()));
+            }
+        }
     }
     if let Some(t) = table.table("u_joint")? {
         t.allow(&["viscous"])?;
@@ -302,6 +576,7 @@ fn leg_tables(table: &Table) -> Result<LegTables, GeometryError> {
             validate::each_non_negative("viscous friction"),
         )?;
     }
+    tables.kind_keys = kind_keys;
     Ok(tables)
 }
 

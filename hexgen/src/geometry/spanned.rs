@@ -180,6 +180,36 @@ impl<'a, 'i> Table<'a, 'i> {
         }))
     }
 
+    /// A TOML integer (not a float), refused if out of range.
+    pub(super) fn integer(&self, key: &str) -> Result<Option<At<i64>>, GeometryError> {
+        let Some(value) = self.get(key) else {
+            return Ok(None);
+        };
+        let place = self.place_of(key);
+        match value.get_ref() {
+            DeValue::Integer(integer) => {
+                let parsed =
+                    i64::from_str_radix(integer.as_str(), integer.radix()).map_err(|_| {
+                        self.source.refuse(
+                            &place,
+                            format!(
+                                "`{}` is not a valid integer",
+                                printable(&integer.to_string())
+                            ),
+                        )
+                    })?;
+                Ok(Some(At {
+                    value: parsed,
+                    place,
+                }))
+            }
+            other => Err(self.source.refuse(
+                &place,
+                format!("wrong type: expected an integer, found {}", a_type(other)),
+            )),
+        }
+    }
+
     /// An array of exactly `N` numbers, each refused as [`Table::number`] refuses.
     pub(super) fn vector<const N: usize>(
         &self,
@@ -300,6 +330,11 @@ impl<'a, 'i> Table<'a, 'i> {
             })
             .collect::<Result<Vec<_>, _>>()
             .map(Some)
+    }
+
+    /// Whether the table gives `key`.
+    pub(super) fn has(&self, key: &str) -> bool {
+        self.get(key).is_some()
     }
 
     fn get(&self, key: &str) -> Option<&'a Spanned<DeValue<'i>>> {

@@ -64,11 +64,15 @@
 
 use nalgebra::{Matrix3, SymmetricEigen};
 
+use super::kind::{in_turn, joint_and_rod, pus_roots, rus_roots};
 use super::read::Places;
 use super::spanned::Source;
-use super::vector::{cross, norm, normalize, rotate, sub};
-use super::{Geometry, GeometryError};
-use crate::limits::{PLATFORM_MIN_RCOND, U_JOINT_MIN_SINE, platform_radius, platform_rcond};
+use super::vector::{cross, dot, norm, normalize, rotate, sub};
+use super::{Geometry, GeometryError, LegKind};
+use crate::limits::{
+    CRANK_MIN_COSINE, PLATFORM_MIN_RCOND, RAIL_MIN_COSINE, U_JOINT_MIN_SINE, platform_radius,
+    platform_rcond,
+};
 use crate::state::rpy_to_rotation;
 
 /// How far each entry of an inertia tensor may be off, relative to itself:
@@ -202,6 +206,55 @@ pub(super) fn stroke(&[min, max]: &[f64; 2]) -> Result<(), String> {
     }
 }
 
+/// A rod's or a crank's length: `> 0` (m).
+pub(super) fn positive_length(length: &f64) -> Result<(), String> {
+    if *length > 0.0 {
+        Ok(())
+    } else {
+        Err(format!("impossible length {length} m: it must be > 0"))
+    }
+}
+
+/// A RUS leg's `range_deg`: `min < max`, at most one turn wide.
+pub(super) fn range_deg(&[min, max]: &[f64; 2]) -> Result<(), String> {
+    if min < max && max - min <= 360.0 {
+        Ok(())
+    } else {
+        Err(format!(
+            "impossible range [{min}, {max}] deg: it must satisfy min < max <= min + 360"
+        ))
+    }
+}
+
+/// How far from orthogonal to `crank_axis` a unit `crank_zero` may be
+/// (`|e1·s|`) and still be made exactly orthogonal (`legs.md`).
+pub(super) const CRANK_ZERO_TOLERANCE: f64 = 1e-6;
+
+/// `e1` made exactly orthogonal to the unit `s` (its component along `s`
+/// removed, then normalised), refused beyond [`CRANK_ZERO_TOLERANCE`].
+pub(super) fn crank_zero(s: [f64; 3], e1: [f64; 3]) -> Result<[f64; 3], String> {
+    let along = dot(s, e1);
+    if along.abs() > CRANK_ZERO_TOLERANCE {
+        return Err(format!(
+            "crank_zero is not orthogonal to crank_axis: |e1 . s| = {:.3e} > {CRANK_ZERO_TOLERANCE:e}",
+            along.abs()
+        ));
+    }
+    let orthogonal = [0, 1, 2].map(|k| e1[k] - along * s[k]);
+    normalize(orthogonal, 0.0).ok_or_else(|| "crank_zero has no direction".to_string())
+}
+
+/// A PUS leg's default first U-joint axis `normalize(s × ez)`, refused for a
+/// rail within 1e-6 of ±ez (`legs.md`).
+pub(super) fn default_slider_u_axis(slide_axis: [f64; 3]) -> Result<[f64; 3], String> {
+    normalize(cross(slide_axis, [0.0, 0.0, 1.0]), 1e-6).ok_or_else(|| {
+        format!(
+            "missing key `u_axis`: the rail {slide_axis:?} is within 1e-6 of the z axis, \
+             where the default normalize(s x ez) has no direction"
+        )
+    })
+}
+
 /// A given `u_axis`, normalized: any length but zero.
 pub(super) fn unit_axis(axis: [f64; 3]) -> Result<[f64; 3], String> {
     normalize(axis, 0.0).ok_or_else(|| {
@@ -219,6 +272,109 @@ pub(super) fn default_u_axis(base: [f64; 3]) -> Result<[f64; 3], String> {
              where the default normalize(ez x A) has no direction"
         )
     })
+}
+
+/// The home pose's S joint of leg `leg`.
+fn home_tip(geometry: &Geometry, leg: usize) -> ([f64; 3], [f64; 3]) {
+    let home = &geometry.home;
+    let rotation = rpy_to_rotation(home.rpy_deg.map(f64::to_radians));
+    let r = rotate(&rotation, geometry.legs[leg].platform);
+    (r, [0, 1, 2].map(|k| home.position[k] + r[k]))
+}
+
+/// Each RUS and PUS leg's branch `σ` (`legs.md`): the file's, whose root
+/// must lie in the stroke (range) at home, or the one root that does. A
+/// home pose the rod cannot reach, or where both roots or neither lie
+/// inside (no `branch` given), is refused.
+pub(super) fn branches(
+    geometry: &mut Geometry,
+    places: &Places,
+    source: &Source,
+) -> Result<(), GeometryError> {
+    for i in 0..6 {
+        let (_, tip) = home_tip(geometry, i);
+        let leg = &mut geometry.legs[i];
+        let place = &places.legs[i];
+        let [min, max] = leg.actuator.stroke;
+        let (roots, branch, unit) = match &mut leg.kind {
+            LegKind::Ups => continue,
+            LegKind::Rus(rus) => (
+                rus_roots(leg.base, rus, tip).map(|q| q.map(|q| in_turn(q, min))),
+                &mut rus.branch,
+                "deg",
+            ),
+            LegKind::Pus(pus) => (pus_roots(leg.base, pus, tip), &mut pus.branch, "m"),
+        };
+        let Some(roots) = roots else {
+            return Err(source.refuse(
+                &place.rod_length,
+                format!(
+                    "home pose out of reach: no position of leg {}'s actuator puts its rod's end \
+                     at the S joint (the leg's closure has no root)",
+                    i + 1
+                ),
+            ));
+        };
+        let shown = |q: f64| {
+            if unit == "deg" {
+                format!("{:.6} deg", q.to_degrees())
+            } else {
+                format!("{q:.6} m")
+            }
+        };
+        let bounds = if unit == "deg" {
+            format!("[{}, {}] deg", min.to_degrees(), max.to_degrees())
+        } else {
+            format!("[{min}, {max}] m")
+        };
+        let inside = roots.map(|q| !below(q, min) && !below(max, q));
+        let outside = |which: &str| {
+            source.refuse(
+                &place.stroke,
+                format!(
+                    "home pose outside the stroke: leg {}'s {which} q1 = {} at home, outside {bounds}",
+                    i + 1,
+                    roots
+                        .iter()
+                        .map(|&q| shown(q))
+                        .collect::<Vec<_>>()
+                        .join(" or ")
+                ),
+            )
+        };
+        *branch = match (*branch, inside) {
+            (b, _) if b != 0.0 => {
+                if !inside[usize::from(b < 0.0)] {
+                    let root = roots[usize::from(b < 0.0)];
+                    return Err(source.refuse(
+                        &place.stroke,
+                        format!(
+                            "home pose outside the stroke: leg {}'s branch {b} puts q1 at {} at home, outside {bounds}",
+                            i + 1,
+                            shown(root)
+                        ),
+                    ));
+                }
+                b
+            }
+            (_, [true, false]) => 1.0,
+            (_, [false, true]) => -1.0,
+            (_, [true, true]) => {
+                return Err(source.refuse(
+                    &place.entry,
+                    format!(
+                        "ambiguous branch: both roots of leg {}'s closure, q1 = {} (branch 1) and {} \
+                         (branch -1), lie inside {bounds} at home; give `branch = 1` or `branch = -1`",
+                        i + 1,
+                        shown(roots[0]),
+                        shown(roots[1])
+                    ),
+                ));
+            }
+            (_, [false, false]) => return Err(outside("roots")),
+        };
+    }
+    Ok(())
 }
 
 /// The whole-robot rules: distinct anchors, and at home every leg in stroke
@@ -253,7 +409,9 @@ pub(super) fn at_home(
                 ),
             ] {
                 let distance = norm(sub(mine, theirs));
-                if distance <= ANCHOR_TOLERANCE * spread {
+                let slider = |kind: &LegKind| matches!(kind, LegKind::Pus(_));
+                let shared_rail = what == "base" && (slider(&leg.kind) || slider(&other.kind));
+                if distance <= ANCHOR_TOLERANCE * spread && !shared_rail {
                     return Err(source.refuse(
                         at,
                         format!(
@@ -273,6 +431,62 @@ pub(super) fn at_home(
     let rotation = rpy_to_rotation(home.rpy_deg.map(f64::to_radians));
     let mut columns = [[0.0; 6]; 6];
     for ((i, (leg, place)), column) in legs.zip(columns.iter_mut()) {
+        if !matches!(leg.kind, LegKind::Ups) {
+            let (r, tip) = home_tip(geometry, i);
+            let (q1, transmission) = match &leg.kind {
+                LegKind::Rus(rus) => {
+                    let roots = rus_roots(leg.base, rus, tip).unwrap_or([f64::NAN; 2]);
+                    (roots[usize::from(rus.branch < 0.0)], rus.crank_axis)
+                }
+                LegKind::Pus(pus) => {
+                    let roots = pus_roots(leg.base, pus, tip).unwrap_or([f64::NAN; 2]);
+                    (roots[usize::from(pus.branch < 0.0)], pus.slide_axis)
+                }
+                LegKind::Ups => unreachable!("a U-P-S leg takes the other path"),
+            };
+            let (_, n) = joint_and_rod(leg.base, &leg.kind, q1, tip);
+            let sine = norm(cross(leg.u_axis, n));
+            if below(sine, U_JOINT_MIN_SINE) {
+                return Err(source.refuse(
+                    &place.u_axis,
+                    format!(
+                        "the rod of leg {} is parallel to its U joint's first axis at home: \
+                         |s x n| = {sine:.3e} < {U_JOINT_MIN_SINE:e}, the U joint is singular",
+                        i + 1
+                    ),
+                ));
+            }
+            let (cosine, limit, what) = match &leg.kind {
+                LegKind::Rus(rus) => {
+                    let e2 = cross(rus.crank_axis, rus.crank_zero);
+                    let (c, s) = (q1.cos(), q1.sin());
+                    let t = [0, 1, 2].map(|k| c * e2[k] - s * rus.crank_zero[k]);
+                    (
+                        dot(n, t).abs(),
+                        CRANK_MIN_COSINE,
+                        "lies in the plane of its crank and motor axis (|n . (s x e_c)|",
+                    )
+                }
+                _ => (
+                    dot(n, transmission).abs(),
+                    RAIL_MIN_COSINE,
+                    "is orthogonal to its rail (|n . s|",
+                ),
+            };
+            if below(cosine, limit) {
+                return Err(source.refuse(
+                    &place.entry,
+                    format!(
+                        "leg {} is singular at home: its rod {what} = {cosine:.3e} < {limit:e}): \
+                         the actuator cannot push the rod",
+                        i + 1
+                    ),
+                ));
+            }
+            let moment = cross(r, n);
+            *column = [n[0], n[1], n[2], moment[0], moment[1], moment[2]];
+            continue;
+        }
         let r = rotate(&rotation, leg.platform);
         let l = sub(
             [

@@ -16,8 +16,8 @@ pub use ups::Ups;
 
 use super::Scalar;
 use super::vector::Vec3;
-use crate::geometry;
-use crate::limits::Check;
+use crate::geometry::{self, Geometry, LegKind};
+use crate::limits::{Check, ModelError};
 
 /// The actuator's force from the leg's force on the platform along its
 /// line: `τ = offset + gain · along` (no gain: 1).
@@ -119,8 +119,32 @@ pub enum LegConstants {
 }
 
 impl LegConstants {
+    /// The constants of `leg`, which must be of a kind the models know
+    /// ([`supported`], which every way into the models checks first).
     pub fn new(leg: &geometry::Leg) -> Self {
+        debug_assert!(
+            matches!(leg.kind, LegKind::Ups),
+            "the models know no {} leg: `supported` refuses it first",
+            leg.kind.name()
+        );
         LegConstants::Ups(Ups::new(leg))
+    }
+}
+
+/// Whether the symbolic models know every leg of `geometry`: they know
+/// U-P-S legs only so far, and refuse the first leg of another kind
+/// (`legs.md`) rather than give it a U-P-S leg's numbers.
+pub fn supported(geometry: &Geometry) -> Result<(), ModelError> {
+    match geometry
+        .legs
+        .iter()
+        .position(|leg| !matches!(leg.kind, LegKind::Ups))
+    {
+        Some(leg) => Err(ModelError::LegKindNotSupported {
+            leg,
+            kind: geometry.legs[leg].kind.name(),
+        }),
+        None => Ok(()),
     }
 }
 
