@@ -1,6 +1,7 @@
 //! Every engine available to the physics checks, built for one geometry.
 
 use hexgen::expand::Interpreted;
+use hexgen::geometry::LegKind;
 use hexgen::reference::Reference;
 use hexgen::{Engine, Geometry};
 
@@ -15,7 +16,24 @@ use crate::{EXAMPLES, example};
 /// compiled module. For an example of [`EXAMPLES`] (or the example with
 /// massless legs) there must be one: that is asserted, so that no check
 /// on the examples silently runs without the generated code.
+///
+/// A geometry with a leg of another kind than U-P-S (`legs.md`) gets the
+/// engines that compute it: the reference, and the symbolic interpreter
+/// once the symbolic models know every leg ([`hexgen::model::supported`]).
 pub fn all(geometry: &Geometry) -> Vec<(&'static str, Box<dyn Engine>)> {
+    let ups = geometry
+        .legs
+        .iter()
+        .all(|leg| matches!(leg.kind, LegKind::Ups));
+    if !ups {
+        let mut engines: Vec<(&'static str, Box<dyn Engine>)> =
+            vec![("reference", Box::new(Reference::new(geometry.clone())))];
+        if hexgen::model::supported(geometry).is_ok() {
+            engines.push(("symbolic", Box::new(Interpreted::new(geometry.clone()))));
+        }
+        engines.extend(crate::generated::engines(geometry));
+        return engines;
+    }
     let mut engines: Vec<(&'static str, Box<dyn Engine>)> = vec![
         (
             "second formulation",

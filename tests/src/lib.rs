@@ -19,6 +19,11 @@ use serde::de::DeserializeOwned;
 /// The example geometries bundled with the project.
 pub const EXAMPLES: [&str; 2] = ["sample", "asymmetric"];
 
+/// The example geometries of the other leg kinds (`legs.md`): six RUS legs,
+/// six PUS legs. Not (yet) among [`EXAMPLES`]: only the reference computes
+/// them so far ([`engines::all`] gives the engines that do).
+pub const LEG_KIND_EXAMPLES: [&str; 2] = ["rotary", "hexaglide"];
+
 /// The workspace root (the parent of this crate's manifest directory).
 pub fn workspace_root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")

@@ -131,6 +131,9 @@ impl Measures {
                 Check::Stroke { leg, .. } => measures.leg_lengths[leg] = x,
                 Check::UJoint { leg } => measures.u_joint_sines[leg] = x,
                 Check::Platform | Check::MassMatrix => measures.conditioning = x,
+                Check::Reach { .. } | Check::Rail { .. } | Check::Crank { .. } => {
+                    panic!("the sample's legs are U-P-S legs: {check:?}")
+                }
             }
         }
         measures

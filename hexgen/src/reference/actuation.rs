@@ -9,24 +9,35 @@
 
 use nalgebra::{Matrix3, Vector3, Vector6};
 
-use crate::geometry::Leg;
+use super::chain::ChainPose;
+use crate::geometry::{Leg, LegKind};
+use crate::limits::Check;
 
 /// One leg at one pose, as the forward kinematics sees it.
 pub(super) enum Actuation {
     /// A U-P-S leg: `q = |p + R b − A|`, the length.
     Ups(Ups),
+    /// A RUS or PUS leg: `q = q1`, the crank angle or the slider position
+    /// that closes the leg on its branch (`legs.md`).
+    Chain(Box<ChainPose<f64>>),
 }
 
 impl Actuation {
     /// `leg` when the platform is at `(position, rotation)`.
     pub fn new(leg: &Leg, position: &Vector3<f64>, rotation: &Matrix3<f64>) -> Self {
-        Actuation::Ups(Ups::new(leg, position, rotation))
+        match leg.kind {
+            LegKind::Ups => Actuation::Ups(Ups::new(leg, position, rotation)),
+            LegKind::Rus(_) | LegKind::Pus(_) => {
+                Actuation::Chain(Box::new(ChainPose::new(leg, position, rotation)))
+            }
+        }
     }
 
     /// `q_i(X)`.
     pub fn coordinate(&self) -> f64 {
         match self {
             Actuation::Ups(ups) => ups.length,
+            Actuation::Chain(chain) => chain.q.x,
         }
     }
 
@@ -34,6 +45,33 @@ impl Actuation {
     pub fn row(&self) -> Vector6<f64> {
         match self {
             Actuation::Ups(ups) => ups.row(),
+            // q̇1 = (J⁻¹ v_B)_1 with v_B = v + ω × r.
+            Actuation::Chain(chain) => {
+                let row = chain.inverse_jacobian().row(0).transpose();
+                let moment = chain.r.cross(&row);
+                Vector6::new(row.x, row.y, row.z, moment.x, moment.y, moment.z)
+            }
+        }
+    }
+
+    /// `[line; r × line]`: the leg's column of the platform's 6x6 whose
+    /// conditioning the IDM measures (`u`, or the rod's `n`, `legs.md`).
+    pub fn line(&self) -> Vector6<f64> {
+        match self {
+            Actuation::Ups(ups) => ups.row(),
+            Actuation::Chain(chain) => {
+                let (n, moment) = (chain.n, chain.r.cross(&chain.n));
+                Vector6::new(n.x, n.y, n.z, moment.x, moment.y, moment.z)
+            }
+        }
+    }
+
+    /// The leg's own singularity check (rail or crank) and its measure, if
+    /// it has one.
+    pub fn singularity(&self, leg: usize) -> Option<(Check, f64)> {
+        match self {
+            Actuation::Ups(_) => None,
+            Actuation::Chain(chain) => Some(chain.singularity(leg)),
         }
     }
 
@@ -41,6 +79,13 @@ impl Actuation {
     pub fn drift(&self, velocity: &Vector3<f64>, angular_velocity: &Vector3<f64>) -> f64 {
         match self {
             Actuation::Ups(ups) => ups.drift(velocity, angular_velocity),
+            Actuation::Chain(chain) => {
+                let omega = angular_velocity;
+                let qd = chain.rates(&(velocity + omega.cross(&chain.r)));
+                chain
+                    .accelerations(&qd, &omega.cross(&omega.cross(&chain.r)))
+                    .x
+            }
         }
     }
 }

@@ -2,7 +2,6 @@
 
 use nalgebra::{Cholesky, Matrix3, Matrix3x6, Matrix6, U6, Vector3, Vector6};
 
-use super::leg::{self, LegRates};
 use super::platform::PlacedPlatform;
 use super::{Pose, Real, lift, lift3, lower3};
 use crate::geometry::Geometry;
@@ -32,30 +31,16 @@ pub(super) fn ddm<T: Real>(
     let platform = PlacedPlatform::new(&geometry.platform, &pose.rotation);
     let MassMatrix { mass, legs } = mass_matrix(geometry, &platform, pose);
     let mut rhs = -platform.wrench(&omega, &zero, &zero, &gravity);
-    let rates: [LegRates<T>; 6] =
-        std::array::from_fn(|i| LegRates::new(&pose.legs[i], &velocity, &omega));
     for (i, (leg, leg_pose)) in geometry.legs.iter().zip(&pose.legs).enumerate() {
-        let leg_rates = &rates[i];
-        let qdd0 = leg::joint_accelerations(leg_pose, leg_rates, &omega, &zero, &zero);
-        let h = leg::joint_forces(leg, leg_pose, leg_rates, &zero, &gravity);
-        let (a, k) = &legs[i];
-        let (u, r) = (&leg_pose.u, &leg_pose.r);
-        let moment = r.cross(u);
-        let axial = Vector6::new(u.x, u.y, u.z, moment.x, moment.y, moment.z);
-        rhs += axial * lift::<T>(input.forces[i]) - k.transpose() * (a * qdd0 + h);
+        let tau = lift::<T>(input.forces[i]);
+        rhs += leg_pose.drive(leg, &legs[i], &velocity, &omega, &gravity, tau);
     }
 
     let accel = solve(mass, &rhs)?;
     let acceleration = Vector3::new(accel[0], accel[1], accel[2]);
     let alpha = Vector3::new(accel[3], accel[4], accel[5]);
     let joint_accelerations = std::array::from_fn(|i| {
-        lower3(&leg::joint_accelerations(
-            &pose.legs[i],
-            &rates[i],
-            &omega,
-            &acceleration,
-            &alpha,
-        ))
+        lower3(&pose.legs[i].joint_accelerations(&velocity, &omega, &acceleration, &alpha))
     });
     Ok(DdmOutput {
         accel: PlatformAcceleration {
@@ -82,8 +67,7 @@ pub(super) fn mass_matrix<T: Real>(
     let mut mass = platform.mass_matrix();
     let legs = std::array::from_fn(|i| {
         let (leg, leg_pose) = (&geometry.legs[i], &pose.legs[i]);
-        let a = leg::mass_matrix(leg, leg_pose);
-        let k = leg_pose.inverse_jacobian() * leg_pose.platform_jacobian();
+        let (a, k) = leg_pose.inertia(leg);
         mass += k.transpose() * a * k;
         (a, k)
     });

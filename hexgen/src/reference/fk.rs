@@ -7,8 +7,10 @@
 //! orthonormal again. It stops when every leg is within
 //! [`limits::fk_tolerance`] of its measurement, and gives up after
 //! [`limits::FK_MAX_ITERATIONS`] steps. Each `J` it uses is checked for a
-//! singularity with the IDM's own measure (`J` is the transpose of the IDM's
-//! matrix), so an answer is one the IDM accepts. Full Newton steps, no step
+//! singularity with the IDM's own measure (the legs' lines, which are
+//! `J`'s rows for U-P-S legs: the transpose of the IDM's matrix), and each
+//! RUS or PUS leg for its own (rail or crank), so an answer is one the IDM
+//! accepts. Full Newton steps, no step
 //! control: the basin study in `docs/fk.md` says why, and which assembly the
 //! answer is.
 //!
@@ -18,7 +20,7 @@
 use nalgebra::{Matrix3, Matrix6, Rotation3, Vector3, Vector6};
 
 use super::actuation::Actuation;
-use crate::geometry::Geometry;
+use crate::geometry::{Geometry, LegKind};
 use crate::limits::{self, Check, Coordinate, ModelError};
 use crate::state::{FkInput, FkOutput, PlatformAcceleration, Pose, Twist, rpy_to_rotation};
 
@@ -47,10 +49,14 @@ pub(super) fn fk(geometry: &Geometry, input: &FkInput) -> Result<FkOutput, Model
         .zip(&input.actuator_positions)
         .enumerate()
         .map(|(leg, (spec, &q))| {
+            let coordinate = match spec.kind {
+                LegKind::Rus(_) => Coordinate::Angle,
+                LegKind::Ups | LegKind::Pus(_) => Coordinate::Length,
+            };
             let stroke = Check::Stroke {
                 leg,
                 stroke: spec.actuator.stroke,
-                coordinate: Coordinate::Length,
+                coordinate,
             };
             (stroke, q)
         })
@@ -146,9 +152,14 @@ fn search(geometry: &Geometry, measured: &[f64; 6], guess: &Pose) -> Result<Answ
                 residual,
             });
         }
+        // A RUS or PUS leg at its own singularity cannot drive the search.
+        let singular_legs: Vec<(Check, f64)> =
+            (0..6).filter_map(|i| legs[i].singularity(i)).collect();
+        limits::verdict(&singular_legs)?;
         let rows = legs.each_ref().map(|leg| leg.row());
+        let lines = legs.each_ref().map(|leg| leg.line());
         let rcond =
-            limits::platform_rcond(&rows.map(Into::into), limits::platform_radius(geometry));
+            limits::platform_rcond(&lines.map(Into::into), limits::platform_radius(geometry));
         let regular = rcond >= limits::PLATFORM_MIN_RCOND; // false for a NaN too
         let singular = ModelError::FkSingular {
             iteration: iterations,

@@ -2,7 +2,7 @@
 
 use nalgebra::{Matrix6, Vector3, Vector6};
 
-use super::leg::{self, LegPose, LegRates};
+use super::placed::Placed;
 use super::platform::PlacedPlatform;
 use super::{Pose, Real, lift, lift3, lower, lower3};
 use crate::geometry::Geometry;
@@ -29,12 +29,14 @@ pub(super) fn platform_rcond<T: Real>(matrix: &Matrix6<T>) -> T {
     }
 }
 
-/// The 6x6 matrix whose column i is `[u_i; (r_i × u_i) / ρ]`: the wrench
-/// about `p` of a unit axial force in leg i, its moment rows over the
-/// platform radius `ρ` (`radius`), whose conditioning [`platform_rcond`]
-/// measures (scale-free, like the answer of the system solved with it).
-pub(super) fn axial_wrenches<T: Real>(legs: &[LegPose<T>; 6], radius: T) -> Matrix6<T> {
-    let columns: [Vector6<T>; 6] = std::array::from_fn(|i| wrench_about_p(&legs[i].r, &legs[i].u));
+/// The 6x6 matrix whose column i is `[u_i; (r_i × u_i) / ρ]` (`n_i` for
+/// `u_i` for a RUS or PUS leg, `legs.md`): the wrench about `p` of a unit
+/// force along leg i's line, its moment rows over the platform radius `ρ`
+/// (`radius`), whose conditioning [`platform_rcond`] measures (scale-free,
+/// like the answer of the system solved with it).
+pub(super) fn axial_wrenches<T: Real>(legs: &[Placed<T>; 6], radius: T) -> Matrix6<T> {
+    let columns: [Vector6<T>; 6] =
+        std::array::from_fn(|i| wrench_about_p(legs[i].r(), legs[i].line()));
     Matrix6::from_fn(|row, col| {
         let x = columns[col][row];
         if row < 3 { x } else { x / radius }
@@ -66,23 +68,17 @@ pub(super) fn idm<T: Real>(
         joint_accelerations: [[0.0; 3]; 6],
         spherical_forces: [[0.0; 3]; 6],
     };
-    let mut joint_forces = [Vector3::zeros(); 6];
+    let mut actuation = [(T::zero(), None); 6];
     let mut normal_forces = [Vector3::zeros(); 6];
     let mut normal_wrench = Vector6::zeros();
     for (i, (leg, leg_pose)) in geometry.legs.iter().zip(&pose.legs).enumerate() {
-        let rates = LegRates::new(leg_pose, &velocity, &omega);
-        let qdd = leg::joint_accelerations(leg_pose, &rates, &omega, &acceleration, &alpha);
-        let h = leg::joint_forces(leg, leg_pose, &rates, &qdd, &gravity);
-        // Γ1 = Γ2 = 0 (passive U joint) with Γ = H + J_iᵀ f_i fixes the
-        // components of f_i along w and y.
-        let f_w = -h.x / (leg_pose.length * leg_pose.sine);
-        let f_y = h.y / leg_pose.length;
-        normal_forces[i] = leg_pose.w * f_w + leg_pose.y * f_y;
-        normal_wrench += wrench_about_p(&leg_pose.r, &normal_forces[i]);
-        joint_forces[i] = h;
-        output.joint_positions[i] = lower3(&leg_pose.q);
-        output.joint_velocities[i] = lower3(&rates.qd);
-        output.joint_accelerations[i] = lower3(&qdd);
+        let terms = leg_pose.idm(leg, &velocity, &omega, &acceleration, &alpha, &gravity);
+        normal_forces[i] = terms.normal;
+        normal_wrench += wrench_about_p(leg_pose.r(), &normal_forces[i]);
+        actuation[i] = (terms.offset, terms.gain);
+        output.joint_positions[i] = lower3(&terms.q);
+        output.joint_velocities[i] = lower3(&terms.qd);
+        output.joint_accelerations[i] = lower3(&terms.qdd);
     }
 
     // Σ_i f_i balances the platform's wrench: solve for the axial parts f_u,i.
@@ -95,8 +91,12 @@ pub(super) fn idm<T: Real>(
         .ok_or(ModelError::PlatformSingular { rcond })?;
 
     for (i, leg_pose) in pose.legs.iter().enumerate() {
-        output.forces[i] = lower(joint_forces[i].z + axial[i]);
-        output.spherical_forces[i] = lower3(&(normal_forces[i] + leg_pose.u * axial[i]));
+        let force = match actuation[i] {
+            (offset, None) => offset + axial[i],
+            (offset, Some(gain)) => offset + gain * axial[i],
+        };
+        output.forces[i] = lower(force);
+        output.spherical_forces[i] = lower3(&(normal_forces[i] + leg_pose.line() * axial[i]));
     }
     Ok(output)
 }

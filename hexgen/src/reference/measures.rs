@@ -3,7 +3,7 @@
 
 use nalgebra::Matrix3;
 
-use super::leg::LegPose;
+use super::placed::Placed;
 use super::platform::PlacedPlatform;
 use super::{Pose, Reference, ddm, idm, lift, lift3, lower};
 use crate::limits;
@@ -13,7 +13,9 @@ use crate::limits;
 /// be: a U joint exactly singular leaves its frame undefined).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Measures {
-    /// Each leg's length `|p + R b − A|` (m), against its stroke.
+    /// Each leg's actuated coordinate, against its stroke: a U-P-S leg's
+    /// length `|p + R b − A|` (m), a RUS leg's crank angle (rad), a PUS
+    /// leg's slider position (m).
     pub lengths: [f64; 6],
     /// Each leg's `|s × u|`, against [`U_JOINT_MIN_SINE`](crate::limits::U_JOINT_MIN_SINE).
     pub sines: [f64; 6],
@@ -33,11 +35,12 @@ impl Reference {
         let geometry = self.geometry();
         let p = lift3::<f64>(position);
         let r = Matrix3::from_fn(|i, j| lift(rotation[i][j]));
-        let legs: [LegPose; 6] = std::array::from_fn(|i| LegPose::new(&geometry.legs[i], &p, &r));
+        let legs: [Placed<f64>; 6] =
+            std::array::from_fn(|i| Placed::new(&geometry.legs[i], &p, &r));
         let radius = limits::platform_radius(geometry);
         let rcond = lower(idm::platform_rcond(&idm::axial_wrenches(&legs, radius)));
-        let lengths = std::array::from_fn(|i| legs[i].length);
-        let sines = std::array::from_fn(|i| legs[i].sine);
+        let lengths = std::array::from_fn(|i| legs[i].coordinate());
+        let sines = std::array::from_fn(|i| legs[i].sine());
         let pose = Pose { rotation: r, legs };
         let platform = PlacedPlatform::new(&geometry.platform, &pose.rotation);
         let mass = ddm::mass_matrix(geometry, &platform, &pose).mass;

@@ -32,11 +32,13 @@
 //! that counts its operations.
 
 mod actuation;
+mod chain;
 mod ddm;
 mod fk;
 mod idm;
 mod leg;
 mod measures;
+mod placed;
 mod platform;
 
 #[cfg(test)]
@@ -46,13 +48,13 @@ use nalgebra::{Matrix3, RealField, Vector3};
 
 use crate::engine::Engine;
 use crate::geometry::Geometry;
-use crate::limits::{self, Check, Coordinate, ModelError};
+use crate::limits::{self, ModelError};
 use crate::state::{
     self, DdmInput, DdmOutput, FkInput, FkOutput, IdmInput, IdmOutput, PlatformState,
 };
 
-use leg::LegPose;
 pub use measures::Measures;
+use placed::Placed;
 
 /// The scalars the reference computes over: f64, or any real field that
 /// nalgebra's factorizations accept.
@@ -98,24 +100,19 @@ impl Reference {
 
     /// The six legs at the pose of `state`, after the checks that
     /// [`ModelError`] lists before the model's own: the rotation, then the
-    /// legs' (every stroke, then each U joint), in [`limits::verdict`]'s
-    /// order. (The inputs' finiteness is checked by the caller, which knows
+    /// legs' (every reach, every stroke, then each leg's U joint and
+    /// rail or crank), in [`limits::verdict`]'s order. (The inputs' finiteness is checked by the caller, which knows
     /// every key.)
     fn legs<T: Real>(&self, state: &PlatformState) -> Result<Pose<T>, ModelError> {
         limits::check_rotation(&state.rotation)?;
         let position = lift3(state.position);
         let rotation = Matrix3::from_fn(|i, j| lift(state.rotation[i][j]));
-        let legs: [LegPose<T>; 6] =
-            std::array::from_fn(|i| LegPose::new(&self.geometry.legs[i], &position, &rotation));
-        let mut checks = Vec::with_capacity(12);
+        let legs: [Placed<T>; 6] =
+            std::array::from_fn(|i| Placed::new(&self.geometry.legs[i], &position, &rotation));
+        let mut checks = Vec::with_capacity(24);
         for (index, (leg, pose)) in self.geometry.legs.iter().zip(&legs).enumerate() {
-            let stroke = Check::Stroke {
-                leg: index,
-                stroke: leg.actuator.stroke,
-                coordinate: Coordinate::Length,
-            };
-            checks.push((stroke, lower(pose.length)));
-            checks.push((Check::UJoint { leg: index }, lower(pose.sine)));
+            let measured = pose.checks(index, leg);
+            checks.extend(measured.into_iter().map(|(check, x)| (check, lower(x))));
         }
         limits::verdict(&checks)?;
         Ok(Pose { rotation, legs })
@@ -143,7 +140,7 @@ impl Reference {
 /// The platform's rotation and its six legs at one checked pose.
 struct Pose<T> {
     rotation: Matrix3<T>,
-    legs: [LegPose<T>; 6],
+    legs: [Placed<T>; 6],
 }
 
 impl Engine for Reference {
