@@ -1,21 +1,24 @@
 //! The robot's mechanical energy, from the platform's pose and twist only.
 //!
 //! Written afresh with nalgebra (not with the second formulation's code):
-//! the legs' rates by geometry.md and method.md's first-order kinematics.
+//! the legs' rates by geometry.md and method.md's first-order kinematics,
+//! a RUS or PUS leg's by [`super::chain`].
 
 use hexgen::Geometry;
-use hexgen::geometry::Body;
+use hexgen::geometry::{Body, LegKind};
 use hexgen::state::PlatformState;
 use nalgebra::{Matrix3, Vector3};
 
 /// Kinetic plus potential energy, and the leg joint rates they imply.
 #[derive(Clone, Copy, Debug)]
 pub struct Energy {
-    /// Every body's `½ m v_G² + ½ ωᵀ I ω`, plus each rotor's `½ ia q̇3²`.
+    /// Every body's `½ m v_G² + ½ ωᵀ I ω`, plus each rotor's `½ ia q̇a²`
+    /// (`q̇a` the actuated rate).
     pub kinetic: f64,
     /// Every body's `−m g · G`.
     pub potential: f64,
-    /// Per leg `[q̇1, q̇2, q̇3]`.
+    /// Per leg `[q̇1, q̇2, q̇3]` (the actuated one `q̇3` for a U-P-S leg,
+    /// `q̇1` for a RUS or PUS leg).
     pub rates: [[f64; 3]; 6],
 }
 
@@ -57,6 +60,19 @@ pub fn energy(geometry: &Geometry, state: &PlatformState) -> Energy {
     let (mut kinetic, mut potential) = body(&geometry.platform, &g, p, v, &rot, omega);
     let mut rates = [[0.0; 3]; 6];
     for (leg, rate) in geometry.legs.iter().zip(&mut rates) {
+        if !matches!(leg.kind, LegKind::Ups) {
+            let r = rot * Vector3::from(leg.platform);
+            let chain = super::chain::motion(leg, &(p + r), &(v + omega.cross(&r)));
+            for m in &chain.bodies {
+                let (k, u) = body(&m.body, &g, m.origin, m.origin_velocity, &m.frame, m.omega);
+                kinetic += k;
+                potential += u;
+            }
+            let qd1 = chain.rates[0];
+            kinetic += 0.5 * leg.actuator.inertia * qd1 * qd1;
+            *rate = chain.rates;
+            continue;
+        }
         let a = Vector3::from(leg.base);
         let s = Vector3::from(leg.u_axis);
         let r = rot * Vector3::from(leg.platform);

@@ -3,11 +3,13 @@
 //! second formulation), and returns the worst deviation it measured.
 
 pub mod agreement;
+pub mod chain;
 pub mod energy;
 pub mod golden;
 pub mod power;
 pub mod round_trip;
 pub mod statics;
+pub mod virtual_work;
 
 use std::fmt;
 

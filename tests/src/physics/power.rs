@@ -1,6 +1,7 @@
 //! Power balance along a trajectory: what the actuators put in is what the
 //! bodies store plus what friction burns.
 
+use hexgen::geometry::LegKind;
 use hexgen::{Engine, Geometry};
 
 use super::Worst;
@@ -19,7 +20,8 @@ use crate::trajectory::{Trajectory, derivative};
 pub const STEP: f64 = 5e-3;
 
 /// At `samples` instants over `duration` seconds of the trajectory:
-/// `Σ tau_i q̇3_i = dE/dt + Σ (fv q̇3² + fs |q̇3| + f1 q̇1² + f2 q̇2²)`, with
+/// `Σ tau_i q̇3_i = dE/dt + Σ (fv q̇3² + fs |q̇3| + f1 q̇1² + f2 q̇2²)` (for a
+/// RUS or PUS leg the actuated `q̇1` in place of `q̇3`, `q̇2`, `q̇3` of `q̇1`, `q̇2`), with
 /// `E` from [`energy`] (positions and velocities only) and `tau` from the
 /// engine's IDM. Each instant's residual is relative to its gross actuator
 /// power `Σ |tau_i q̇3_i|`.
@@ -45,7 +47,11 @@ pub fn balance(
         let mut gross = 0.0;
         let mut friction = 0.0;
         for ((tau, rate), leg) in out.forces.iter().zip(&now.rates).zip(&geometry.legs) {
-            let [q1, q2, q3] = *rate;
+            // `q3` the actuated rate, `q1`, `q2` the U joint's, whatever the kind.
+            let [q1, q2, q3] = match leg.kind {
+                LegKind::Ups => *rate,
+                LegKind::Rus(_) | LegKind::Pus(_) => [rate[1], rate[2], rate[0]],
+            };
             actuators += tau * q3;
             gross += (tau * q3).abs();
             let act = &leg.actuator;

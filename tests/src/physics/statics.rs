@@ -2,13 +2,14 @@
 //! two-force member, and the forces are those that hold the platform's
 //! weight, computed here by hand.
 
+use hexgen::geometry::{Leg, LegKind};
 use hexgen::state::{
     DdmInput, IdmInput, PlatformAcceleration, PlatformState, WorkspaceSampler, rpy_to_rotation,
 };
 use hexgen::{Engine, Geometry};
 use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 
-use super::Worst;
+use super::{Worst, chain};
 use crate::{flat, maximum};
 
 /// `geometry` with weightless, inertia-free cylinders and rods and every
@@ -16,7 +17,12 @@ use crate::{flat, maximum};
 pub fn massless_legs(geometry: &Geometry) -> Geometry {
     let mut g = geometry.clone();
     for leg in &mut g.legs {
-        for body in [&mut leg.cylinder, &mut leg.rod] {
+        let first = match &mut leg.kind {
+            LegKind::Ups => &mut leg.cylinder,
+            LegKind::Rus(rus) => &mut rus.crank,
+            LegKind::Pus(pus) => &mut pus.slider,
+        };
+        for body in [first, &mut leg.rod] {
             body.mass = 0.0;
             body.inertia = [[0.0; 3]; 3];
         }
@@ -74,7 +80,7 @@ pub fn holding_forces(geometry: &Geometry, state: &PlatformState) -> [f64; 6] {
     let mut jt = Matrix6::zeros();
     for (i, leg) in geometry.legs.iter().enumerate() {
         let r = rot * Vector3::from(leg.platform);
-        let u = (p + r - Vector3::from(leg.base)).normalize();
+        let u = push_line(leg, &(p + r));
         jt.fixed_view_mut::<3, 1>(0, i).copy_from(&u);
         jt.fixed_view_mut::<3, 1>(3, i).copy_from(&r.cross(&u));
     }
@@ -83,11 +89,42 @@ pub fn holding_forces(geometry: &Geometry, state: &PlatformState) -> [f64; 6] {
     let mut rhs = Vector6::zeros();
     rhs.fixed_rows_mut::<3>(0).copy_from(&-weight);
     rhs.fixed_rows_mut::<3>(3).copy_from(&-arm.cross(&weight));
-    let tau = jt
+    let push = jt
         .lu()
         .solve(&rhs)
         .expect("the poses tested are not singular");
-    std::array::from_fn(|i| tau[i])
+    // The actuator's share of the push by virtual work: `tau δq_a = λ n·δB`
+    // for the motions of the (massless, frictionless) leg.
+    std::array::from_fn(|i| {
+        push[i]
+            * transmission(
+                &geometry.legs[i],
+                &(p + rot * Vector3::from(geometry.legs[i].platform)),
+            )
+    })
+}
+
+/// The line along which a massless leg pushes the platform: the leg (UPS)
+/// or its rod (RUS, PUS: a two-force member between its U and S joints).
+pub fn push_line(leg: &Leg, tip: &Vector3<f64>) -> Vector3<f64> {
+    match leg.kind {
+        LegKind::Ups => (tip - Vector3::from(leg.base)).normalize(),
+        LegKind::Rus(_) | LegKind::Pus(_) => (tip - chain::actuated(leg, tip).1).normalize(),
+    }
+}
+
+/// `n·∂B/∂q_a`, the push along the line per unit actuator force: 1 (UPS),
+/// `n·s` (PUS), `n·(s × (B − A))` (RUS, the crank carrying the whole leg).
+fn transmission(leg: &Leg, tip: &Vector3<f64>) -> f64 {
+    let n = push_line(leg, tip);
+    match leg.kind {
+        LegKind::Ups => 1.0,
+        LegKind::Pus(pus) => n.dot(&Vector3::from(pus.slide_axis)),
+        LegKind::Rus(rus) => {
+            let arm = tip - Vector3::from(leg.base);
+            n.dot(&Vector3::from(rus.crank_axis).cross(&arm))
+        }
+    }
 }
 
 /// For `geometry` (already massless-legged, see [`massless_legs`]) at each
@@ -131,8 +168,11 @@ pub fn check(
             .zip(expected)
             .flat_map(|(leg, tau)| {
                 let b = Vector3::from(state.position) + rot * Vector3::from(leg.platform);
-                let u = (b - Vector3::from(leg.base)).normalize();
-                (tau * u).iter().copied().collect::<Vec<_>>()
+                let push = tau / transmission(leg, &b);
+                (push * push_line(leg, &b))
+                    .iter()
+                    .copied()
+                    .collect::<Vec<_>>()
             })
             .collect();
         worst.compare(at("spherical_forces"), &flat(&out.spherical_forces), &along);
