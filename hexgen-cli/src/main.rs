@@ -75,6 +75,14 @@ enum Command {
         /// models (by default the graph the generator emits, interpreted).
         #[arg(long, value_enum, default_value_t = EngineName::Symbolic)]
         engine: EngineName,
+        /// What the controller sees: the plant's true pose, or its encoders
+        /// through the forward kinematics (needs --encoder-resolution).
+        #[arg(long, value_enum, default_value_t = simulate::FeedbackName::Pose)]
+        feedback: simulate::FeedbackName,
+        /// The encoders' step, in the actuated coordinates' unit (m for a
+        /// U-P-S leg's length), with --feedback encoders.
+        #[arg(long, allow_negative_numbers = true)]
+        encoder_resolution: Option<f64>,
     },
     /// Write the generated Rust module of a geometry's models.
     Generate {
@@ -169,6 +177,8 @@ fn main() -> ExitCode {
             damping,
             out,
             engine,
+            feedback,
+            encoder_resolution,
         } => simulate::run(&simulate::Options {
             geometry,
             plant,
@@ -179,6 +189,8 @@ fn main() -> ExitCode {
             damping,
             out,
             engine,
+            feedback,
+            encoder_resolution,
         }),
         Command::Generate {
             geometry,

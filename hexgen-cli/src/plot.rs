@@ -1,4 +1,4 @@
-//! The run as SVG plots (plotters): forces, tracking error, leg lengths.
+//! The run as SVG plots (plotters): forces, tracking error, leg lengths, and on encoders the forward kinematics.
 //!
 //! Each series is drawn from at most [`MAX_POINTS`] samples (every k-th one
 //! and the last), which keeps a 1 kHz run's files small; the curves are
@@ -16,6 +16,9 @@ use hexgen::simulate::{Run, Sample};
 /// The files [`write_plots`] writes, in its order.
 pub const PLOTS: [&str; 3] = ["forces.svg", "tracking_error.svg", "leg_lengths.svg"];
 
+/// The file [`write_plots`] adds for a run on encoders.
+pub const FK_PLOT: &str = "fk.svg";
+
 /// The most points drawn per series.
 pub const MAX_POINTS: usize = 1500;
 
@@ -31,13 +34,19 @@ const COLOURS: [RGBColor; 6] = [
     RGBColor(140, 86, 75),
 ];
 
-/// Writes the three plots of [`PLOTS`] into `dir` (which must exist).
-pub fn write_plots(run: &Run, dir: &Path) -> io::Result<()> {
+/// Writes the three plots of [`PLOTS`] into `dir` (which must exist), and
+/// [`FK_PLOT`] for a run on encoders; gives the files' names.
+pub fn write_plots(run: &Run, dir: &Path) -> io::Result<Vec<&'static str>> {
     let fail = |e: &dyn std::fmt::Display| io::Error::other(e.to_string());
     forces(run, &dir.join(PLOTS[0])).map_err(|e| fail(&e))?;
     tracking_error(run, &dir.join(PLOTS[1])).map_err(|e| fail(&e))?;
     leg_lengths(run, &dir.join(PLOTS[2])).map_err(|e| fail(&e))?;
-    Ok(())
+    let mut written = PLOTS.to_vec();
+    if run.samples.iter().any(|s| s.fk.is_some()) {
+        fk(run, &dir.join(FK_PLOT)).map_err(|e| fail(&e))?;
+        written.push(FK_PLOT);
+    }
+    Ok(written)
 }
 
 type Result = std::result::Result<(), Box<dyn std::error::Error>>;
@@ -250,6 +259,64 @@ fn leg_lengths(run: &Run, path: &Path) -> Result {
         "leg length (m)",
         &curves,
         &ends,
+    )?;
+    root.present()?;
+    Ok(())
+}
+
+/// The forward kinematics at each sample: its residual (a fault drawn at
+/// zero), its iterations and the faults so far.
+fn fk(run: &Run, path: &Path) -> Result {
+    let root = SVGBackend::new(path, (SIZE.0, SIZE.1 * 3 / 2)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let panels = root.split_evenly((2, 1));
+    let records: Vec<_> = run.samples.iter().map(|s| s.fk).collect();
+    let residual = records
+        .iter()
+        .map(|r| r.map_or(0.0, |r| if r.fault { 0.0 } else { r.residual * 1e9 }))
+        .collect();
+    let iterations = records
+        .iter()
+        .map(|r| r.map_or(0.0, |r| r.iterations as f64))
+        .collect();
+    let faults = records
+        .iter()
+        .scan(0.0, |count, r| {
+            *count += r.map_or(0.0, |r| f64::from(u8::from(r.fault)));
+            Some(*count)
+        })
+        .collect();
+    let t = times(run);
+    chart(
+        &panels[0],
+        &t,
+        "Forward kinematics: residual max |q(X) - q_measured|",
+        "residual (nm; nrad for a rotary actuator)",
+        &[Curve {
+            label: "residual".to_string(),
+            colour: COLOURS[0],
+            values: residual,
+        }],
+        &[],
+    )?;
+    chart(
+        &panels[1],
+        &t,
+        "Forward kinematics: Newton iterations from the previous sample's pose",
+        "count",
+        &[
+            Curve {
+                label: "iterations".to_string(),
+                colour: COLOURS[1],
+                values: iterations,
+            },
+            Curve {
+                label: "faults so far".to_string(),
+                colour: COLOURS[3],
+                values: faults,
+            },
+        ],
+        &[],
     )?;
     root.present()?;
     Ok(())

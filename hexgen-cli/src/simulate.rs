@@ -7,7 +7,10 @@
 //! rest at the manoeuvre's start. Both run on the `--engine` implementation,
 //! chosen by [`EngineName::build`]. The controller samples at `--dt` with
 //! the gains `--natural-frequency` and `--damping`; a period at which that
-//! sampled loop is unstable ([`Gains::max_stable_dt`]) is refused.
+//! sampled loop is unstable ([`Gains::max_stable_dt`]) is refused. With
+//! `--feedback encoders` the controller sees the plant through encoders of
+//! `--encoder-resolution` and the forward kinematics of its engine (the
+//! reference's, for an engine that has none), and the run adds `fk.svg`.
 //!
 //! Exit status: 0 when the run finished and its files are written; 1 when a
 //! model refused a state during the run (the files hold the run up to then,
@@ -22,11 +25,14 @@ use std::io::BufWriter;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use hexgen::Geometry;
+use clap::ValueEnum;
+use hexgen::reference::{self, Reference};
 use hexgen::simulate::{
-    self, Config, Control, Gains, Manoeuvre, Motion, Part, Robot, Run, SimulationError, Summary,
-    Waypoints,
+    self, Config, Control, Feedback, Gains, Manoeuvre, Motion, Robot, Run, SimulationError,
+    Summary, Waypoints,
 };
+use hexgen::state::{DdmInput, DdmOutput, FkInput, FkOutput, IdmInput, IdmOutput, Pose};
+use hexgen::{Engine, Geometry, ModelError};
 
 use crate::EngineName;
 use crate::human::{number, quantity};
@@ -47,6 +53,93 @@ pub struct Options {
     pub damping: f64,
     pub out: PathBuf,
     pub engine: EngineName,
+    pub feedback: FeedbackName,
+    /// With `--feedback encoders`.
+    pub encoder_resolution: Option<f64>,
+}
+
+/// [`Feedback`] on the command line.
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum FeedbackName {
+    /// The plant's true pose and twist.
+    Pose,
+    /// The plant's actuators read by encoders, through the forward kinematics.
+    Encoders,
+}
+
+/// `--feedback` and `--encoder-resolution`, which go together.
+fn feedback(options: &Options) -> Result<Feedback, String> {
+    match (options.feedback, options.encoder_resolution) {
+        (FeedbackName::Pose, None) => Ok(Feedback::Pose),
+        (FeedbackName::Pose, Some(_)) => Err(
+            "--encoder-resolution is the encoders' step: it goes with --feedback encoders"
+                .to_string(),
+        ),
+        (FeedbackName::Encoders, None) => Err(
+            "--feedback encoders needs --encoder-resolution, the encoders' step (m for a \
+             U-P-S leg's length)"
+                .to_string(),
+        ),
+        (FeedbackName::Encoders, Some(resolution)) => {
+            if resolution.is_finite() && resolution > 0.0 {
+                Ok(Feedback::Encoders { resolution })
+            } else {
+                Err(format!(
+                    "--encoder-resolution must be a positive length, not {resolution}"
+                ))
+            }
+        }
+    }
+}
+
+/// An engine's models with a forward kinematics: its own, or the
+/// reference's when it has none (`Engine::fk`'s default refuses).
+struct WithFk {
+    models: Box<dyn Engine>,
+    fk: Option<Reference>,
+}
+
+impl WithFk {
+    fn new(models: Box<dyn Engine>, geometry: &Geometry) -> Self {
+        let home = Pose {
+            position: geometry.home.position,
+            rotation: hexgen::state::rpy_to_rotation(geometry.home.rpy_deg.map(f64::to_radians)),
+        };
+        let probe = FkInput {
+            actuator_positions: reference::actuator_positions(geometry, &home),
+            actuator_rates: None,
+            actuator_accelerations: None,
+            guess: None,
+        };
+        let own = !matches!(models.fk(&probe), Err(ModelError::NotSupported { .. }));
+        let fk = (!own).then(|| Reference::new(geometry.clone()));
+        WithFk { models, fk }
+    }
+
+    /// Whose forward kinematics it runs, for a person.
+    fn fk_name(&self, engine: EngineName) -> &'static str {
+        match (self.fk.is_some(), engine) {
+            (true, _) | (false, EngineName::Reference) => "the reference's",
+            (false, EngineName::Symbolic) => "the symbolic engine's",
+        }
+    }
+}
+
+impl Engine for WithFk {
+    fn idm(&self, input: &IdmInput) -> Result<IdmOutput, ModelError> {
+        self.models.idm(input)
+    }
+
+    fn ddm(&self, input: &DdmInput) -> Result<DdmOutput, ModelError> {
+        self.models.ddm(input)
+    }
+
+    fn fk(&self, input: &FkInput) -> Result<FkOutput, ModelError> {
+        match &self.fk {
+            Some(reference) => reference.fk(input),
+            None => self.models.fk(input),
+        }
+    }
 }
 
 pub fn run(options: &Options) -> ExitCode {
@@ -107,8 +200,10 @@ fn simulate(options: &Options) -> Result<(), (u8, String)> {
             damping: options.damping,
         },
         control: Control::ZeroOrderHold,
+        feedback: feedback(options).map_err(|e| (2, e))?,
     };
     config.steps().map_err(|e| (2, e))?;
+    config.feedback.check(&plant).map_err(|e| (2, e))?;
     stable(&config.gains, config.dt).map_err(|e| (2, e))?;
     let built_in;
     let motion: &dyn Motion = match &waypoints {
@@ -118,7 +213,7 @@ fn simulate(options: &Options) -> Result<(), (u8, String)> {
             &built_in
         }
     };
-    let controller_engine = options.engine.build(model.clone());
+    let controller_engine = WithFk::new(options.engine.build(model.clone()), &model);
     let plant_engine = options.engine.build(plant.clone());
     // The output directory and file first: a run can take a while.
     let out = &options.out;
@@ -128,7 +223,7 @@ fn simulate(options: &Options) -> Result<(), (u8, String)> {
     let file = File::create(&csv).map_err(|e| failed(&csv, e))?;
     let result = simulate::track(
         Robot {
-            engine: controller_engine.as_ref(),
+            engine: &controller_engine,
             geometry: &model,
         },
         Robot {
@@ -147,14 +242,18 @@ fn simulate(options: &Options) -> Result<(), (u8, String)> {
     simulate::write_csv(&run, BufWriter::new(file)).map_err(|e| failed(&csv, e))?;
     let mut files = vec![csv.display().to_string()];
     if !run.samples.is_empty() {
-        plot::write_plots(&run, out).map_err(|e| failed(out, e))?;
-        files.extend(
-            plot::PLOTS
-                .iter()
-                .map(|f| out.join(f).display().to_string()),
-        );
+        let written = plot::write_plots(&run, out).map_err(|e| failed(out, e))?;
+        files.extend(written.iter().map(|f| out.join(f).display().to_string()));
     }
     println!("controller model: {}; plant: {}", model.name, plant.name);
+    if let Feedback::Encoders { resolution } = config.feedback {
+        println!(
+            "feedback: encoders of {} resolution, rates by difference, pose and twist by {} \
+             forward kinematics from the previous sample's",
+            quantity(resolution, "m"),
+            controller_engine.fk_name(options.engine)
+        );
+    }
     if !run.samples.is_empty() {
         println!("{}", Report(&run));
     }
@@ -170,10 +269,7 @@ fn simulate(options: &Options) -> Result<(), (u8, String)> {
                 ),
                 None => "no sample was computed".to_string(),
             };
-            let who = match failure.part {
-                Part::Controller => "the controller's IDM",
-                Part::Plant => "the plant's DDM",
-            };
+            let who = failure.part.name();
             Err((
                 1,
                 format!(
@@ -244,6 +340,19 @@ impl fmt::Display for Report<'_> {
             s.max_force.1 + 1,
             time(s.max_force.2)
         )?;
+        if let Some(fk) = &s.fk {
+            let (fewest, most, mean) = fk.iterations;
+            writeln!(
+                f,
+                "forward kinematics: {fewest} to {most} iterations (mean {}), max residual {}, \
+                 {} faults; max error of the pose it gave: {}, {}",
+                number(mean),
+                length(fk.max_residual),
+                fk.faults,
+                length(fk.max_estimate_error[0]),
+                angle(fk.max_estimate_error[1])
+            )?;
+        }
         write!(
             f,
             "leg lengths: {} (leg {}) to {} (leg {}); nearest stroke ends: {} above min, {} below max",

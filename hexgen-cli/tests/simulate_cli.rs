@@ -157,7 +157,28 @@ fn seconds(t: f64) -> String {
 #[test]
 fn bad_settings_are_refused_by_name() {
     let sample = geometry("sample");
-    let cases: [(&[&str], &str); 6] = [
+    let cases: [(&[&str], &str); 10] = [
+        (
+            &["--encoder-resolution", "1e-6"],
+            "--encoder-resolution is the encoders' step: it goes with --feedback encoders",
+        ),
+        (
+            &["--feedback", "encoders"],
+            "--feedback encoders needs --encoder-resolution",
+        ),
+        (
+            &[
+                "--feedback",
+                "encoders",
+                "--encoder-resolution",
+                "-0.000001",
+            ],
+            "--encoder-resolution must be a positive length, not -0.000001",
+        ),
+        (
+            &["--feedback", "encoders", "--encoder-resolution", "0.5"],
+            "an encoder resolution of 0.5 does not resolve leg 1's stroke [0.5, 0.9]",
+        ),
         (
             &["--duration", "-1"],
             "the duration must be a positive number of seconds, not -1",
@@ -319,5 +340,62 @@ fn a_manoeuvre_file_and_gains_are_followed() {
         )),
         "{stderr}"
     );
+    std::fs::remove_dir_all(&dir).expect("clean up");
+}
+
+/// On encoders the run says so, adds the forward kinematics' columns to the
+/// CSV and its plot, and reports its iterations and faults.
+#[test]
+fn a_run_on_encoders_plots_the_forward_kinematics() {
+    let dir = scratch("simulate-encoders");
+    let out = dir.display().to_string();
+    let sample = geometry("sample");
+    let args = [
+        sample.as_str(),
+        "--out",
+        &out,
+        "--duration",
+        "0.5",
+        "--dt",
+        "0.005",
+        "--feedback",
+        "encoders",
+        "--encoder-resolution",
+        "1e-6",
+    ];
+    let (code, stdout, stderr) = simulate(&args);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(
+        stdout.contains("feedback: encoders of 1 µm resolution")
+            && stdout.contains("by the reference's forward kinematics")
+            && stdout.contains(", 0 faults;"),
+        "{stdout}"
+    );
+    let csv = std::fs::read_to_string(dir.join("simulation.csv")).expect("the CSV");
+    let header = csv.lines().next().expect("a header");
+    assert!(
+        header.ends_with(&format!(",{}", hexgen::simulate::CSV_FK_COLUMNS)),
+        "{header}"
+    );
+    let columns = header.split(',').count();
+    let iterations = header.split(',').position(|c| c == "fk_iterations");
+    for line in csv.lines().skip(1) {
+        let cells: Vec<&str> = line.split(',').collect();
+        assert_eq!(cells.len(), columns, "{line}");
+        let n: usize = cells[iterations.expect("the column")]
+            .parse()
+            .expect("a count");
+        assert!(n <= 3, "{line}");
+    }
+    let svg = std::fs::read_to_string(dir.join("fk.svg")).expect("the fk plot");
+    for text in [
+        "residual (nm",
+        "Newton iterations",
+        "faults so far",
+        "</svg>",
+    ] {
+        assert!(svg.contains(text), "fk.svg lacks {text:?}");
+    }
+    assert!(stdout.contains(&dir.join("fk.svg").display().to_string()));
     std::fs::remove_dir_all(&dir).expect("clean up");
 }

@@ -8,8 +8,8 @@ use std::cell::Cell;
 
 use hexgen::reference::Reference;
 use hexgen::simulate::{
-    self, CSV_HEADER, Config, Control, Gains, Manoeuvre, Part, Robot, Run, Sample, SimulationError,
-    Summary,
+    self, CSV_HEADER, Config, Control, Feedback, Gains, Manoeuvre, Part, Robot, Run, Sample,
+    SimulationError, Summary,
 };
 use hexgen::state::{DdmInput, DdmOutput, IdmInput, IdmOutput, PlatformAcceleration};
 use hexgen::{Engine, ModelError};
@@ -472,6 +472,7 @@ fn the_sampled_loop_is_stable_below_the_bound_and_unstable_above() {
                 dt,
                 gains,
                 control: Control::ZeroOrderHold,
+                feedback: Feedback::Pose,
             };
             let result = simulate::simulate(robots.0, robots.1, &config);
             let what = format!("{hz} Hz, zeta {damping}, dt = {factor} x {bound} s");

@@ -80,6 +80,17 @@ fn lower3<T: Real>(v: &Vector3<T>) -> [f64; 3] {
     [lower(v.x), lower(v.y), lower(v.z)]
 }
 
+/// The six actuated coordinates of `geometry`'s legs with the platform at
+/// `pose`, in leg order (for a U-P-S leg its length, m): what the actuators'
+/// own sensors read, the forward kinematics' input.
+pub fn actuator_positions(geometry: &Geometry, pose: &state::Pose) -> [f64; 6] {
+    let position = Vector3::from(pose.position);
+    let rotation = Matrix3::from_fn(|i, j| pose.rotation[i][j]);
+    std::array::from_fn(|i| {
+        actuation::Actuation::new(&geometry.legs[i], &position, &rotation).coordinate()
+    })
+}
+
 /// The numeric reference engine for one geometry.
 #[derive(Clone, Debug)]
 pub struct Reference {

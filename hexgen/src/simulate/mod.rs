@@ -24,8 +24,14 @@
 //! the integrator's `O(dt⁴)` (0.2 nm at 1 ms on a 1 s manoeuvre). The tests
 //! (`tests/tests/simulate.rs`) hold both orders and the bias of a payload
 //! the model lacks.
+//!
+//! The controller sees the plant's true state ([`Feedback::Pose`]), or what
+//! its encoders and forward kinematics make of it ([`Feedback::Encoders`],
+//! the `encoders` module: the error that adds, and what a refusal of the
+//! forward kinematics does).
 
 mod controller;
+mod encoders;
 mod plant;
 mod record;
 mod rotation;
@@ -34,9 +40,10 @@ mod trajectory;
 mod waypoints;
 
 pub use controller::{ComputedTorque, Gains, pose_error};
+pub use encoders::{FkRecord, MAX_CONSECUTIVE_FK_FAULTS};
 pub use plant::{ForceLaw, Plant};
-pub use record::{CSV_HEADER, write_csv};
-pub use summary::Summary;
+pub use record::{CSV_FK_COLUMNS, CSV_HEADER, write_csv};
+pub use summary::{FkSummary, Summary};
 pub use trajectory::{Manoeuvre, Target, WORKSPACE_FRACTION};
 pub use waypoints::{Waypoints, WaypointsError};
 
@@ -62,6 +69,19 @@ pub enum Control {
     Continuous,
 }
 
+/// What the controller knows of the plant's state.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Feedback {
+    /// The plant's pose and twist, exactly.
+    Pose,
+    /// The plant's actuated coordinates read by encoders of this resolution
+    /// (in the coordinates' unit: m for a U-P-S leg), their rates by
+    /// difference, the pose and twist by the controller engine's forward
+    /// kinematics from the previous sample's pose. Only with
+    /// [`Control::ZeroOrderHold`]: encoders are read at the samples.
+    Encoders { resolution: f64 },
+}
+
 /// How long, how finely, and how stiffly.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Config {
@@ -71,19 +91,23 @@ pub struct Config {
     pub dt: f64,
     pub gains: Gains,
     pub control: Control,
+    pub feedback: Feedback,
 }
 
 impl Config {
-    /// `T = 4 s`, `dt = 1 ms`, [`Gains::DEFAULT`], zero-order hold.
+    /// `T = 4 s`, `dt = 1 ms`, [`Gains::DEFAULT`], zero-order hold, the
+    /// true pose.
     pub const DEFAULT: Config = Config {
         duration: 4.0,
         dt: 1e-3,
         gains: Gains::DEFAULT,
         control: Control::ZeroOrderHold,
+        feedback: Feedback::Pose,
     };
 
     /// The number of steps, `T / dt`, which must be a whole number from 1
-    /// to [`MAX_STEPS`]; the gains must be positive.
+    /// to [`MAX_STEPS`]; the gains must be positive, an encoder resolution
+    /// positive and read at samples (zero-order hold).
     pub fn steps(&self) -> Result<usize, String> {
         let (duration, dt) = (self.duration, self.dt);
         if !(duration.is_finite() && duration > 0.0) {
@@ -109,6 +133,20 @@ impl Config {
             return Err(format!(
                 "the damping ratio must be a positive number, not {damping}"
             ));
+        }
+        if let Feedback::Encoders { resolution } = self.feedback {
+            if !(resolution.is_finite() && resolution > 0.0) {
+                return Err(format!(
+                    "the encoder resolution must be a positive length, not {resolution}"
+                ));
+            }
+            if self.control != Control::ZeroOrderHold {
+                return Err(
+                    "encoders are read at the samples: encoder feedback needs a sampled \
+                     (zero-order hold) controller"
+                        .to_string(),
+                );
+            }
         }
         let ratio = duration / dt;
         if ratio > MAX_STEPS as f64 {
@@ -147,6 +185,20 @@ pub enum Part {
     Controller,
     /// The plant's DDM.
     Plant,
+    /// The controller's forward kinematics, [`MAX_CONSECUTIVE_FK_FAULTS`]
+    /// times in a row (or at the first sample).
+    Kinematics,
+}
+
+impl Part {
+    /// What refused, for a person.
+    pub fn name(self) -> &'static str {
+        match self {
+            Part::Controller => "the controller's IDM",
+            Part::Plant => "the plant's DDM",
+            Part::Kinematics => "the controller's forward kinematics",
+        }
+    }
 }
 
 /// A model that refused a state during the run.
@@ -160,10 +212,7 @@ pub struct Failure {
 
 impl fmt::Display for Failure {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let who = match self.part {
-            Part::Controller => "the controller's IDM",
-            Part::Plant => "the plant's DDM",
-        };
+        let who = self.part.name();
         write!(
             f,
             "at t = {:.6} s, {who} refused: {}",
@@ -206,6 +255,8 @@ pub struct Sample {
     pub forces: [f64; 6],
     /// The plant's six leg lengths `|p + R b − A|` (m).
     pub leg_lengths: [f64; 6],
+    /// With [`Feedback::Encoders`], how the forward kinematics went.
+    pub fk: Option<FkRecord>,
 }
 
 /// A finished run: one [`Sample`] per `t_k`, `k = 0..=T/dt`.
@@ -258,7 +309,9 @@ pub fn simulate(
 
 /// Tracks `motion` over `[0, T]` with a [`ComputedTorque`] over
 /// `controller.engine`'s IDM, the plant starting at rest at the motion's
-/// start and moving by `plant.engine`'s DDM.
+/// start and moving by `plant.engine`'s DDM; with [`Feedback::Encoders`],
+/// the controller sees the plant through `controller.engine`'s forward
+/// kinematics.
 pub fn track(
     controller: Robot<'_>,
     plant: Robot<'_>,
@@ -266,6 +319,21 @@ pub fn track(
     config: &Config,
 ) -> Result<Run, SimulationError> {
     let steps = config.steps().map_err(SimulationError::Config)?;
+    let mut encoders = match config.feedback {
+        Feedback::Pose => None,
+        Feedback::Encoders { resolution } => {
+            config
+                .feedback
+                .check(plant.geometry)
+                .map_err(SimulationError::Config)?;
+            Some(encoders::Encoders::new(
+                resolution,
+                config.dt,
+                controller.engine,
+                plant.geometry,
+            ))
+        }
+    };
     let law = ComputedTorque::new(controller.engine, config.gains);
     let robot = Plant::new(plant.engine);
     let forces_at = |time: f64, state: &PlatformState| {
@@ -289,7 +357,12 @@ pub fn track(
     for k in 0..=steps {
         // k·dt rather than a running sum: no drift of the sample times.
         let time = k as f64 * config.dt;
-        let forces = match forces_at(time, &state) {
+        let (seen, fk) = match encoders.as_mut().map(|e| e.measure(time, &state)) {
+            None => (state, None),
+            Some(Ok((estimate, record))) => (estimate, Some(record)),
+            Some(Err(failure)) => return Err(stop(failure, run)),
+        };
+        let forces = match forces_at(time, &seen) {
             Ok(forces) => forces,
             Err(failure) => return Err(stop(failure, run)),
         };
@@ -299,6 +372,7 @@ pub fn track(
             error: pose_error(&state, &motion.at(time).state),
             forces,
             leg_lengths: leg_lengths(plant.geometry, &state),
+            fk,
         });
         if k == steps {
             break;
@@ -313,4 +387,29 @@ pub fn track(
         };
     }
     Ok(run)
+}
+
+impl Feedback {
+    /// Whether `plant` can be measured so: an encoder must tell every leg's
+    /// stroke ends apart (its resolution under each stroke's span).
+    pub fn check(&self, plant: &Geometry) -> Result<(), String> {
+        match *self {
+            Feedback::Pose => Ok(()),
+            Feedback::Encoders { resolution } => resolved(plant, resolution),
+        }
+    }
+}
+
+fn resolved(plant: &Geometry, resolution: f64) -> Result<(), String> {
+    for (index, leg) in plant.legs.iter().enumerate() {
+        let [low, high] = leg.actuator.stroke;
+        if resolution >= high - low {
+            return Err(format!(
+                "an encoder resolution of {resolution} does not resolve leg {}'s stroke \
+                 [{low}, {high}]",
+                index + 1
+            ));
+        }
+    }
+    Ok(())
 }

@@ -16,9 +16,22 @@ error_x_m,error_y_m,error_z_m,error_rx_rad,error_ry_rad,error_rz_rad,\
 force_1_N,force_2_N,force_3_N,force_4_N,force_5_N,force_6_N,\
 length_1_m,length_2_m,length_3_m,length_4_m,length_5_m,length_6_m";
 
-/// Writes [`CSV_HEADER`] and one line per sample.
+/// The columns a run on encoders adds: the forward kinematics' iterations,
+/// residual (the actuated coordinates' unit; NaN on a fault) and fault
+/// (0 or 1), and the error of the pose it gave (`p̂ − p`, `log(R̂ Rᵀ)`).
+pub const CSV_FK_COLUMNS: &str = "fk_iterations,fk_residual,fk_fault,\
+estimate_error_x_m,estimate_error_y_m,estimate_error_z_m,\
+estimate_error_rx_rad,estimate_error_ry_rad,estimate_error_rz_rad";
+
+/// Writes [`CSV_HEADER`] (and [`CSV_FK_COLUMNS`] for a run on encoders) and
+/// one line per sample.
 pub fn write_csv(run: &Run, mut out: impl Write) -> io::Result<()> {
-    writeln!(out, "{CSV_HEADER}")?;
+    let encoders = run.samples.iter().any(|s| s.fk.is_some());
+    if encoders {
+        writeln!(out, "{CSV_HEADER},{CSV_FK_COLUMNS}")?;
+    } else {
+        writeln!(out, "{CSV_HEADER}")?;
+    }
     for sample in &run.samples {
         let rpy = rotation::rpy(&rotation::matrix(&sample.state.rotation));
         write!(out, "{:.9}", sample.time)?;
@@ -32,6 +45,18 @@ pub fn write_csv(run: &Run, mut out: impl Write) -> io::Result<()> {
             .chain(&sample.leg_lengths);
         for x in numbers {
             write!(out, ",{x:.9e}")?;
+        }
+        if let Some(fk) = &sample.fk {
+            write!(
+                out,
+                ",{},{:.9e},{}",
+                fk.iterations,
+                fk.residual,
+                u8::from(fk.fault)
+            )?;
+            for x in &fk.estimate_error {
+                write!(out, ",{x:.9e}")?;
+            }
         }
         writeln!(out)?;
     }

@@ -1,7 +1,7 @@
 //! The few numbers that say how a run went: worst tracking error, largest
 //! force, the legs' range against their strokes.
 
-use super::Run;
+use super::{FkRecord, Run};
 
 /// The extremes of a [`Run`].
 #[derive(Clone, Debug, PartialEq)]
@@ -21,6 +21,57 @@ pub struct Summary {
     /// The least distance of any leg to its stroke's lower and upper end
     /// (m; negative when outside, which the models refuse, so never).
     pub stroke_margins: [f64; 2],
+    /// With encoder feedback, how the forward kinematics went.
+    pub fk: Option<FkSummary>,
+}
+
+/// The forward kinematics over a run on encoders.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FkSummary {
+    /// The fewest and most Newton steps of a good answer, and their mean.
+    pub iterations: (usize, usize, f64),
+    /// The largest residual of a good answer (the actuated coordinates' unit).
+    pub max_residual: f64,
+    /// The samples at which it refused.
+    pub faults: usize,
+    /// `max_k |p̂ − p|` (m) and `max_k |log(R̂ Rᵀ)|` (rad): how far the pose
+    /// the controller used was from the plant's.
+    pub max_estimate_error: [f64; 2],
+}
+
+impl FkSummary {
+    fn of(records: &[FkRecord]) -> Option<FkSummary> {
+        if records.is_empty() {
+            return None;
+        }
+        let good: Vec<&FkRecord> = records.iter().filter(|r| !r.fault).collect();
+        let iterations = good.iter().map(|r| r.iterations);
+        let mean = iterations.clone().sum::<usize>() as f64 / good.len().max(1) as f64;
+        let norm = |e: &[f64]| (e[0] * e[0] + e[1] * e[1] + e[2] * e[2]).sqrt();
+        // f64::max would skip a NaN: a NaN error stays NaN.
+        let max = |a: f64, b: f64| {
+            if a.is_nan() || b.is_nan() {
+                f64::NAN
+            } else {
+                a.max(b)
+            }
+        };
+        Some(FkSummary {
+            iterations: (
+                iterations.clone().min().unwrap_or(0),
+                iterations.max().unwrap_or(0),
+                mean,
+            ),
+            max_residual: good.iter().map(|r| r.residual).fold(0.0, max),
+            faults: records.len() - good.len(),
+            max_estimate_error: [0, 3].map(|k| {
+                records
+                    .iter()
+                    .map(|r| norm(&r.estimate_error[k..k + 3]))
+                    .fold(0.0, max)
+            }),
+        })
+    }
 }
 
 impl Summary {
@@ -33,6 +84,7 @@ impl Summary {
             min_length: (f64::INFINITY, 0),
             max_length: (f64::NEG_INFINITY, 0),
             stroke_margins: [f64::INFINITY; 2],
+            fk: None,
         };
         for sample in &run.samples {
             let e = &sample.error;
@@ -65,6 +117,8 @@ impl Summary {
                 margins[1] = margins[1].min(high - length);
             }
         }
+        let records: Vec<FkRecord> = run.samples.iter().filter_map(|s| s.fk).collect();
+        summary.fk = FkSummary::of(&records);
         summary
     }
 }
