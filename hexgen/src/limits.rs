@@ -25,21 +25,26 @@ pub const U_JOINT_MIN_SINE: f64 = 1e-6;
 
 /// A PUS leg is singular when `|n·s|`, the cosine of the angle between its
 /// rod and its rail, falls below this (`legs.md`): the slider cannot push
-/// the rod, and the actuator's force and the slider's rate scale as
-/// `1/|n·s|`.
+/// the rod. The slider's rate grows as `1/|n·s|`, its reflected inertia at
+/// the platform as `1/|n·s|²`, and the DDM's error (IDM then DDM, walking
+/// leg 1 of the hexaglide into the singularity at 0.37 m/s and 2.3 rad/s,
+/// `tests/tests/leg_singularities.rs`) as `1/|n·s|⁴`: 2e-12 at 3e-2, 5e-8
+/// at 3e-3, 5e-4 at 3e-4. This threshold keeps it under 1e-9, a rod
+/// within 0.57° of square to its rail refused (a transmission of 1:100).
 ///
 /// Invariant: `n` and `s` are unit vectors, so the cosine is a pure number.
-pub const RAIL_MIN_COSINE: f64 = 1e-6;
+pub const RAIL_MIN_COSINE: f64 = 1e-2;
 
 /// A RUS leg is singular when `|n·(s × e_c)|`, the cosine of the angle
 /// between its rod and the direction its crank's tip moves, falls below
 /// this (`legs.md`): the rod lies in the plane of its crank and motor axis,
-/// where the closure's two roots meet; the motor's torque and the crank's
-/// rate scale as `1/|n·(s × e_c)|`.
+/// where the closure's two roots meet, and the motor cannot push the rod.
+/// The same growth as [`RAIL_MIN_COSINE`]'s (the rotary walk: 5e-11 at
+/// 3e-2, 3e-7 at 3e-3, 2e-3 at 3e-4), so the same threshold.
 ///
 /// Invariant: `n`, `s` and `e_c` are unit vectors, so the cosine is a pure
 /// number.
-pub const CRANK_MIN_COSINE: f64 = 1e-6;
+pub const CRANK_MIN_COSINE: f64 = 1e-2;
 
 /// The platform is singular when the 6x6 matrix whose column i is
 /// `[u_i; (r_i × u_i) / ρ]` (leg directions and their moments about the
@@ -87,11 +92,13 @@ pub mod f32 {
     pub const PLATFORM_MIN_RCOND: f64 = 1e-4;
     /// [`super::DDM_MIN_PIVOT`] for f32.
     pub const DDM_MIN_PIVOT: f64 = 1e-3;
-    /// [`super::RAIL_MIN_COSINE`] for f32 (as [`U_JOINT_MIN_SINE`], a
-    /// cosine of unit vectors).
-    pub const RAIL_MIN_COSINE: f64 = 1e-3;
-    /// [`super::CRANK_MIN_COSINE`] for f32.
-    pub const CRANK_MIN_COSINE: f64 = 1e-3;
+    /// [`super::RAIL_MIN_COSINE`] for f32. Not measured: no f32 code
+    /// computes these legs yet; the f64 threshold scaled by the `1/c²`
+    /// growth at rest and f32's larger rounding (√(2²⁹) ≈ 2e4) would be
+    /// past 1, so this keeps the f64 one's transmission bound times ten.
+    pub const RAIL_MIN_COSINE: f64 = 1e-1;
+    /// [`super::CRANK_MIN_COSINE`] for f32 (as [`RAIL_MIN_COSINE`]).
+    pub const CRANK_MIN_COSINE: f64 = 1e-1;
     /// [`super::ROTATION_TOLERANCE`] for f32: a rotation computed in f32
     /// (from roll, pitch and yaw, say) is orthonormal to about 1e-7.
     pub const ROTATION_TOLERANCE: f64 = 1e-5;

@@ -5,7 +5,7 @@
 //! a joint as `s⁵`, and angles, angular rates and directions not at all.
 
 use hexgen::Geometry;
-use hexgen::geometry::{Actuator, Body};
+use hexgen::geometry::{Actuator, Body, LegKind};
 use hexgen::state::{DdmInput, DdmOutput, IdmInput, IdmOutput, PlatformState};
 
 fn times<const N: usize>(k: f64, v: [f64; N]) -> [f64; N] {
@@ -25,7 +25,9 @@ fn body(s: f64, b: &Body) -> Body {
     }
 }
 
-/// `geometry` in units where its lengths are `s` times larger.
+/// `geometry` in units where its lengths are `s` times larger (a RUS leg's
+/// motor as a torque, its range an angle; its states and answers are not
+/// scaled by the functions below, which are the U-P-S leg's).
 pub fn geometry(g: &Geometry, s: f64) -> Geometry {
     let mut scaled = g.clone();
     scaled.gravity = times(s, g.gravity);
@@ -43,6 +45,25 @@ pub fn geometry(g: &Geometry, s: f64) -> Geometry {
             coulomb: s.powi(4) * a.coulomb,
             stroke: times(s, a.stroke),
         };
+        match &mut leg.kind {
+            LegKind::Ups => {}
+            LegKind::Pus(pus) => {
+                pus.rod_length *= s;
+                pus.slider = body(s, &pus.slider);
+            }
+            LegKind::Rus(rus) => {
+                rus.rod_length *= s;
+                rus.crank_length *= s;
+                rus.crank = body(s, &rus.crank);
+                // A motor: kg·m², N·m·s/rad, N·m; its range is an angle.
+                leg.actuator = Actuator {
+                    inertia: s.powi(5) * a.inertia,
+                    viscous: s.powi(5) * a.viscous,
+                    coulomb: s.powi(5) * a.coulomb,
+                    stroke: a.stroke,
+                };
+            }
+        }
         // N·m·s/rad.
         leg.u_joint_viscous = times(s.powi(5), of.u_joint_viscous);
     }
