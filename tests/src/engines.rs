@@ -18,19 +18,19 @@ use crate::{EXAMPLES, example};
 /// on the examples silently runs without the generated code.
 ///
 /// A geometry with a leg of another kind than U-P-S (`legs.md`) gets the
-/// engines that compute it: the reference, and the symbolic interpreter
-/// once the symbolic models know every leg ([`hexgen::model::supported`]).
+/// engines that compute it: the reference, the symbolic interpreter, and
+/// the generated code where its module is compiled in (the second
+/// formulation knows U-P-S legs only).
 pub fn all(geometry: &Geometry) -> Vec<(&'static str, Box<dyn Engine>)> {
     let ups = geometry
         .legs
         .iter()
         .all(|leg| matches!(leg.kind, LegKind::Ups));
     if !ups {
-        let mut engines: Vec<(&'static str, Box<dyn Engine>)> =
-            vec![("reference", Box::new(Reference::new(geometry.clone())))];
-        if hexgen::model::supported(geometry).is_ok() {
-            engines.push(("symbolic", Box::new(Interpreted::new(geometry.clone()))));
-        }
+        let mut engines: Vec<(&'static str, Box<dyn Engine>)> = vec![
+            ("reference", Box::new(Reference::new(geometry.clone()))),
+            ("symbolic", Box::new(Interpreted::new(geometry.clone()))),
+        ];
         engines.extend(crate::generated::engines(geometry));
         return engines;
     }

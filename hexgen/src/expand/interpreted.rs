@@ -54,32 +54,26 @@ impl Compiled {
 /// Both models of one geometry, expanded once and interpreted per call.
 /// Not `Sync`: the interpreter's registers are reused between calls.
 pub struct Interpreted {
-    /// The two models, or why the symbolic models cannot describe this
-    /// geometry ([`crate::model::supported`]), which every call answers.
-    models: Result<(Compiled, Compiled), ModelError>,
+    idm: Compiled,
+    ddm: Compiled,
 }
 
 impl Interpreted {
     /// Expands both models of `geometry` with every simplification rule.
     pub fn new(geometry: Geometry) -> Self {
-        let models = crate::model::supported(&geometry).map(|()| {
-            (
-                Compiled::new(expand::<Idm>(&geometry, Rules::all())),
-                Compiled::new(expand::<Ddm>(&geometry, Rules::all())),
-            )
-        });
-        Interpreted { models }
+        Interpreted {
+            idm: Compiled::new(expand::<Idm>(&geometry, Rules::all())),
+            ddm: Compiled::new(expand::<Ddm>(&geometry, Rules::all())),
+        }
     }
 }
 
 impl Engine for Interpreted {
     fn idm(&self, input: &IdmInput) -> Result<IdmOutput, ModelError> {
-        let (idm, _) = self.models.as_ref().map_err(Clone::clone)?;
-        idm.answer::<Idm>(input)
+        self.idm.answer::<Idm>(input)
     }
 
     fn ddm(&self, input: &DdmInput) -> Result<DdmOutput, ModelError> {
-        let (_, ddm) = self.models.as_ref().map_err(Clone::clone)?;
-        ddm.answer::<Ddm>(input)
+        self.ddm.answer::<Ddm>(input)
     }
 }

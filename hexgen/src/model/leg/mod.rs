@@ -10,8 +10,10 @@
 //! puts on the platform normal to that line, and what the actuator adds
 //! along it) and its inertia seen at the S joint ([`Leg::inertia_at_tip`]).
 
+mod chain;
 mod ups;
 
+pub use chain::Chain;
 pub use ups::Ups;
 
 use super::Scalar;
@@ -113,27 +115,29 @@ pub trait Leg {
 }
 
 /// The legs a geometry can hold, each with its folded constants.
+// Six of them, built once per robot: their size does not matter, and a box
+// would cost the `Copy` the models rely on.
+#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Copy, Debug)]
 pub enum LegConstants {
     Ups(Ups),
+    /// A RUS or PUS leg (`legs.md`).
+    Chain(Chain),
 }
 
 impl LegConstants {
-    /// The constants of `leg`, which must be of a kind the models know
-    /// ([`supported`], which every way into the models checks first).
+    /// The constants of `leg`, whatever its kind.
     pub fn new(leg: &geometry::Leg) -> Self {
-        debug_assert!(
-            matches!(leg.kind, LegKind::Ups),
-            "the models know no {} leg: `supported` refuses it first",
-            leg.kind.name()
-        );
-        LegConstants::Ups(Ups::new(leg))
+        match Chain::new(leg) {
+            Some(chain) => LegConstants::Chain(chain),
+            None => LegConstants::Ups(Ups::new(leg)),
+        }
     }
 }
 
-/// Whether the symbolic models know every leg of `geometry`: they know
-/// U-P-S legs only so far, and refuse the first leg of another kind
-/// (`legs.md`) rather than give it a U-P-S leg's numbers.
+/// Whether code can be generated for every leg of `geometry`: the models
+/// (and the interpreter) know every kind, the emitter U-P-S legs only so
+/// far, and refuses the first leg of another kind (`legs.md`).
 pub fn supported(geometry: &Geometry) -> Result<(), ModelError> {
     match geometry
         .legs
@@ -154,6 +158,7 @@ macro_rules! on_leg {
     ($constants:expr, $leg:ident => $body:expr) => {
         match $constants {
             $crate::model::leg::LegConstants::Ups($leg) => $body,
+            $crate::model::leg::LegConstants::Chain($leg) => $body,
         }
     };
 }
