@@ -8,6 +8,8 @@ fn main() {
         .geometry(root.join("geometries/sample.toml"))
         .geometry(root.join("geometries/asymmetric.toml"))
         .geometry(root.join("geometries/sample-payload.toml"))
+        .geometry(root.join("geometries/rotary.toml"))
+        .geometry(root.join("geometries/hexaglide.toml"))
         .compile()
         .unwrap_or_else(|error| panic!("{error}"));
 }

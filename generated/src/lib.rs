@@ -26,3 +26,5 @@
 include!(concat!(env!("OUT_DIR"), "/sample.rs"));
 include!(concat!(env!("OUT_DIR"), "/asymmetric.rs"));
 include!(concat!(env!("OUT_DIR"), "/sample_payload.rs"));
+include!(concat!(env!("OUT_DIR"), "/rotary.rs"));
+include!(concat!(env!("OUT_DIR"), "/hexaglide.rs"));

@@ -34,13 +34,6 @@ pub fn run(
             return ExitCode::from(2);
         }
     };
-    if let Err(error) = hexgen::model::supported(&geometry) {
-        eprintln!(
-            "error: {}: cannot generate its models: {error}",
-            path.display()
-        );
-        return ExitCode::from(2);
-    }
     let options = Options {
         math: match math {
             MathName::Libm => Math::Libm,

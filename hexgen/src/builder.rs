@@ -20,7 +20,6 @@ use std::path::{Path, PathBuf};
 
 use crate::emit::{self, Math, Options, Precision};
 use crate::geometry::{Geometry, GeometryError};
-use crate::limits::ModelError;
 
 /// Generates the modules of geometry files into a directory.
 #[derive(Clone, Debug, Default)]
@@ -36,8 +35,6 @@ pub struct Builder {
 pub enum BuildError {
     /// A geometry file was refused (its file, line and key are in the error).
     Geometry(GeometryError),
-    /// The symbolic models do not know a leg of this geometry yet.
-    NotSupported { path: PathBuf, error: ModelError },
     /// Two geometry files would write the same module.
     SameModule {
         module: String,
@@ -58,9 +55,6 @@ impl fmt::Display for BuildError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             BuildError::Geometry(error) => write!(f, "{error}"),
-            BuildError::NotSupported { path, error } => {
-                write!(f, "{}: cannot generate its models: {error}", path.display())
-            }
             BuildError::SameModule {
                 module,
                 first,
@@ -137,10 +131,6 @@ impl Builder {
         for path in &self.geometries {
             println!("cargo:rerun-if-changed={}", path.display());
             let geometry = Geometry::from_path(path)?;
-            crate::model::supported(&geometry).map_err(|error| BuildError::NotSupported {
-                path: path.clone(),
-                error,
-            })?;
             let module = emit::module_name(&geometry.name);
             if let Some((_, first, _)) = modules.iter().find(|(m, _, _)| *m == module) {
                 return Err(BuildError::SameModule {

@@ -513,8 +513,7 @@ pub enum ModelError {
     /// Leg `leg`'s (RUS) rod lies (within [`CRANK_MIN_COSINE`]) in the plane of
     /// its crank and motor axis.
     CrankSingular { leg: usize, cosine: f64 },
-    /// This engine does not compute models of this kind of leg yet.
-    LegKindNotSupported { leg: usize, kind: &'static str },
+
     /// The direct model's mass matrix is not positive definite.
     MassMatrixSingular,
     /// The result overflowed to a non-finite number.
@@ -582,11 +581,6 @@ impl fmt::Display for ModelError {
             ModelError::CrankSingular { leg, cosine } => write!(
                 f,
                 "leg {} rod in the plane of its crank and motor axis: |n . (s x e_c)| = {cosine:e} < {CRANK_MIN_COSINE:e}",
-                leg + 1
-            ),
-            ModelError::LegKindNotSupported { leg, kind } => write!(
-                f,
-                "this engine does not compute {kind} legs yet (leg {} is one)",
                 leg + 1
             ),
             ModelError::MassMatrixSingular => {

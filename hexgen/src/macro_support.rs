@@ -88,12 +88,6 @@ fn expand(input: TokenStream, manifest_dir: Option<&Path>) -> syn::Result<TokenS
         .map_err(|e| GeometryError::io(&written, &e))
         .and_then(|src| Geometry::from_toml_str(&src, &written))
         .map_err(|e| syn::Error::new(path.span(), e.to_string()))?;
-    crate::model::supported(&geometry).map_err(|e| {
-        syn::Error::new(
-            path.span(),
-            format!("{written}: cannot generate its models: {e}"),
-        )
-    })?;
     let options = Options {
         math,
         precision,

@@ -55,8 +55,7 @@ impl Refusal {
             ModelError::FkSingular { .. } => Refusal::PlatformSingular,
             ModelError::AccelerationsWithoutRates
             | ModelError::FkNotConverged { .. }
-            | ModelError::NotSupported { .. }
-            | ModelError::LegKindNotSupported { .. } => {
+            | ModelError::NotSupported { .. } => {
                 panic!("not a refusal of the IDM or the DDM: {error}")
             }
         }
@@ -185,6 +184,14 @@ pub fn narrow(x: f64) -> f32 {
 #[macro_export]
 macro_rules! adapter {
     ($name:ident, $($module:ident)::+) => {
+        $crate::adapter!(@ $name, [$($module)::+], []);
+    };
+    // A module of a robot with RUS or PUS legs (`legs.md`): its `Error` has
+    // their refusals too.
+    ($name:ident, $($module:ident)::+, leg_kinds) => {
+        $crate::adapter!(@ $name, [$($module)::+], [Unreachable, RailSingular, CrankSingular]);
+    };
+    (@ $name:ident, [$($module:ident)::+], [$($extra:ident),*]) => {
         #[doc = concat!("`", stringify!($($module)::+), "` as a [`Generated`]($crate::generated::Generated).")]
         pub struct $name(pub hexgen::Geometry);
 
@@ -200,6 +207,7 @@ macro_rules! adapter {
                     Error::PlatformSingular => Refusal::PlatformSingular,
                     Error::MassMatrixSingular => Refusal::MassMatrixSingular,
                     Error::NonFiniteResult => Refusal::NonFiniteResult,
+                    $(Error::$extra { leg } => Refusal::$extra(leg),)*
                 }
             }
         }
@@ -270,18 +278,22 @@ hexgen_macros::hexapod!("geometries/sample-large.toml");
 adapter!(GeneratedSample, hexgen_generated::sample);
 adapter!(GeneratedAsymmetric, hexgen_generated::asymmetric);
 adapter!(GeneratedSamplePayload, hexgen_generated::sample_payload);
+adapter!(GeneratedRotary, hexgen_generated::rotary, leg_kinds);
+adapter!(GeneratedHexaglide, hexgen_generated::hexaglide, leg_kinds);
 adapter!(GeneratedSampleMassless, sample_massless);
 adapter!(GeneratedAsymmetricMassless, asymmetric_massless);
 adapter!(GeneratedSampleMicro, sample_micro);
 adapter!(GeneratedSampleLarge, sample_large);
 
-/// The generated module of the example `name` (`sample` or `asymmetric`
-/// in `hexgen-generated`, or the scaled `sample-micro` and `sample-large`
+/// The generated module of the example `name` (`sample`, `asymmetric`,
+/// `rotary` or `hexaglide` in `hexgen-generated`, or the scaled `sample-micro` and `sample-large`
 /// of `tests/geometries`), for `geometry` (that example's).
 pub fn example(name: &str, geometry: &Geometry) -> Option<Box<dyn Generated>> {
     match name {
         "sample" => Some(Box::new(GeneratedSample(geometry.clone()))),
         "asymmetric" => Some(Box::new(GeneratedAsymmetric(geometry.clone()))),
+        "rotary" => Some(Box::new(GeneratedRotary(geometry.clone()))),
+        "hexaglide" => Some(Box::new(GeneratedHexaglide(geometry.clone()))),
         "sample-micro" => Some(Box::new(GeneratedSampleMicro(geometry.clone()))),
         "sample-large" => Some(Box::new(GeneratedSampleLarge(geometry.clone()))),
         _ => None,
@@ -295,7 +307,13 @@ pub fn engines(geometry: &Geometry) -> Vec<(&'static str, Box<dyn Engine>)> {
     let massless = |name: &str| root.join(format!("tests/geometries/{name}-massless.toml"));
     let scaled = |name: &str| root.join(format!("tests/geometries/sample-{name}.toml"));
     type Make = fn(Geometry) -> Box<dyn Engine>;
-    let candidates: [(&'static str, std::path::PathBuf, Make); 7] = [
+    let candidates: [(&'static str, std::path::PathBuf, Make); 9] = [
+        ("generated", crate::geometry_path("rotary"), |g| {
+            Box::new(GeneratedRotary(g))
+        }),
+        ("generated", crate::geometry_path("hexaglide"), |g| {
+            Box::new(GeneratedHexaglide(g))
+        }),
         ("generated", crate::geometry_path("sample"), |g| {
             Box::new(GeneratedSample(g))
         }),

@@ -29,7 +29,9 @@ use hexgen::symbolic::{Dag, Node, Rules};
 use hexgen::{Engine, Geometry, expand, limits, model};
 use hexgen_tests::generated::{self, Generated, Refusal};
 use hexgen_tests::physics::agreement;
-use hexgen_tests::{EXAMPLES, assert_close, example, flat, maximum, relative_deviation};
+use hexgen_tests::{
+    EXAMPLES, LEG_KIND_EXAMPLES, assert_close, example, flat, maximum, relative_deviation,
+};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -120,7 +122,7 @@ impl<const N: usize> Worst<N> {
 
 #[test]
 fn f64_functions_agree_with_the_reference_on_every_output() {
-    for name in EXAMPLES {
+    for name in EXAMPLES.into_iter().chain(LEG_KIND_EXAMPLES) {
         let geometry = example(name);
         let reference = Reference::new(geometry.clone());
         let generated = generated(name, &geometry);
@@ -226,7 +228,7 @@ impl<const N: usize> Ratios<N> {
 
 #[test]
 fn f32_functions_are_within_depth_times_u_times_the_sensitivity() {
-    for name in EXAMPLES {
+    for name in EXAMPLES.into_iter().chain(LEG_KIND_EXAMPLES) {
         let geometry = example(name);
         let reference = Reference::new(geometry.clone());
         let generated = generated(name, &geometry);
@@ -291,7 +293,7 @@ fn f32_functions_are_within_depth_times_u_times_the_sensitivity() {
 /// (same kind, same leg), in both models.
 #[test]
 fn f64_functions_refuse_what_the_reference_refuses() {
-    for name in EXAMPLES {
+    for name in EXAMPLES.into_iter().chain(LEG_KIND_EXAMPLES) {
         let geometry = example(name);
         let reference = Reference::new(geometry.clone());
         let generated = generated(name, &geometry);
@@ -316,7 +318,7 @@ fn f64_functions_refuse_what_the_reference_refuses() {
 /// (relative `depth · u`, as for the outputs) can put it on either side.
 #[test]
 fn f32_functions_refuse_what_f64_refuses_up_to_rounding_at_the_threshold() {
-    for name in EXAMPLES {
+    for name in EXAMPLES.into_iter().chain(LEG_KIND_EXAMPLES) {
         let mut wide = example(name);
         let geometry = wide.clone();
         wide.workspace.translation = wide.workspace.translation.map(|x| 3.0 * x);
@@ -363,7 +365,7 @@ fn f32_functions_refuse_what_f64_refuses_up_to_rounding_at_the_threshold() {
 /// f32; through the engine it names the same key as the reference does.
 #[test]
 fn a_non_finite_input_is_refused_first() {
-    for name in EXAMPLES {
+    for name in EXAMPLES.into_iter().chain(LEG_KIND_EXAMPLES) {
         let geometry = example(name);
         let reference = Reference::new(geometry.clone());
         let generated = generated(name, &geometry);

@@ -1,7 +1,8 @@
 //! A link-time proof that the generated models cannot panic.
 //!
 //! Each wrapper below calls one generated function, `idm`, `ddm`,
-//! `idm_f32` and `ddm_f32` of both example geometries (`hexgen-generated`)
+//! `idm_f32` and `ddm_f32` of the example geometries (`hexgen-generated`:
+//! the sample, the asymmetric, the rotary and the hexaglide)
 //! and the firmware's control step. With the feature `prove` each carries
 //! dtolnay's `#[no_panic]`: a guard whose `Drop`, run only if the body
 //! unwinds, calls a symbol that exists nowhere. If the optimiser cannot
@@ -30,7 +31,7 @@
 use std::hint::black_box;
 
 use hexgen_firmware::Controller;
-use hexgen_generated::{asymmetric, sample};
+use hexgen_generated::{asymmetric, hexaglide, rotary, sample};
 
 /// Wrappers `idm`, `ddm`, `idm_f32`, `ddm_f32` of one generated module.
 macro_rules! wrappers {
@@ -71,6 +72,8 @@ mod wrapped {
 
     wrappers!(sample);
     wrappers!(asymmetric);
+    wrappers!(rotary);
+    wrappers!(hexaglide);
 
     /// The firmware's whole step: table look-up, IDM, fault policy.
     #[cfg_attr(feature = "prove", no_panic::no_panic)]
@@ -130,6 +133,8 @@ fn exercise(sample_height: f64, asymmetric_height: f64) -> String {
     }
     run!(sample, sample_height);
     run!(asymmetric, asymmetric_height);
+    run!(rotary, black_box(0.625));
+    run!(hexaglide, black_box(0.418));
     let mut controller = Controller::new();
     let forces = wrapped::control_step(&mut controller, black_box(3));
     line.push_str(&format!("firmware step 3: {forces:?}"));

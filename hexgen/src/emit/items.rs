@@ -11,10 +11,17 @@ use crate::model::Model;
 use crate::numbers::{Block, Numbers};
 
 /// The thresholds of [`crate::limits`], as public constants of the module:
-/// the f64 ones, and (`*_F32`, as `f32`) those of the f32 functions.
-pub(super) fn thresholds() -> TokenStream {
-    // Only the thresholds of U-P-S legs: the models emit no other kind yet.
-    let thresholds = &limits::THRESHOLDS[..limits::UPS_THRESHOLDS];
+/// the f64 ones, and (`*_F32`, as `f32`) those of the f32 functions. Those
+/// of the leg kinds of `legs.md` only where the robot has such a leg
+/// (`other_kinds`), so that a module of U-P-S legs declares what it did
+/// before they existed.
+pub(super) fn thresholds(other_kinds: bool) -> TokenStream {
+    let count = if other_kinds {
+        limits::THRESHOLDS.len()
+    } else {
+        limits::UPS_THRESHOLDS
+    };
+    let thresholds = &limits::THRESHOLDS[..count];
     let f64s = thresholds.iter().map(|t| {
         let name = format_ident!("{}", t.name);
         let value = Float::F64.literal(t.f64, false).0;
@@ -125,15 +132,15 @@ pub(super) fn structs<M: Model>() -> TokenStream {
     quote!(#input #output)
 }
 
-/// The error enum, every one of [`limits::REFUSALS`] in its order (the
-/// same enum in every generated module, whatever its legs and models), and
-/// its `Display` (legs counted from 1 there, as in the geometry file; `leg`
+/// The error enum, the [`limits::REFUSALS`] in their order (the same enum
+/// in every generated module of U-P-S legs whatever its models; every one
+/// where the robot has a leg of another kind, `other_kinds`), and its
+/// `Display` (legs counted from 1 there, as in the geometry file; `leg`
 /// itself is 0-based).
-pub(super) fn error() -> TokenStream {
-    // Only the refusals of U-P-S legs: the models emit no other kind yet.
+pub(super) fn error(other_kinds: bool) -> TokenStream {
     let refusals: Vec<_> = limits::REFUSALS
         .iter()
-        .filter(|r| limits::ups_refusal(r))
+        .filter(|r| other_kinds || limits::ups_refusal(r))
         .collect();
     let variants = refusals.iter().map(|r| {
         let variant = format_ident!("{}", r.variant);

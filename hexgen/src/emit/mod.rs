@@ -179,10 +179,14 @@ impl<'g> Module<'g> {
                 const _: &[u8] = include_bytes!(#path);
             )
         });
-        let thresholds = items::thresholds();
+        let other_kinds = geometry
+            .legs
+            .iter()
+            .any(|leg| !matches!(leg.kind, crate::geometry::LegKind::Ups));
+        let thresholds = items::thresholds(other_kinds);
         let home = pose::home(geometry);
         let structs = self.models.iter().map(|m| &m.structs);
-        let error = items::error();
+        let error = items::error(other_kinds);
         let uses_sign = self.models.iter().any(|m| uses_sign(&m.expanded.dag));
         let mut functions = TokenStream::new();
         for &float in options.precision.floats() {

@@ -134,9 +134,9 @@ fn lints(float: Float) -> TokenStream {
     }
 }
 
-/// The model's checks in [`limits::in_order`]'s order: every leg's stroke
-/// at once (the error names each leg out), then the others in the model's
-/// order. Written so that a NaN fails.
+/// The model's checks in [`limits::verdict`]'s order: each leg's reach
+/// (RUS, PUS), every leg's stroke at once (the error names each leg out),
+/// then the others in the model's order. Written so that a NaN fails.
 fn verdict(expanded: &Expanded, float: Float, lowered: &Lowered) -> TokenStream {
     let builder = Builder {
         float,
@@ -149,7 +149,21 @@ fn verdict(expanded: &Expanded, float: Float, lowered: &Lowered) -> TokenStream 
         .zip(&lowered.outputs[expanded.outputs..])
         .collect();
     let (strokes, others) = limits::in_order(&measures);
+    let (reaches, others): (Vec<_>, Vec<_>) = others
+        .into_iter()
+        .partition(|(check, _)| matches!(check, Check::Reach { .. }));
     let mut out = TokenStream::new();
+    for (check, value) in reaches {
+        let leg = Literal::usize_unsuffixed(check.leg().unwrap_or_default());
+        let nan = builder.method("is_nan", value, &[]).into_tokens();
+        let value = (*value).clone().into_tokens();
+        let zero = float.literal(0.0, false).0;
+        out.extend(quote! {
+            if #nan || #value < #zero {
+                return Err(Error::Unreachable { leg: #leg });
+            }
+        });
+    }
     if !strokes.is_empty() {
         let mut outside = vec![quote!(false); 6];
         for (check, value) in strokes {

@@ -22,7 +22,7 @@ pub mod vector;
 
 pub use ddm::{Ddm, ddm};
 pub use idm::{Idm, idm};
-pub use leg::{Leg, supported};
+pub use leg::Leg;
 pub use robot::Robot;
 
 use crate::engine::Engine;

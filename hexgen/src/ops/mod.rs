@@ -150,10 +150,8 @@ pub fn count_reference(
 }
 
 /// The op counts of both models of `geometry`, emitted and reference. Fails
-/// when the reference refuses the [`counting_state`], or the symbolic
-/// models do not know a leg of the geometry ([`crate::model::supported`]).
+/// when the reference refuses the [`counting_state`].
 pub fn measure(geometry: &Geometry, name: &str) -> Result<OpsReport, ModelError> {
-    crate::model::supported(geometry)?;
     let reference = Reference::new(geometry.clone());
     let (idm, ddm) = count_reference(&reference, &counting_state(geometry))?;
 

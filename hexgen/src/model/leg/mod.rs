@@ -18,8 +18,8 @@ pub use ups::Ups;
 
 use super::Scalar;
 use super::vector::Vec3;
-use crate::geometry::{self, Geometry, LegKind};
-use crate::limits::{Check, ModelError};
+use crate::geometry;
+use crate::limits::Check;
 
 /// The actuator's force from the leg's force on the platform along its
 /// line: `τ = offset + gain · along` (no gain: 1).
@@ -132,23 +132,6 @@ impl LegConstants {
             Some(chain) => LegConstants::Chain(chain),
             None => LegConstants::Ups(Ups::new(leg)),
         }
-    }
-}
-
-/// Whether code can be generated for every leg of `geometry`: the models
-/// (and the interpreter) know every kind, the emitter U-P-S legs only so
-/// far, and refuses the first leg of another kind (`legs.md`).
-pub fn supported(geometry: &Geometry) -> Result<(), ModelError> {
-    match geometry
-        .legs
-        .iter()
-        .position(|leg| !matches!(leg.kind, LegKind::Ups))
-    {
-        Some(leg) => Err(ModelError::LegKindNotSupported {
-            leg,
-            kind: geometry.legs[leg].kind.name(),
-        }),
-        None => Ok(()),
     }
 }
 
