@@ -85,6 +85,65 @@ numbers! {
     }
 }
 
+numbers! {
+    /// What the generated forward kinematics takes: the six actuators'
+    /// positions, and the pose its search starts from (one Newton step
+    /// steps from it).
+    pub struct FkSearchInput {
+        /// Each leg's actuated coordinate, in leg order (`eval.md`'s
+        /// `actuator_positions`: m for a U-P-S leg's length).
+        pub actuator_positions: [T; 6] as "q",
+        /// Where the search starts (`guess_position`, m): the previous
+        /// answer when tracking, the home position otherwise.
+        pub guess_position: [T; 3] as "p",
+        /// Its rotation, row by row (`guess_rotation`): a proper rotation,
+        /// the previous answer's or the home one.
+        pub guess_rotation: [[T; 3]; 3] as "r",
+    }
+}
+
+numbers! {
+    /// One Newton step of the forward kinematics.
+    pub struct FkStepOutput {
+        /// Per leg, `q_i(X) − q_i` at the pose the step starts from.
+        pub errors: [T; 6] as "e",
+        /// The position after the step (m).
+        pub position: [T; 3] as "p",
+        /// The rotation after the step, row by row.
+        pub rotation: [[T; 3]; 3] as "r",
+    }
+}
+
+numbers! {
+    /// What the forward kinematics' rate and acceleration maps take: a pose
+    /// (the search's answer), and the actuators' rates and accelerations.
+    pub struct FkRatesInput {
+        /// `p`, m.
+        pub position: [T; 3] as "p",
+        /// `R`, row by row.
+        pub rotation: [[T; 3]; 3] as "r",
+        /// Each leg's actuated coordinate's rate, in leg order
+        /// (`actuator_rates`: m/s for a U-P-S leg).
+        pub actuator_rates: [T; 6] as "qd",
+        /// Each leg's actuated coordinate's acceleration
+        /// (`actuator_accelerations`: m/s² for a U-P-S leg).
+        pub actuator_accelerations: [T; 6] as "qdd",
+    }
+}
+
+numbers! {
+    /// The platform's twist and acceleration that give the actuators'
+    /// rates and accelerations at the pose.
+    pub struct FkRatesOutput {
+        /// `v`, in F0 (m/s).
+        pub velocity: [T; 3] as "v",
+        /// `ω`, in F0 (rad/s).
+        pub angular_velocity: [T; 3] as "omega",
+        #[serde(flatten)]
+        pub accel: PlatformAcceleration<T>,
+    }
+}
+
 /// Where the platform is: `p` (m) and `R` (row by row).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Pose {

@@ -6,6 +6,10 @@
 //! emits. The geometry's numbers enter as constants, so every term that is
 //! zero for this robot vanishes as the graph is built.
 //!
+//! [`fk`] is the forward kinematics: one Newton step ([`FkStep`]) that
+//! `fk`'s bounded search repeats, and its rate maps ([`FkRates`]), over the
+//! same legs and the IDM's QR.
+//!
 //! [`idm`] and [`ddm`] are built from `leg` (each leg behind the [`Leg`]
 //! trait, its kind chosen from the geometry: kinematics, Newton-Euler,
 //! inertia at the S joint, checks), `platform` (its wrench and mass matrix
@@ -13,6 +17,7 @@
 //! the tiny fixed-size helpers of `vector`.
 
 mod ddm;
+pub mod fk;
 mod idm;
 pub mod leg;
 mod platform;
@@ -21,6 +26,7 @@ mod solve;
 pub mod vector;
 
 pub use ddm::{Ddm, ddm};
+pub use fk::{FkRates, FkStep};
 pub use idm::{Idm, idm};
 pub use leg::Leg;
 pub use robot::Robot;

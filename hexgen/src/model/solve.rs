@@ -7,51 +7,134 @@ use super::Scalar;
 
 type Vec6<S> = [S; 6];
 
+/// The Householder QR factorisation of a 6x6 `M` (by its columns), as
+/// the reflections left it: `H_4 ⋯ H_0 M = R`.
+struct Householder<S> {
+    /// Column `k` holds `R_jk` above the diagonal (`j < k`) and, for
+    /// `k < 5`, the reflection's `v` from the diagonal down; `a[5][5] = R_55`.
+    a: [Vec6<S>; 6],
+    /// `s_k = −R_kk`.
+    pivot: [S; 5],
+    /// `1 / (s_k v_k)`: `H_k c = c − v (v · c) / (s_k v_k)`.
+    inv: [S; 5],
+    /// `|R_kk|`.
+    size: [S; 6],
+}
+
+impl<S: Scalar> Householder<S> {
+    /// Factors the matrix of `columns`, reflecting each of `along` as the
+    /// columns right of the diagonal are (a right-hand side: `Qᵀ b`).
+    ///
+    /// Each reflection `H = I − v vᵀ / (s v_k)`, `v = x + s e_k`, `s = ±‖x‖`
+    /// with the sign of `x_k` (no cancellation in `v_k`), maps the column's
+    /// lower part `x` to `−s e_k`: `|R_kk| = ‖x‖`, the numbers `limits::
+    /// platform_rcond` takes (nalgebra's QR is Householder too). It costs
+    /// about two thirds of modified Gram-Schmidt's operations, as the
+    /// columns shrink.
+    fn new(columns: [Vec6<S>; 6], along: &mut [Vec6<S>]) -> Self {
+        let mut a = columns;
+        let zero = S::constant(0.0);
+        let mut pivot = [zero; 5];
+        let mut inv = [zero; 5];
+        let mut size = [zero; 6];
+        for k in 0..5 {
+            let (done, rest) = a.split_at_mut(k + 1);
+            let x = &mut done[k];
+            let norm = (k + 1..6).fold(x[k] * x[k], |s, i| s + x[i] * x[i]).sqrt();
+            let s = norm.copysign(x[k]);
+            x[k] = x[k] + s; // x is now v
+            inv[k] = S::constant(1.0) / (s * x[k]);
+            let v = &*x;
+            let reflect = |c: &mut Vec6<S>| {
+                let w = (k + 1..6).fold(v[k] * c[k], |acc, i| acc + v[i] * c[i]) * inv[k];
+                for i in k..6 {
+                    c[i] = c[i] - w * v[i];
+                }
+            };
+            rest.iter_mut().for_each(reflect);
+            along.iter_mut().for_each(reflect);
+            pivot[k] = s;
+            size[k] = norm;
+        }
+        size[5] = a[5][5].abs();
+        Householder {
+            a,
+            pivot,
+            inv,
+            size,
+        }
+    }
+
+    /// `min_k |R_kk| / max_k |R_kk|`.
+    fn conditioning(&self) -> S {
+        let size = &self.size;
+        let min = size[1..].iter().fold(size[0], |m, &n| m.min(n));
+        let max = size[1..].iter().fold(size[0], |m, &n| m.max(n));
+        min / max
+    }
+
+    /// `x` with `R x = c` (`c = Qᵀ b`).
+    fn back_substitute(&self, c: Vec6<S>) -> Vec6<S> {
+        let a = &self.a;
+        // R_kk = −s_k and R_kj = a[j][k] above the diagonal.
+        let mut x = [S::constant(0.0); 6];
+        x[5] = c[5] / a[5][5];
+        for k in (0..5).rev() {
+            let above = (k + 2..6).fold(a[k + 1][k] * x[k + 1], |t, j| t + a[j][k] * x[j]);
+            x[k] = (above - c[k]) / self.pivot[k];
+        }
+        x
+    }
+
+    /// `y` with `Mᵀ y = b`: `Rᵀ z = b` forward, then `y = Q z = H_0 ⋯ H_4 z`.
+    fn solve_transposed(&self, b: Vec6<S>) -> Vec6<S> {
+        let a = &self.a;
+        let mut z = [S::constant(0.0); 6];
+        for k in 0..6 {
+            let above = (0..k).fold(b[k], |t, j| t - a[k][j] * z[j]);
+            z[k] = if k < 5 {
+                -(above / self.pivot[k])
+            } else {
+                above / a[5][5]
+            };
+        }
+        for k in (0..5).rev() {
+            let v = &a[k];
+            let w = (k + 1..6).fold(v[k] * z[k], |acc, i| acc + v[i] * z[i]) * self.inv[k];
+            for i in k..6 {
+                z[i] = z[i] - w * v[i];
+            }
+        }
+        z
+    }
+}
+
 /// Solves `M x = b` (`columns[i]` = column `i` of `M`) by Householder QR
 /// on `[M | b]`, and returns `x` with `min_k |R_kk| / max_k |R_kk|`.
-///
-/// Each reflection `H = I − v vᵀ / (s v_k)`, `v = x + s e_k`, `s = ±‖x‖`
-/// with the sign of `x_k` (no cancellation in `v_k`), maps the column's
-/// lower part `x` to `−s e_k`: `|R_kk| = ‖x‖`, the numbers `limits::
-/// platform_rcond` takes (nalgebra's QR is Householder too). It costs about
-/// two thirds of modified Gram-Schmidt's operations, as the columns shrink.
 pub fn qr_solve<S: Scalar>(columns: [Vec6<S>; 6], rhs: Vec6<S>) -> (Vec6<S>, S) {
-    let mut a = columns;
-    let mut b = rhs;
-    let zero = S::constant(0.0);
-    // s_k, and ‖x‖ = |R_kk|.
-    let mut pivot = [zero; 5];
-    let mut size = [zero; 6];
-    for k in 0..5 {
-        let (done, rest) = a.split_at_mut(k + 1);
-        let x = &mut done[k];
-        let norm = (k + 1..6).fold(x[k] * x[k], |s, i| s + x[i] * x[i]).sqrt();
-        let s = norm.copysign(x[k]);
-        x[k] = x[k] + s; // x is now v
-        let inv = S::constant(1.0) / (s * x[k]);
-        let v = &*x;
-        let reflect = |c: &mut Vec6<S>| {
-            let w = (k + 1..6).fold(v[k] * c[k], |acc, i| acc + v[i] * c[i]) * inv;
-            for i in k..6 {
-                c[i] = c[i] - w * v[i];
-            }
-        };
-        rest.iter_mut().for_each(reflect);
-        reflect(&mut b);
-        pivot[k] = s;
-        size[k] = norm;
+    let mut b = [rhs];
+    let qr = Householder::new(columns, &mut b);
+    (qr.back_substitute(b[0]), qr.conditioning())
+}
+
+/// The QR factorisation of `M` (by its `columns`) for solves with `Mᵀ`,
+/// and its `min_k |R_kk| / max_k |R_kk|`: the IDM's measure of the same
+/// matrix, for the forward kinematics, whose Jacobian is `Mᵀ`.
+pub struct TransposedQr<S>(Householder<S>);
+
+impl<S: Scalar> TransposedQr<S> {
+    pub fn new(columns: [Vec6<S>; 6]) -> Self {
+        TransposedQr(Householder::new(columns, &mut []))
     }
-    size[5] = a[5][5].abs();
-    // R x = Qᵀ b, with R_kk = −s_k and R_kj = a[j][k] above the diagonal.
-    let mut x = [zero; 6];
-    x[5] = b[5] / a[5][5];
-    for k in (0..5).rev() {
-        let above = (k + 2..6).fold(a[k + 1][k] * x[k + 1], |t, j| t + a[j][k] * x[j]);
-        x[k] = (above - b[k]) / pivot[k];
+
+    pub fn conditioning(&self) -> S {
+        self.0.conditioning()
     }
-    let min = size[1..].iter().fold(size[0], |m, &n| m.min(n));
-    let max = size[1..].iter().fold(size[0], |m, &n| m.max(n));
-    (x, min / max)
+
+    /// `y` with `Mᵀ y = b`.
+    pub fn solve(&self, b: Vec6<S>) -> Vec6<S> {
+        self.0.solve_transposed(b)
+    }
 }
 
 /// Solves `A x = b` for a symmetric `A` given by its upper triangle
@@ -138,6 +221,20 @@ mod tests {
         }
         assert_eq!(cond, 1.0);
         assert!((crate::limits::platform_rcond(&m, 1.0) - 1.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn transposed_qr_solves_the_transposed_system_with_the_same_measure() {
+        let m = matrix(); // m[i] is column i: Mᵀ has m[i] as row i
+        let y_true = [0.5, -1.0, 2.0, -0.25, 1.5, 3.0];
+        let b = std::array::from_fn(|r| (0..6).map(|c| m[r][c] * y_true[c]).sum());
+        let qr = TransposedQr::new(m);
+        let y = qr.solve(b);
+        for k in 0..6 {
+            assert!((y[k] - y_true[k]).abs() < 1e-12, "{y:?}");
+        }
+        let (_, cond) = qr_solve(m, [1.0; 6]);
+        assert_eq!(qr.conditioning(), cond);
     }
 
     #[test]

@@ -110,6 +110,14 @@ pub trait Leg {
     /// `Λ`, its inertia seen at the S joint (symmetric, F0): the slope of
     /// its force on the platform in its tip's acceleration.
     fn inertia_at_tip<S: Scalar>(&self, pose: &Self::Pose<S>) -> [[S; 3]; 3];
+
+    /// Which of `[q1, q2, q3]` its actuator drives (the forward
+    /// kinematics' `actuator_positions`): 2 for a U-P-S leg's length.
+    const ACTUATED: usize;
+    /// `∂q/∂B`, the actuated coordinate's gradient in the tip's position
+    /// (F0): `q̇ = gradient · v_B`, the leg's row `[gradient; r × gradient]`
+    /// of the actuator Jacobian. For a U-P-S leg, its line `u`.
+    fn actuated_gradient<S: Scalar>(&self, pose: &Self::Pose<S>) -> Vec3<S>;
 }
 
 /// The legs a geometry can hold, each with its folded constants.

@@ -416,6 +416,14 @@ impl Leg for Ups {
     fn inertia_at_tip<S: Scalar>(&self, pose: &LegPose<S>) -> [[S; 3]; 3] {
         to_base(pose, &inertia_at_joint(self, pose))
     }
+
+    /// The length `q3 = ℓ`.
+    const ACTUATED: usize = 2;
+
+    /// `∂ℓ/∂B = u`.
+    fn actuated_gradient<S: Scalar>(&self, pose: &LegPose<S>) -> Vec3<S> {
+        pose.u
+    }
 }
 
 #[cfg(test)]
