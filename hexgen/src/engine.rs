@@ -15,8 +15,8 @@ pub trait Engine {
     /// Direct dynamic model: the platform's acceleration from the actuator forces.
     fn ddm(&self, input: &DdmInput) -> Result<DdmOutput, ModelError>;
     /// Forward kinematics: the platform's motion from the actuators' positions,
-    /// rates and accelerations. Only the reference computes it so far; the
-    /// others refuse every input.
+    /// rates and accelerations. The reference, the symbolic interpreter and
+    /// generated code compute it; by default an engine refuses every input.
     fn fk(&self, _input: &FkInput) -> Result<FkOutput, ModelError> {
         Err(ModelError::NotSupported {
             model: "the forward kinematics",

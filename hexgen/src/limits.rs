@@ -72,6 +72,16 @@ pub mod f32 {
     /// [`super::ROTATION_TOLERANCE`] for f32: a rotation computed in f32
     /// (from roll, pitch and yaw, say) is orthonormal to about 1e-7.
     pub const ROTATION_TOLERANCE: f64 = 1e-5;
+    /// [`super::FK_TOLERANCE`] for the generated `fk_f32`: f32 computes a
+    /// leg's coordinate to a few roundings of it (`2⁻²⁴ ≈ 6e-8`), so its
+    /// search stops at this, relative to the stroke's magnitude as the f64
+    /// one (`docs/fk.md`).
+    pub const FK_TOLERANCE: f64 = 1e-6;
+
+    /// [`FK_TOLERANCE`] for a leg of this stroke.
+    pub fn fk_tolerance(stroke: [f64; 2]) -> f64 {
+        FK_TOLERANCE * stroke[0].abs().max(stroke[1].abs())
+    }
 }
 
 /// A rotation is refused when `max |RᵀR − I| >` this, or when `det R < 0`
@@ -241,7 +251,7 @@ pub enum RefusalFields {
 }
 
 /// Every refusal, in the order generated code declares (and checks) them.
-pub const REFUSALS: [Refusal; 7] = [
+pub const REFUSALS: [Refusal; 8] = [
     Refusal {
         variant: "NonFiniteInput",
         doc: "An input number is NaN or infinite.",
@@ -281,6 +291,13 @@ pub const REFUSALS: [Refusal; 7] = [
         variant: "MassMatrixSingular",
         doc: "The platform mass matrix is not positive definite (a pivot below [`DDM_MIN_PIVOT`]).",
         message: "the platform mass matrix is not positive definite",
+        plural: "",
+        fields: RefusalFields::None,
+    },
+    Refusal {
+        variant: "FkNotConverged",
+        doc: "The forward kinematics did not reach [`FK_TOLERANCE`] within [`FK_MAX_ITERATIONS`] steps (positions no pose has, or a guess too far). A singular Jacobian on the way is [`Error::PlatformSingular`].",
+        message: "the forward kinematics did not converge",
         plural: "",
         fields: RefusalFields::None,
     },

@@ -35,6 +35,27 @@ pub fn all(geometry: &Geometry) -> Vec<(&'static str, Box<dyn Engine>)> {
     engines
 }
 
+/// The engines of [`all`] that compute the forward kinematics: every one
+/// but the second formulation (a check of the dynamics alone). For an
+/// example the reference, the symbolic interpreter and generated code are
+/// among them (asserted).
+pub fn fk(geometry: &Geometry) -> Vec<(&'static str, Box<dyn Engine>)> {
+    let engines: Vec<_> = all(geometry)
+        .into_iter()
+        .filter(|(name, _)| *name != "second formulation")
+        .collect();
+    if example_of(geometry).is_some() {
+        let names: Vec<&str> = engines.iter().map(|(name, _)| *name).collect();
+        assert!(
+            ["reference", "symbolic", "generated"]
+                .iter()
+                .all(|want| names.iter().any(|name| name.starts_with(want))),
+            "{names:?}"
+        );
+    }
+    engines
+}
+
 /// The example whose models `geometry` has, as it or with massless legs.
 fn example_of(geometry: &Geometry) -> Option<String> {
     EXAMPLES.iter().find_map(|&name| {

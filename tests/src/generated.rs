@@ -10,9 +10,13 @@
 //! adapter takes them from the symbolic model's own checks over f64.
 
 use hexgen::limits::{self, Check, ModelError};
-use hexgen::model::{Ddm, Idm, Model};
+use hexgen::model::fk::{self, Search};
+use hexgen::model::{Ddm, FkRates, Idm, Model};
 use hexgen::numbers::Numbers;
-use hexgen::state::{DdmInput, DdmOutput, IdmInput, IdmOutput};
+use hexgen::state::{
+    DdmInput, DdmOutput, FkInput, FkOutput, FkRatesInput, FkSearchInput, IdmInput, IdmOutput, Pose,
+    Twist,
+};
 use hexgen::{Engine, Geometry};
 
 /// A generated refusal, without numbers: the variant and its legs.
@@ -25,6 +29,7 @@ pub enum Refusal {
     UJointSingular(usize),
     PlatformSingular,
     MassMatrixSingular,
+    FkNotConverged,
     NonFiniteResult,
 }
 
@@ -47,10 +52,9 @@ impl Refusal {
             ModelError::NonFiniteResult => Refusal::NonFiniteResult,
             // The IDM's measure, met by the forward kinematics.
             ModelError::FkSingular { .. } => Refusal::PlatformSingular,
-            ModelError::AccelerationsWithoutRates
-            | ModelError::FkNotConverged { .. }
-            | ModelError::NotSupported { .. } => {
-                panic!("not a refusal of the IDM or the DDM: {error}")
+            ModelError::FkNotConverged { .. } => Refusal::FkNotConverged,
+            ModelError::AccelerationsWithoutRates | ModelError::NotSupported { .. } => {
+                panic!("not a refusal of generated code: {error}")
             }
         }
     }
@@ -154,8 +158,87 @@ fn unknown_numbers(refusal: Refusal) -> ModelError {
         },
         Refusal::PlatformSingular => ModelError::PlatformSingular { rcond: f64::NAN },
         Refusal::MassMatrixSingular => ModelError::MassMatrixSingular,
+        Refusal::FkNotConverged => ModelError::FkNotConverged {
+            iterations: limits::FK_MAX_ITERATIONS,
+            residual: f64::NAN,
+        },
         Refusal::NonFiniteResult => ModelError::NonFiniteResult,
     }
+}
+
+/// The generated `fk` (or `fk_f32`) of a module from `input`'s guess.
+pub fn search<G: Generated + ?Sized>(
+    generated: &G,
+    precision: Precision,
+    input: &FkSearchInput,
+) -> Result<Search, Refusal> {
+    let numbers = generated
+        .call("fk", precision, &input.to_numbers())
+        .unwrap_or_else(|| panic!("the module has no `fk`"))?;
+    let [p0, p1, p2, r @ .., iterations, residual]: [f64; 14] = numbers
+        .try_into()
+        .unwrap_or_else(|_| panic!("`fk` gives a pose, its steps and residual"));
+    let rotation = [[r[0], r[1], r[2]], [r[3], r[4], r[5]], [r[6], r[7], r[8]]];
+    Ok(Search {
+        position: [p0, p1, p2],
+        rotation,
+        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+        iterations: iterations as usize,
+        residual,
+    })
+}
+
+/// The forward kinematics of a generated module as an [`Engine`] answers
+/// it: the engines' checks before the search (`fk::search_input`), the
+/// module's `fk` from the guess, then its `fk_rates` at the answer when
+/// rates are given; a refusal given the numbers of the symbolic model's
+/// own search over f64.
+pub fn engine_fk<G: Generated + ?Sized>(
+    generated: &G,
+    input: &FkInput,
+) -> Result<FkOutput, ModelError> {
+    let geometry = generated.geometry();
+    let start = fk::search_input(geometry, input)?;
+    let model = || fk::search(&start, |at| fk::fk_step(geometry, at));
+    let found = search(generated, Precision::F64, &start).map_err(|refusal| match model() {
+        Err(error) if Refusal::of(&error) == refusal => error,
+        _ => unknown_numbers(refusal),
+    })?;
+    let rates = match input.actuator_rates {
+        Some(actuator_rates) => {
+            let at = FkRatesInput {
+                position: found.position,
+                rotation: found.rotation,
+                actuator_rates,
+                actuator_accelerations: input.actuator_accelerations.unwrap_or([0.0; 6]),
+            };
+            let rates =
+                answer::<FkRates, G>(generated, Precision::F64, &at).map_err(|refusal| {
+                    match refusal {
+                        Refusal::PlatformSingular => ModelError::FkSingular {
+                            iteration: found.iterations,
+                            rcond: f64::NAN,
+                        },
+                        refusal => unknown_numbers(refusal),
+                    }
+                })?;
+            Some(rates)
+        }
+        None => None,
+    };
+    Ok(FkOutput {
+        pose: Pose {
+            position: found.position,
+            rotation: found.rotation,
+        },
+        twist: rates.map(|r| Twist {
+            velocity: r.velocity,
+            angular_velocity: r.angular_velocity,
+        }),
+        accel: rates.and_then(|r| input.actuator_accelerations.map(|_| r.accel)),
+        iterations: found.iterations,
+        residual: found.residual,
+    })
 }
 
 /// Rounds to the nearest `f32`: the point of the f32 functions.
@@ -165,7 +248,7 @@ pub fn narrow(x: f64) -> f32 {
 }
 
 /// Declares `$name`, a [`Generated`] over the generated module `$module`:
-/// one line per model it has (`idm`, `ddm`), in f64 and f32.
+/// one line per model it has (`idm`, `ddm`, `fk`, `fk_rates`), in f64 and f32.
 #[macro_export]
 macro_rules! adapter {
     ($name:ident, $($module:ident)::+) => {
@@ -183,6 +266,7 @@ macro_rules! adapter {
                     Error::UJointSingular { leg } => Refusal::UJointSingular(leg),
                     Error::PlatformSingular => Refusal::PlatformSingular,
                     Error::MassMatrixSingular => Refusal::MassMatrixSingular,
+                    Error::FkNotConverged => Refusal::FkNotConverged,
                     Error::NonFiniteResult => Refusal::NonFiniteResult,
                 }
             }
@@ -200,6 +284,12 @@ macro_rules! adapter {
                 input: &hexgen::state::DdmInput,
             ) -> Result<hexgen::state::DdmOutput, hexgen::ModelError> {
                 $crate::generated::engine_answer::<hexgen::model::Ddm, Self>(self, input)
+            }
+            fn fk(
+                &self,
+                input: &hexgen::state::FkInput,
+            ) -> Result<hexgen::state::FkOutput, hexgen::ModelError> {
+                $crate::generated::engine_fk(self, input)
             }
         }
 
@@ -231,11 +321,38 @@ macro_rules! adapter {
                             .map_err(Into::into)
                     }};
                 }
+                // The search's output holds a count: its numbers by hand.
+                macro_rules! fk {
+                    ($function:path, $float:ty, $to:expr, $from:expr) => {{
+                        let numbers: Vec<$float> = input.iter().copied().map($to).collect();
+                        let numbers = numbers.try_into().unwrap_or_else(|_| {
+                            panic!("{} numbers for FkInput", input.len())
+                        });
+                        $function(&m::FkInput::from_array(numbers))
+                            .map(|out| {
+                                let mut n: Vec<f64> = out.position.into_iter().map($from).collect();
+                                n.extend(out.rotation.into_iter().flatten().map($from));
+                                #[allow(clippy::cast_precision_loss)]
+                                n.push(out.iterations as f64);
+                                n.push($from(out.residual));
+                                n
+                            })
+                            .map_err(Into::into)
+                    }};
+                }
                 Some(match (model, precision) {
                     ("idm", Precision::F64) => call!(m::idm, IdmInput, f64, |x| x, |x| x),
                     ("idm", Precision::F32) => call!(m::idm_f32, IdmInput, f32, narrow, f64::from),
                     ("ddm", Precision::F64) => call!(m::ddm, DdmInput, f64, |x| x, |x| x),
                     ("ddm", Precision::F32) => call!(m::ddm_f32, DdmInput, f32, narrow, f64::from),
+                    ("fk", Precision::F64) => fk!(m::fk, f64, |x| x, |x| x),
+                    ("fk", Precision::F32) => fk!(m::fk_f32, f32, narrow, f64::from),
+                    ("fk_rates", Precision::F64) => {
+                        call!(m::fk_rates, FkRatesInput, f64, |x| x, |x| x)
+                    }
+                    ("fk_rates", Precision::F32) => {
+                        call!(m::fk_rates_f32, FkRatesInput, f32, narrow, f64::from)
+                    }
                     _ => return None,
                 })
             }

@@ -2,8 +2,8 @@
 //! always gives the same bytes, and what the builder writes.
 //!
 //! The textual checks are a cheap guard on the rendered source (no panic
-//! path, no allocation, no run-time indexing); the link-time proof that no
-//! panic remains is another test's.
+//! path, no allocation, no run-time indexing, no loop but `fk`'s bounded
+//! one); the link-time proof that no panic remains is another test's.
 
 use hexgen::emit::{self, Math, Options, Precision};
 use hexgen::{Builder, Geometry};
@@ -90,13 +90,22 @@ fn emitted_code_has_no_panic_allocation_or_indexing() {
                 "{what}: emitted code contains `{word}`"
             );
         }
-        // Straight-line: no loop at all.
+        // Straight-line but for the forward kinematics' search: one
+        // bounded `for`, in each `fk` function and nowhere else.
+        let searches = code.matches("pub fn fk(").count() + code.matches("pub fn fk_f32(").count();
+        let mut bounded = 0;
         for line in code.lines().map(str::trim_start) {
-            let looping = ["for ", "while ", "loop "]
+            if line == "for iterations in 0..=FK_MAX_ITERATIONS {" {
+                bounded += 1;
+                continue;
+            }
+            let looping = ["for ", "while ", "loop ", "loop{"]
                 .iter()
                 .any(|l| line.starts_with(l));
             assert!(!looping, "{what}: a loop: {line}");
         }
+        assert!(searches > 0, "{what}: no fk");
+        assert_eq!(bounded, searches, "{what}: one bounded loop per fk");
         if let Some(at) = first_index(&code) {
             panic!(
                 "{what}: indexing at `{}`",
@@ -158,6 +167,10 @@ fn emitted_code_names_its_source_version_and_says_do_not_edit() {
         "pub fn ddm(input: &DdmInput<f64>) -> Result<DdmOutput<f64>, Error>",
         "pub fn idm_f32(input: &IdmInput<f32>) -> Result<IdmOutput<f32>, Error>",
         "pub fn ddm_f32(input: &DdmInput<f32>) -> Result<DdmOutput<f32>, Error>",
+        "pub fn fk(input: &FkInput<f64>) -> Result<FkOutput<f64>, Error>",
+        "pub fn fk_f32(input: &FkInput<f32>) -> Result<FkOutput<f32>, Error>",
+        "pub fn fk_rates(input: &FkRatesInput<f64>) -> Result<FkRatesOutput<f64>, Error>",
+        "pub fn fk_rates_f32(input: &FkRatesInput<f32>) -> Result<FkRatesOutput<f32>, Error>",
     ] {
         assert!(source.contains(function), "missing `{function}`");
     }
@@ -167,6 +180,18 @@ fn emitted_code_names_its_source_version_and_says_do_not_edit() {
         hexgen::limits::U_JOINT_MIN_SINE
     );
     assert!(source.contains(&limit), "{limit}");
+    for constant in [
+        format!(
+            "pub const FK_TOLERANCE: f64 = {:?};",
+            hexgen::limits::FK_TOLERANCE
+        ),
+        format!(
+            "pub const FK_MAX_ITERATIONS: usize = {};",
+            hexgen::limits::FK_MAX_ITERATIONS
+        ),
+    ] {
+        assert!(source.contains(&constant), "{constant}");
+    }
 }
 
 #[test]

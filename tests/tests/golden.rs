@@ -2,7 +2,9 @@
 //! reference, the symbolic interpreter, the generated code (f64, through
 //! its `Engine` adapter; [`engines::all`] asserts it is there for the
 //! examples) and the second formulation, 1e-9 relative on every line and
-//! every output array, both models, both example geometries.
+//! every output array, both models, both example geometries; and every
+//! engine that computes it (all but the second formulation) on the forward
+//! kinematics, from home as the only guess.
 
 use hexgen_tests::physics::golden;
 use hexgen_tests::{EXAMPLES, engines, example};
@@ -16,6 +18,10 @@ fn every_engine_matches_the_golden_files() {
             let idm = golden::idm(engine.as_ref(), name, TOLERANCE);
             let ddm = golden::ddm(engine.as_ref(), name, TOLERANCE);
             eprintln!("{engine_name}, {name} vs golden: idm worst {idm}, ddm worst {ddm}");
+        }
+        for (engine_name, engine) in engines::fk(&example(name)) {
+            let fk = golden::fk(engine.as_ref(), name, TOLERANCE);
+            eprintln!("{engine_name}, {name} vs golden: fk worst {fk}");
         }
     }
 }

@@ -55,72 +55,75 @@ pub(super) fn thresholds() -> TokenStream {
 /// description; each with its numbers as one flat array in field order
 /// (`eval.md`'s order), for logging, a foreign caller or a test harness.
 pub(super) fn structs<M: Model>() -> TokenStream {
-    let one = |name: Ident, doc: &str, blocks: Vec<Block>| {
-        let doc = super::doc(doc.trim_end());
-        let fields = blocks.iter().map(|block| {
-            let key = format_ident!("{}", block.key);
-            let ty = field_type(block);
-            let doc = super::doc(block.doc.trim_end());
-            quote! {
-                #doc
-                pub #key: #ty,
-            }
-        });
-        let len: usize = blocks.iter().map(Block::len).sum();
-        let len = Literal::usize_unsuffixed(len);
-        // One name per number, in order, and the fields filled from them.
-        let mut k = 0;
-        let mut names = Vec::new();
-        let filled: Vec<TokenStream> = blocks
-            .iter()
-            .map(|block| {
-                let key = format_ident!("{}", block.key);
-                let mut items = (0..block.len()).map(|_| {
-                    let name = format_ident!("n{k}");
-                    k += 1;
-                    names.push(name.clone());
-                    quote!(#name)
-                });
-                let value = nested(&block.shape, &mut items);
-                quote!(#key: #value)
-            })
-            .collect();
-        quote! {
-            #doc
-            #[derive(Clone, Copy, Debug, Default, PartialEq)]
-            pub struct #name<T> {
-                #(#fields)*
-            }
-
-            impl<T: Copy> #name<T> {
-                /// How many numbers it holds.
-                pub const LEN: usize = #len;
-
-                /// It from its numbers in field order.
-                pub fn from_array(numbers: [T; #len]) -> Self {
-                    let [#(#names),*] = numbers;
-                    #name { #(#filled),* }
-                }
-
-                /// Its numbers in field order.
-                pub fn to_array(&self) -> [T; #len] {
-                    let #name { #(#filled),* } = *self;
-                    [#(#names),*]
-                }
-            }
-        }
-    };
-    let input = one(
-        format_ident!("{}Input", M::TYPES),
+    let input = plain(
+        &format_ident!("{}Input", M::TYPES),
         M::Input::<f64>::doc(),
-        M::Input::<f64>::block_list(),
+        &M::Input::<f64>::block_list(),
     );
-    let output = one(
-        format_ident!("{}Output", M::TYPES),
+    let output = plain(
+        &format_ident!("{}Output", M::TYPES),
         M::Output::<f64>::doc(),
-        M::Output::<f64>::block_list(),
+        &M::Output::<f64>::block_list(),
     );
     quote!(#input #output)
+}
+
+/// One plain struct of `blocks`, generic over the float type, with its
+/// numbers as one flat array in field order.
+pub(super) fn plain(name: &Ident, doc: &str, blocks: &[Block]) -> TokenStream {
+    let doc = super::doc(doc.trim_end());
+    let fields = blocks.iter().map(|block| {
+        let key = format_ident!("{}", block.key);
+        let ty = field_type(block);
+        let doc = super::doc(block.doc.trim_end());
+        quote! {
+            #doc
+            pub #key: #ty,
+        }
+    });
+    let len: usize = blocks.iter().map(Block::len).sum();
+    let len = Literal::usize_unsuffixed(len);
+    // One name per number, in order, and the fields filled from them.
+    let mut k = 0;
+    let mut names = Vec::new();
+    let filled: Vec<TokenStream> = blocks
+        .iter()
+        .map(|block| {
+            let key = format_ident!("{}", block.key);
+            let mut items = (0..block.len()).map(|_| {
+                let name = format_ident!("n{k}");
+                k += 1;
+                names.push(name.clone());
+                quote!(#name)
+            });
+            let value = nested(&block.shape, &mut items);
+            quote!(#key: #value)
+        })
+        .collect();
+    quote! {
+        #doc
+        #[derive(Clone, Copy, Debug, Default, PartialEq)]
+        pub struct #name<T> {
+            #(#fields)*
+        }
+
+        impl<T: Copy> #name<T> {
+            /// How many numbers it holds.
+            pub const LEN: usize = #len;
+
+            /// It from its numbers in field order.
+            pub fn from_array(numbers: [T; #len]) -> Self {
+                let [#(#names),*] = numbers;
+                #name { #(#filled),* }
+            }
+
+            /// Its numbers in field order.
+            pub fn to_array(&self) -> [T; #len] {
+                let #name { #(#filled),* } = *self;
+                [#(#names),*]
+            }
+        }
+    }
 }
 
 /// The error enum, every one of [`limits::REFUSALS`] in its order (the

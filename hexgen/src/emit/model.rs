@@ -90,7 +90,7 @@ pub(super) fn function<M: Model>(
 }
 
 /// `Ident` of a Rust name we made.
-fn ident(name: &str) -> Ident {
+pub(super) fn ident(name: &str) -> Ident {
     Ident::new(name, Span::call_site())
 }
 
@@ -116,7 +116,7 @@ pub(super) fn field_type(block: &Block) -> TokenStream {
 }
 
 /// The lints that straight-line code over constants trips by nature.
-fn lints(float: Float) -> TokenStream {
+pub(super) fn lints(float: Float) -> TokenStream {
     let cast = match float {
         Float::F64 => quote!(),
         // The f64 thresholds are compared in f32.
@@ -138,17 +138,29 @@ fn lints(float: Float) -> TokenStream {
 /// at once (the error names each leg out), then the others in the model's
 /// order. Written so that a NaN fails.
 fn verdict(expanded: &Expanded, float: Float, lowered: &Lowered) -> TokenStream {
-    let builder = Builder {
-        float,
-        math: Math::Std,
-    };
-    let measures: Vec<(Check, &Expression)> = expanded
+    refusals(&measures(expanded, lowered), float)
+}
+
+/// Each check of `expanded` with the expression of its measure.
+pub(super) fn measures<'a>(
+    expanded: &Expanded,
+    lowered: &'a Lowered,
+) -> Vec<(Check, &'a Expression)> {
+    expanded
         .checks
         .iter()
         .copied()
         .zip(&lowered.outputs[expanded.outputs..])
-        .collect();
-    let (strokes, others) = limits::in_order(&measures);
+        .collect()
+}
+
+/// The refusals of `measures`, in [`limits::in_order`]'s order.
+pub(super) fn refusals(measures: &[(Check, &Expression)], float: Float) -> TokenStream {
+    let builder = Builder {
+        float,
+        math: Math::Std,
+    };
+    let (strokes, others) = limits::in_order(measures);
     let mut out = TokenStream::new();
     if !strokes.is_empty() {
         let mut outside = vec![quote!(false); 6];

@@ -9,9 +9,12 @@ use super::{Expanded, expand};
 use crate::engine::{Engine, check_input};
 use crate::geometry::Geometry;
 use crate::limits::{self, Check, ModelError};
-use crate::model::{Ddm, Idm, Model};
+use crate::model::fk::{self, FkRates, FkStep};
+use crate::model::{Answer, Ddm, Idm, Model};
 use crate::numbers::Numbers;
-use crate::state::{self, DdmInput, DdmOutput, IdmInput, IdmOutput};
+use crate::state::{
+    self, DdmInput, DdmOutput, FkInput, FkOutput, FkRatesInput, IdmInput, IdmOutput, Pose, Twist,
+};
 use crate::symbolic::{Program, Rules};
 
 /// One model's graph, ready to run, and what its trailing outputs check.
@@ -33,6 +36,15 @@ impl Compiled {
     /// Model `M` at `input`, checked as every engine checks.
     fn answer<M: Model>(&self, input: &M::Input<f64>) -> Result<M::Output<f64>, ModelError> {
         check_input::<M>(input)?;
+        let Answer { output, checks } = self.run::<M>(input);
+        limits::verdict(&checks)?;
+        state::check_finite_output(&output)?;
+        Ok(output)
+    }
+
+    /// The graph of model `M` at `input`, unchecked: its output and the
+    /// measures of its checks.
+    fn run<M: Model>(&self, input: &M::Input<f64>) -> Answer<M::Output<f64>, f64> {
         let mut program = self.program.borrow_mut();
         let mut values = vec![0.0; program.output_count()];
         program.run(&input.to_numbers(), &mut values);
@@ -43,27 +55,31 @@ impl Compiled {
             .copied()
             .zip(measures.iter().copied())
             .collect();
-        limits::verdict(&checks)?;
         let output = M::Output::<f64>::from_numbers(values[..self.outputs].iter().copied())
             .unwrap_or_else(|| unreachable!("one graph output per number"));
-        state::check_finite_output(&output)?;
-        Ok(output)
+        Answer { output, checks }
     }
 }
 
-/// Both models of one geometry, expanded once and interpreted per call.
+/// The models of one geometry, expanded once and interpreted per call.
 /// Not `Sync`: the interpreter's registers are reused between calls.
 pub struct Interpreted {
     idm: Compiled,
     ddm: Compiled,
+    fk_step: Compiled,
+    fk_rates: Compiled,
+    geometry: Geometry,
 }
 
 impl Interpreted {
-    /// Expands both models of `geometry` with every simplification rule.
+    /// Expands the models of `geometry` with every simplification rule.
     pub fn new(geometry: Geometry) -> Self {
         Interpreted {
             idm: Compiled::new(expand::<Idm>(&geometry, Rules::all())),
             ddm: Compiled::new(expand::<Ddm>(&geometry, Rules::all())),
+            fk_step: Compiled::new(expand::<FkStep>(&geometry, Rules::all())),
+            fk_rates: Compiled::new(expand::<FkRates>(&geometry, Rules::all())),
+            geometry,
         }
     }
 }
@@ -75,5 +91,46 @@ impl Engine for Interpreted {
 
     fn ddm(&self, input: &DdmInput) -> Result<DdmOutput, ModelError> {
         self.ddm.answer::<Ddm>(input)
+    }
+
+    /// The step's graph repeated by [`fk::search`], then the rate maps'
+    /// graph at the answer when rates are given.
+    fn fk(&self, input: &FkInput) -> Result<FkOutput, ModelError> {
+        let start = fk::search_input(&self.geometry, input)?;
+        let found = fk::search(&start, |at| self.fk_step.run::<FkStep>(at))?;
+        let rates = match input.actuator_rates {
+            Some(actuator_rates) => {
+                let Answer { output, checks } = self.fk_rates.run::<FkRates>(&FkRatesInput {
+                    position: found.position,
+                    rotation: found.rotation,
+                    actuator_rates,
+                    actuator_accelerations: input.actuator_accelerations.unwrap_or([0.0; 6]),
+                });
+                limits::verdict(&checks).map_err(|error| match error {
+                    ModelError::PlatformSingular { rcond } => ModelError::FkSingular {
+                        iteration: found.iterations,
+                        rcond,
+                    },
+                    error => error,
+                })?;
+                Some(output)
+            }
+            None => None,
+        };
+        let output = FkOutput {
+            pose: Pose {
+                position: found.position,
+                rotation: found.rotation,
+            },
+            twist: rates.map(|r| Twist {
+                velocity: r.velocity,
+                angular_velocity: r.angular_velocity,
+            }),
+            accel: rates.and_then(|r| input.actuator_accelerations.map(|_| r.accel)),
+            iterations: found.iterations,
+            residual: found.residual,
+        };
+        output.check_finite()?;
+        Ok(output)
     }
 }

@@ -143,10 +143,7 @@ fn leg_fk<'a, L: Leg, S: Scalar + 'a>(
         coordinate: leg.joint_positions(&pose)[L::ACTUATED],
         column: [g[0], g[1], g[2], mx, my, mz],
         strokes,
-        acceleration: Box::new(move |v_b, a_b| {
-            let rates = leg.rates(&pose, v_b);
-            leg.joint_accelerations(&leg.accel(&pose, &rates, a_b))[L::ACTUATED]
-        }),
+        acceleration: Box::new(move |v_b, a_b| leg.actuated_acceleration(&pose, v_b, a_b)),
     }
 }
 
@@ -175,7 +172,7 @@ const MIN_ANGLE_SQUARED: f64 = 1e-36;
 /// `exp([w]×) = cos θ I + (sin θ / θ) [w]× + ((1 − cos θ) / θ²) w wᵀ`,
 /// from the half angle (`1 − cos θ = 2 sin²(θ/2)`: no cancellation for a
 /// small step), row by row.
-fn exp_so3<S: Scalar>(w: Vec3<S>) -> [[S; 3]; 3] {
+pub(crate) fn exp_so3<S: Scalar>(w: Vec3<S>) -> [[S; 3]; 3] {
     let theta_squared = dot(w, w) + S::constant(MIN_ANGLE_SQUARED);
     let theta = theta_squared.sqrt();
     let half = scaled(0.5, theta);

@@ -22,9 +22,11 @@ use serde::Serialize;
 use crate::expand;
 use crate::geometry::Geometry;
 use crate::limits::ModelError;
+use crate::model::{FkRates, FkStep};
 use crate::reference::Reference;
 use crate::state::{
-    DdmInput, IdmInput, PlatformAcceleration, PlatformState, WorkspaceSampler, rpy_to_rotation,
+    DdmInput, FkSearchInput, IdmInput, PlatformAcceleration, PlatformState, WorkspaceSampler,
+    rpy_to_rotation,
 };
 use crate::symbolic::{OpCounts, Rules};
 
@@ -96,12 +98,54 @@ impl ModelOps {
     }
 }
 
+impl Counts {
+    /// `n` times these, plus `other`'s.
+    fn times_plus(self, n: usize, other: Counts) -> Counts {
+        let add = |a: usize, b: usize| n * a + b;
+        Counts {
+            multiplications: add(self.multiplications, other.multiplications),
+            additions: add(self.additions, other.additions),
+            divisions: add(self.divisions, other.divisions),
+            negations: add(self.negations, other.negations),
+            square_roots: add(self.square_roots, other.square_roots),
+            calls: add(self.calls, other.calls),
+            comparisons: None,
+            total: add(self.total, other.total),
+        }
+    }
+}
+
+/// The generated forward kinematics: one Newton step, the rate maps, and
+/// whole calls. A search of `k` steps runs the step's code `k + 1` times
+/// (the last pass for its errors and conditioning only). The reference's
+/// FK is f64 alone, not counted.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct FkOps {
+    /// `fk`'s loop body: the `fk_step` graph.
+    pub step: Counts,
+    /// `fk_rates`: twist and acceleration at the answer.
+    pub rates: Counts,
+    /// Steps of a tracking call: the counting state's positions from the
+    /// pose a millisecond before (its twist backwards), by the model's own
+    /// search.
+    pub tracking_steps: usize,
+    /// `fk` with those steps, then `fk_rates`.
+    pub tracking: Counts,
+    /// The same, then the IDM: a controller's tick on actuator measurements.
+    pub tracking_with_idm: Counts,
+    /// Steps from home for the counting state's positions.
+    pub home_steps: usize,
+    /// `fk` from home with those steps.
+    pub from_home: Counts,
+}
+
 /// Both models of one geometry.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct OpsReport {
     pub geometry: String,
     pub idm: ModelOps,
     pub ddm: ModelOps,
+    pub fk: FkOps,
     /// How many sampled states `reference_range` covers, besides the counting state.
     pub sampled_states: usize,
 }
@@ -176,7 +220,9 @@ pub fn measure(geometry: &Geometry, name: &str) -> Result<OpsReport, ModelError>
 
     let generated_idm = expand::idm(geometry, Rules::all()).dag.op_counts();
     let generated_ddm = expand::ddm(geometry, Rules::all()).dag.op_counts();
+    let fk = fk_ops(geometry, &reference, Counts::from(generated_idm))?;
     Ok(OpsReport {
+        fk,
         geometry: name.to_string(),
         idm: ModelOps {
             generated: generated_idm.into(),
@@ -193,6 +239,55 @@ pub fn measure(geometry: &Geometry, name: &str) -> Result<OpsReport, ModelError>
             reference_zero_additions: ddm.zero_additions,
         },
         sampled_states: sampled,
+    })
+}
+
+/// [`FkOps`] at the [`counting_state`].
+fn fk_ops(geometry: &Geometry, reference: &Reference, idm: Counts) -> Result<FkOps, ModelError> {
+    use crate::model::fk::{fk_step, search};
+    let state = counting_state(geometry).state;
+    let positions = reference
+        .idm_over::<f64>(&counting_state(geometry))?
+        .joint_positions
+        .map(|q| q[2]);
+    let dt = 1e-3;
+    let before: [f64; 3] = std::array::from_fn(|k| state.position[k] - dt * state.velocity[k]);
+    // R a millisecond before: exp(−[ω dt]×) R.
+    let turn = crate::model::fk::exp_so3(state.angular_velocity.map(|x| -x * dt));
+    let r = &state.rotation;
+    let turned: [[f64; 3]; 3] = std::array::from_fn(|i| {
+        std::array::from_fn(|j| (0..3).map(|m| turn[i][m] * r[m][j]).sum::<f64>())
+    });
+    let steps = |position, rotation| {
+        let start = FkSearchInput {
+            actuator_positions: positions,
+            guess_position: position,
+            guess_rotation: rotation,
+        };
+        search(&start, |at| fk_step(geometry, at)).map(|found| found.iterations)
+    };
+    let tracking_steps = steps(before, turned)?;
+    let home = rpy_to_rotation(geometry.home.rpy_deg.map(f64::to_radians));
+    let home_steps = steps(geometry.home.position, home)?;
+    let step = Counts::from(
+        expand::expand::<FkStep>(geometry, Rules::all())
+            .dag
+            .op_counts(),
+    );
+    let rates = Counts::from(
+        expand::expand::<FkRates>(geometry, Rules::all())
+            .dag
+            .op_counts(),
+    );
+    let tracking = step.times_plus(tracking_steps + 1, rates);
+    Ok(FkOps {
+        step,
+        rates,
+        tracking_steps,
+        tracking,
+        tracking_with_idm: idm.times_plus(1, tracking),
+        home_steps,
+        from_home: step.times_plus(home_steps + 1, Counts::default()),
     })
 }
 

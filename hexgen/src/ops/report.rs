@@ -95,6 +95,38 @@ impl OpsReport {
             idm.reference_zero_additions,
             ddm.reference_zero_additions,
         );
+        let fk = &self.fk;
+        let _ = writeln!(
+            out,
+            "\nThe generated forward kinematics (a search of k steps runs the step k + 1 times):\n"
+        );
+        let _ = writeln!(
+            out,
+            "| call | mul | add | div | neg | sqrt | calls | total |"
+        );
+        let _ = writeln!(out, "|---|---:|---:|---:|---:|---:|---:|---:|");
+        let tracking = format!("tracking ({} steps) + fk_rates", fk.tracking_steps);
+        let with_idm = format!("tracking ({} steps) + fk_rates + IDM", fk.tracking_steps);
+        let home = format!("from home ({} steps)", fk.home_steps);
+        for (call, c) in [
+            ("one Newton step", &fk.step),
+            ("fk_rates", &fk.rates),
+            (tracking.as_str(), &fk.tracking),
+            (with_idm.as_str(), &fk.tracking_with_idm),
+            (home.as_str(), &fk.from_home),
+        ] {
+            let _ = writeln!(
+                out,
+                "| {call} | {} | {} | {} | {} | {} | {} | {} |",
+                c.multiplications,
+                c.additions,
+                c.divisions,
+                c.negations,
+                c.square_roots,
+                c.calls,
+                c.total
+            );
+        }
         out
     }
 }

@@ -118,6 +118,16 @@ pub trait Leg {
     /// (F0): `q̇ = gradient · v_B`, the leg's row `[gradient; r × gradient]`
     /// of the actuator Jacobian. For a U-P-S leg, its line `u`.
     fn actuated_gradient<S: Scalar>(&self, pose: &Self::Pose<S>) -> Vec3<S>;
+    /// `q̈` of the actuated coordinate when its tip moves at `tip_velocity`
+    /// and accelerates at `tip_acceleration`: `gradient · a_B` and the
+    /// drift the forward kinematics' acceleration map needs. Defined
+    /// wherever the actuator's is, whatever its passive joints do.
+    fn actuated_acceleration<S: Scalar>(
+        &self,
+        pose: &Self::Pose<S>,
+        tip_velocity: Vec3<S>,
+        tip_acceleration: Vec3<S>,
+    ) -> S;
 }
 
 /// The legs a geometry can hold, each with its folded constants.

@@ -424,6 +424,19 @@ impl Leg for Ups {
     fn actuated_gradient<S: Scalar>(&self, pose: &LegPose<S>) -> Vec3<S> {
         pose.u
     }
+
+    /// `ℓ̈ = u · a_B + u̇ · v_B` with `u̇ = (v_B − ℓ̇ u) / ℓ`: `u · a_B +
+    /// (|v_B|² − ℓ̇²) / ℓ` (the U joint's angles need not be defined).
+    fn actuated_acceleration<S: Scalar>(
+        &self,
+        pose: &LegPose<S>,
+        tip_velocity: Vec3<S>,
+        tip_acceleration: Vec3<S>,
+    ) -> S {
+        let along = dot(pose.u, tip_velocity);
+        let across = dot(tip_velocity, tip_velocity) - along * along;
+        dot(pose.u, tip_acceleration) + across * pose.inv_length
+    }
 }
 
 #[cfg(test)]
@@ -463,6 +476,27 @@ mod tests {
                     predicted[k]
                 );
             }
+        }
+    }
+
+    /// The forward kinematics' `ℓ̈` is the leg's own `q̈3`, from the leg frame.
+    #[test]
+    fn the_actuated_acceleration_is_the_joints_q3dd() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../geometries/asymmetric.toml");
+        let geometry = Geometry::from_path(path).expect("bundled geometry");
+        let rotation = crate::state::rpy_to_rotation([-0.1, 0.07, 0.2]);
+        for spec in &geometry.legs {
+            let leg = Ups::new(spec);
+            let r = crate::model::vector::rotate_k(&rotation, spec.platform);
+            let pose = LegPose::new(&leg, [0.01, 0.03, 0.6], r);
+            let (v, a) = ([0.2, -0.1, 0.35], [1.5, 0.4, -2.0]);
+            let rates = LegRates::new(&pose, v);
+            let want = LegAccel::new(&pose, &rates, a).qdd[2];
+            let got = leg.actuated_acceleration(&pose, v, a);
+            assert!(
+                (got - want).abs() < 1e-13 * (1.0 + want.abs()),
+                "{got} vs {want}"
+            );
         }
     }
 }
