@@ -1,12 +1,19 @@
-//! The control step a timer interrupt calls: the f32 IDM, with a fault policy.
+//! The control step a timer interrupt calls: the legs' encoders read, the
+//! f32 forward kinematics from the previous sample's pose, then the f32
+//! IDM, with a fault policy.
 //!
-//! A model that refuses (a setpoint out of stroke, a NaN from a sensor, a
-//! singular pose) must not stop the loop nor command garbage: the step
-//! holds the last good forces, counts the fault and, after
+//! A model that refuses (a reading out of stroke, a NaN from a sensor, a
+//! search that does not converge, a singular pose) must not stop the loop
+//! nor command garbage: the step holds the last good forces (and the last
+//! good pose, the next search's guess), counts the fault and, after
 //! [`MAX_CONSECUTIVE_FAULTS`] in a row, reports itself tripped so that the
 //! application can brake the legs. Nothing here can panic or allocate.
 
-use crate::sample::{Error, IdmInput, idm_f32};
+use crate::sample::{
+    Error, FkInput, FkRatesInput, HOME_POSITION, HOME_ROTATION, IdmInput, fk_f32, fk_rates_f32,
+    idm_f32,
+};
+use crate::sensors::Encoders;
 use crate::trajectory::STATES;
 
 /// Consecutive refusals after which the controller is tripped: holding
@@ -18,35 +25,54 @@ pub const MAX_CONSECUTIVE_FAULTS: u32 = 3;
 #[derive(Clone, Debug, PartialEq)]
 pub struct Controller {
     forces: [f32; 6],
+    /// The last pose the FK found: the next search's guess.
+    position: [f32; 3],
+    rotation: [[f32; 3]; 3],
     faults: u32,
+    fk_faults: u32,
     consecutive: u32,
     last_fault: Option<Error>,
+    most_iterations: usize,
+}
+
+#[allow(clippy::cast_possible_truncation)] // the home pose, rounded to f32
+const fn narrow(v: [f64; 3]) -> [f32; 3] {
+    [v[0] as f32, v[1] as f32, v[2] as f32]
 }
 
 impl Controller {
     /// A controller that has not yet had a good answer: it commands zero
-    /// force (the drives idle) until its first.
+    /// force (the drives idle) until its first, and its first search
+    /// starts at the home pose.
     pub const fn new() -> Self {
+        let r = HOME_ROTATION;
         Controller {
             forces: [0.0; 6],
+            position: narrow(HOME_POSITION),
+            rotation: [narrow(r[0]), narrow(r[1]), narrow(r[2])],
             faults: 0,
+            fk_faults: 0,
             consecutive: 0,
             last_fault: None,
+            most_iterations: 0,
         }
     }
 
-    /// The step of tick `tick`: the forces for setpoint `tick mod 16` of
-    /// [`STATES`].
+    /// The step of tick `tick`: the encoders read (simulated, for setpoint
+    /// `tick mod 16` of [`STATES`]), then the forces for that setpoint.
     pub fn control_step(&mut self, tick: usize) -> [f32; 6] {
-        self.step(&STATES[tick % STATES.len()])
+        let setpoint = &STATES[tick % STATES.len()];
+        self.step(&Encoders::simulated(setpoint), setpoint)
     }
 
-    /// The actuator forces (N) for one setpoint: the IDM's, or on a
-    /// refusal the last good ones.
-    pub fn step(&mut self, setpoint: &IdmInput<f32>) -> [f32; 6] {
-        match idm_f32(setpoint) {
-            Ok(out) => {
-                self.forces = out.forces;
+    /// The actuator forces (N) for one sample: the platform's pose and
+    /// twist from the encoders (the FK from the previous pose, its rate map
+    /// at the answer), the setpoint's accelerations, the IDM's forces; on
+    /// a refusal the last good ones.
+    pub fn step(&mut self, encoders: &Encoders, setpoint: &IdmInput<f32>) -> [f32; 6] {
+        match self.measured(encoders, setpoint) {
+            Ok(forces) => {
+                self.forces = forces;
                 self.consecutive = 0;
             }
             Err(error) => {
@@ -58,14 +84,62 @@ impl Controller {
         self.forces
     }
 
+    fn measured(
+        &mut self,
+        encoders: &Encoders,
+        setpoint: &IdmInput<f32>,
+    ) -> Result<[f32; 6], Error> {
+        let search = FkInput {
+            actuator_positions: encoders.positions,
+            guess_position: self.position,
+            guess_rotation: self.rotation,
+        };
+        let pose = fk_f32(&search).inspect_err(|_| {
+            self.fk_faults = self.fk_faults.saturating_add(1);
+        })?;
+        self.position = pose.position;
+        self.rotation = pose.rotation;
+        self.most_iterations = self.most_iterations.max(pose.iterations);
+        let twist = fk_rates_f32(&FkRatesInput {
+            position: pose.position,
+            rotation: pose.rotation,
+            actuator_rates: encoders.rates,
+            actuator_accelerations: [0.0; 6],
+        })?;
+        let input = IdmInput {
+            position: pose.position,
+            rotation: pose.rotation,
+            velocity: twist.velocity,
+            angular_velocity: twist.angular_velocity,
+            acceleration: setpoint.acceleration,
+            angular_acceleration: setpoint.angular_acceleration,
+        };
+        Ok(idm_f32(&input)?.forces)
+    }
+
     /// The forces last commanded.
     pub const fn forces(&self) -> [f32; 6] {
         self.forces
     }
 
-    /// Refusals since start (saturating).
+    /// The pose the FK last found (its next guess): `p` and `R`.
+    pub const fn pose(&self) -> ([f32; 3], [[f32; 3]; 3]) {
+        (self.position, self.rotation)
+    }
+
+    /// Refusals since start (saturating), the FK's included.
     pub const fn faults(&self) -> u32 {
         self.faults
+    }
+
+    /// Of [`Controller::faults`], the forward kinematics' refusals.
+    pub const fn fk_faults(&self) -> u32 {
+        self.fk_faults
+    }
+
+    /// The most Newton steps a search has taken.
+    pub const fn most_iterations(&self) -> usize {
+        self.most_iterations
     }
 
     /// The latest refusal, if any.
@@ -120,31 +194,45 @@ mod tests {
             }
             // A slow small circle: every leg still pushes the platform up.
             assert!(forces.iter().all(|&f| f > 0.0), "tick {tick}: {forces:?}");
+            // The FK found the setpoint's pose.
+            let (position, _) = controller.pose();
+            let setpoint = STATES[tick % STATES.len()].position;
+            for k in 0..3 {
+                assert!((position[k] - setpoint[k]).abs() < 1e-5, "tick {tick}");
+            }
         }
         assert_eq!(controller.faults(), 0);
+        assert!(
+            controller.most_iterations() <= 3,
+            "{}",
+            controller.most_iterations()
+        );
         assert!(!controller.tripped());
     }
 
     #[test]
-    fn a_refusal_holds_the_last_good_forces_and_counts() {
+    fn a_refusal_holds_the_last_good_forces_and_pose_and_counts() {
         let mut controller = Controller::new();
         let good = controller.control_step(5);
-        let mut nan = STATES[6];
-        nan.velocity[1] = f32::NAN;
-        let mut far = STATES[6];
-        far.position[2] = 2.0; // every leg past its 0.9 m stroke
+        let pose = controller.pose();
+        let setpoint = STATES[6];
+        let mut nan = Encoders::simulated(&setpoint);
+        nan.positions[1] = f32::NAN;
+        let mut far = nan;
+        far.positions = [1.0; 6]; // every leg past its 0.9 m stroke
 
-        assert_eq!(controller.step(&nan), good);
+        assert_eq!(controller.step(&nan, &setpoint), good);
         assert_eq!(controller.last_fault(), Some(Error::NonFiniteInput));
-        assert_eq!(controller.step(&far), good);
+        assert_eq!(controller.step(&far, &setpoint), good);
         let every_leg = [true; 6];
         assert_eq!(
             controller.last_fault(),
             Some(Error::OutOfStroke { legs: every_leg })
         );
-        assert_eq!(controller.faults(), 2);
+        assert_eq!((controller.faults(), controller.fk_faults()), (2, 2));
+        assert_eq!(controller.pose(), pose, "the guess is kept");
         assert!(!controller.tripped(), "two in a row");
-        assert_eq!(controller.step(&far), good);
+        assert_eq!(controller.step(&far, &setpoint), good);
         assert!(controller.tripped(), "three in a row");
 
         let fresh = controller.control_step(6);
@@ -155,10 +243,21 @@ mod tests {
     }
 
     #[test]
+    fn an_idm_refusal_after_a_good_search_is_a_fault_but_not_the_fks() {
+        let mut controller = Controller::new();
+        let mut setpoint = STATES[0];
+        let encoders = Encoders::simulated(&setpoint);
+        setpoint.acceleration[0] = f32::NAN;
+        assert_eq!(controller.step(&encoders, &setpoint), [0.0; 6]);
+        assert_eq!(controller.last_fault(), Some(Error::NonFiniteInput));
+        assert_eq!((controller.faults(), controller.fk_faults()), (1, 0));
+    }
+
+    #[test]
     fn before_a_good_answer_the_forces_are_zero() {
         let mut controller = Controller::new();
-        let mut far = STATES[0];
-        far.position[2] = 2.0;
-        assert_eq!(controller.step(&far), [0.0; 6]);
+        let mut far = Encoders::simulated(&STATES[0]);
+        far.positions = [1.0; 6];
+        assert_eq!(controller.step(&far, &STATES[0]), [0.0; 6]);
     }
 }

@@ -1,8 +1,9 @@
 //! A link-time proof that the generated models cannot panic.
 //!
-//! Each wrapper below calls one generated function, `idm`, `ddm`,
-//! `idm_f32` and `ddm_f32` of both example geometries (`hexgen-generated`)
-//! and the firmware's control step. With the feature `prove` each carries
+//! Each wrapper below calls one generated function, `idm`, `ddm`, `fk`,
+//! `fk_rates` and their `_f32` twins of both example geometries
+//! (`hexgen-generated`), and the firmware's control step (its FK, then its
+//! IDM). With the feature `prove` each carries
 //! dtolnay's `#[no_panic]`: a guard whose `Drop`, run only if the body
 //! unwinds, calls a symbol that exists nowhere. If the optimiser cannot
 //! delete every unwinding path, the link fails naming the wrapper:
@@ -32,11 +33,14 @@ use std::hint::black_box;
 use hexgen_firmware::Controller;
 use hexgen_generated::{asymmetric, sample};
 
-/// Wrappers `idm`, `ddm`, `idm_f32`, `ddm_f32` of one generated module.
+/// Wrappers of every function of one generated module, f64 and f32.
 macro_rules! wrappers {
     ($module:ident) => {
         pub mod $module {
-            use generated::{DdmInput, DdmOutput, Error, IdmInput, IdmOutput};
+            use generated::{
+                DdmInput, DdmOutput, Error, FkInput, FkOutput, FkRatesInput, FkRatesOutput,
+                IdmInput, IdmOutput,
+            };
             use hexgen_generated::$module as generated;
 
             #[cfg_attr(feature = "prove", no_panic::no_panic)]
@@ -62,6 +66,30 @@ macro_rules! wrappers {
             pub fn ddm_f32(input: &DdmInput<f32>) -> Result<DdmOutput<f32>, Error> {
                 generated::ddm_f32(input)
             }
+
+            #[cfg_attr(feature = "prove", no_panic::no_panic)]
+            #[inline(never)]
+            pub fn fk(input: &FkInput<f64>) -> Result<FkOutput<f64>, Error> {
+                generated::fk(input)
+            }
+
+            #[cfg_attr(feature = "prove", no_panic::no_panic)]
+            #[inline(never)]
+            pub fn fk_f32(input: &FkInput<f32>) -> Result<FkOutput<f32>, Error> {
+                generated::fk_f32(input)
+            }
+
+            #[cfg_attr(feature = "prove", no_panic::no_panic)]
+            #[inline(never)]
+            pub fn fk_rates(input: &FkRatesInput<f64>) -> Result<FkRatesOutput<f64>, Error> {
+                generated::fk_rates(input)
+            }
+
+            #[cfg_attr(feature = "prove", no_panic::no_panic)]
+            #[inline(never)]
+            pub fn fk_rates_f32(input: &FkRatesInput<f32>) -> Result<FkRatesOutput<f32>, Error> {
+                generated::fk_rates_f32(input)
+            }
         }
     };
 }
@@ -72,7 +100,8 @@ mod wrapped {
     wrappers!(sample);
     wrappers!(asymmetric);
 
-    /// The firmware's whole step: table look-up, IDM, fault policy.
+    /// The firmware's whole step: table look-up, simulated sensors, FK from
+    /// the previous pose, IDM, fault policy.
     #[cfg_attr(feature = "prove", no_panic::no_panic)]
     #[inline(never)]
     pub fn control_step(controller: &mut Controller, tick: usize) -> [f32; 6] {
@@ -118,13 +147,45 @@ fn exercise(sample_height: f64, asymmetric_height: f64) -> String {
                 forces: forces.map(|f| f as f32),
                 ..DdmInput::default()
             }));
+            // The FK of the lengths the IDM gives, from home; its rates at the answer.
+            let lengths = idm.map(|out| out.joint_positions.map(|q| q[2])).unwrap_or_default();
+            let fk = wrapped::$module::fk(&black_box($module::FkInput {
+                actuator_positions: lengths,
+                guess_position: $module::HOME_POSITION,
+                guess_rotation: $module::HOME_ROTATION,
+            }));
+            let rates = wrapped::$module::fk_rates(&black_box($module::FkRatesInput {
+                position: idm_input.position,
+                rotation,
+                actuator_rates: [0.01; 6],
+                actuator_accelerations: [0.1; 6],
+            }));
+            #[allow(clippy::cast_possible_truncation)]
+            let narrow = |rows: [[f64; 3]; 3]| rows.map(|row| row.map(|x| x as f32));
+            #[allow(clippy::cast_possible_truncation)]
+            let f32_fk = wrapped::$module::fk_f32(&black_box($module::FkInput {
+                actuator_positions: lengths.map(|q| q as f32),
+                guess_position: $module::HOME_POSITION.map(|x| x as f32),
+                guess_rotation: narrow($module::HOME_ROTATION),
+            }));
+            #[allow(clippy::cast_possible_truncation)]
+            let f32_rates = wrapped::$module::fk_rates_f32(&black_box($module::FkRatesInput {
+                position: [0.0, 0.0, $height as f32],
+                rotation: narrow(rotation),
+                actuator_rates: [0.01; 6],
+                actuator_accelerations: [0.1; 6],
+            }));
             line.push_str(&format!(
-                "{}: idm {:?}, ddm {:?}, idm_f32 {:?}, ddm_f32 {:?}; ",
+                "{}: idm {:?}, ddm {:?}, idm_f32 {:?}, ddm_f32 {:?}, fk {:?}, fk_rates {:?}, fk_f32 {:?}, fk_rates_f32 {:?}; ",
                 stringify!($module),
                 forces,
                 ddm.map(|out| out.acceleration),
                 f32_idm.map(|out| out.forces),
                 f32_ddm.map(|out| out.acceleration),
+                fk.map(|out| (out.position, out.iterations)),
+                rates.map(|out| out.velocity),
+                f32_fk.map(|out| (out.position, out.iterations)),
+                f32_rates.map(|out| out.velocity),
             ));
         }};
     }

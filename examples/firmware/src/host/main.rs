@@ -5,8 +5,9 @@
 //! entry point, its own panic handler, `core`'s memory routines supplied by
 //! hand ([`mem`]), output through raw system calls ([`sys`]). That it links
 //! proves the crate graph needs nothing else; running it checks the control
-//! loop: [`PERIODS`] periods of the setpoint table without a fault, then a
-//! refused setpoint whose forces are held. Exit status 0 when both hold,
+//! loop: [`PERIODS`] periods of the setpoint table without a fault (the
+//! FK of simulated encoders, then the IDM), then a refused reading whose
+//! forces are held. Exit status 0 when both hold,
 //! 1 when not, 101 on a panic. Build and run with
 //!
 //! ```text
@@ -24,7 +25,7 @@ mod sys;
 use core::fmt::Write;
 use core::hint::black_box;
 
-use hexgen_firmware::{Controller, SAMPLES, STATES};
+use hexgen_firmware::{Controller, Encoders, SAMPLES, STATES};
 
 /// Periods of the setpoint table the loop runs.
 const PERIODS: usize = 100;
@@ -59,17 +60,19 @@ extern "C" fn main() -> ! {
         }
     }
     let table_faults = controller.faults();
+    let steps = controller.most_iterations();
     let table_ok = table_faults == 0 && mean.iter().all(|f| f.is_finite() && *f > 0.0);
     let _ = writeln!(
         sys::Stdout,
-        "firmware-host: {TICKS} ticks, {table_faults} faults, mean forces {mean:.2?} N"
+        "firmware-host: {TICKS} ticks, {table_faults} faults, FK from the previous pose in at most \
+         {steps} steps, mean forces {mean:.2?} N"
     );
 
-    // A setpoint the model refuses: the step must hold the last forces.
+    // A reading the FK refuses: the step must hold the last forces.
     let held = controller.forces();
-    let mut far = STATES[0];
-    far.position[2] = 2.0; // every leg past its stroke
-    let forces = controller.step(black_box(&far));
+    let mut far = Encoders::simulated(&STATES[0]);
+    far.positions = [1.0; 6]; // every leg past its stroke
+    let forces = controller.step(black_box(&far), &STATES[0]);
     let refusal_held = forces == held && controller.faults() == table_faults + 1;
     if let Some(fault) = controller.last_fault() {
         let _ = writeln!(
