@@ -92,8 +92,14 @@ fn write(file: &Path, code: &str) -> io::Result<()> {
 /// Where the code went, what it costs and how to include it.
 fn summary(file: &Path, module: &str, code: &str, cost: &Cost, seconds: f64) -> String {
     let row = |model: &str, c: &OpCounts| {
+        // `fk` repeats its step: one step is what the graph counts.
+        let per = if model == "fk_step" {
+            "per Newton step"
+        } else {
+            "per call"
+        };
         format!(
-            "  {model}  {:>5} operations per call: {:>5} mul, {:>5} add/sub, {:>3} div, {:>3} neg, {:>3} sqrt, {:>3} calls\n",
+            "  {model}  {:>5} operations {per}: {:>5} mul, {:>5} add/sub, {:>3} div, {:>3} neg, {:>3} sqrt, {:>3} calls\n",
             c.operations(),
             c.multiplications,
             c.additions,

@@ -855,18 +855,48 @@ fn fk_refuses_unreachable_positions_and_singular_configurations() {
 }
 
 #[test]
-fn engines_without_fk_say_so_on_every_line() {
-    let good = golden_fk_line(0);
+fn the_symbolic_engine_answers_fk_as_the_reference() {
+    let input: String = (0..20)
+        .map(|k| format!("{}\n", golden_fk_line(k)))
+        .collect();
     let path = geometry("sample");
-    let result = run(
-        &["eval", "fk", path.to_str().unwrap(), "--engine", "symbolic"],
-        &format!("{good}\n{good}\n"),
+    let [reference, symbolic] = ["reference", "symbolic"].map(|engine| {
+        run(
+            &["eval", "fk", path.to_str().unwrap(), "--engine", engine],
+            &input,
+        )
+    });
+    assert_eq!(
+        (reference.code, symbolic.code),
+        (0, 0),
+        "{}",
+        symbolic.stderr
     );
-    assert_eq!(result.code, 1);
-    for line in result.lines() {
-        assert!(
-            error_of(&line).contains("does not compute the forward kinematics yet"),
-            "{line}"
-        );
+    let (reference, symbolic) = (reference.lines(), symbolic.lines());
+    assert_eq!(reference.len(), 20);
+    fn numbers(v: &Value) -> Vec<f64> {
+        match v {
+            Value::Array(items) => items.iter().flat_map(numbers).collect(),
+            other => other.as_f64().into_iter().collect(),
+        }
+    }
+    for (r, s) in reference.iter().zip(&symbolic) {
+        assert_eq!(keys_of(r), keys_of(s));
+        assert_eq!(r["iterations"], s["iterations"], "{s}");
+        for key in [
+            "position",
+            "rotation",
+            "velocity",
+            "angular_velocity",
+            "acceleration",
+        ] {
+            let (a, b) = (numbers(&r[key]), numbers(&s[key]));
+            assert_eq!(a.len(), b.len(), "{key}");
+            let scale = a.iter().fold(1.0f64, |m, x| m.max(x.abs()));
+            for (x, y) in a.iter().zip(&b) {
+                // Written so that a NaN fails.
+                assert!((x - y).abs() <= 1e-10 * scale, "{key}: {x} vs {y}");
+            }
+        }
     }
 }

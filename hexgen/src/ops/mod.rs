@@ -133,7 +133,7 @@ pub struct FkOps {
     pub tracking: Counts,
     /// The same, then the IDM: a controller's tick on actuator measurements.
     pub tracking_with_idm: Counts,
-    /// Steps from home for the counting state's positions.
+    /// Steps from home: the most over sampled workspace states.
     pub home_steps: usize,
     /// `fk` from home with those steps.
     pub from_home: Counts,
@@ -267,8 +267,24 @@ fn fk_ops(geometry: &Geometry, reference: &Reference, idm: Counts) -> Result<FkO
         search(&start, |at| fk_step(geometry, at)).map(|found| found.iterations)
     };
     let tracking_steps = steps(before, turned)?;
+    // From home: the most steps over sampled workspace states (the
+    // counting state is home itself).
     let home = rpy_to_rotation(geometry.home.rpy_deg.map(f64::to_radians));
-    let home_steps = steps(geometry.home.position, home)?;
+    let mut sampler = WorkspaceSampler::new(geometry, 1);
+    let mut home_steps = 0;
+    for _ in 0..SAMPLED_STATES {
+        let state = sampler.idm_input();
+        let Ok(idm) = reference.idm_over::<f64>(&state) else {
+            continue;
+        };
+        let start = FkSearchInput {
+            actuator_positions: idm.joint_positions.map(|q| q[2]),
+            guess_position: geometry.home.position,
+            guess_rotation: home,
+        };
+        let found = search(&start, |at| fk_step(geometry, at))?;
+        home_steps = home_steps.max(found.iterations);
+    }
     let step = Counts::from(
         expand::expand::<FkStep>(geometry, Rules::all())
             .dag

@@ -57,7 +57,11 @@ fn the_table_has_a_row_per_model_and_engine_and_the_json_every_count() {
     let report = measure(&example("asymmetric"), "asymmetric").expect("regular");
     let table = report.render(Format::Table);
     let rows: Vec<&str> = table.lines().filter(|l| l.starts_with("| ")).collect();
-    assert_eq!(rows.len(), 5, "{table}");
+    // Both models' table, then the forward kinematics' (header and five calls).
+    assert_eq!(rows.len(), 11, "{table}");
+    assert!(rows[6].starts_with("| one Newton step |"), "{table}");
+    let home = format!("| from home ({} steps) |", report.fk.home_steps);
+    assert!(rows[10].starts_with(&home), "{table}");
     assert!(rows[0].contains("mul") && rows[0].contains("gen/ref"));
     let idm_generated = format!(" {} |", report.idm.generated.total);
     assert!(
@@ -76,4 +80,47 @@ fn the_table_has_a_row_per_model_and_engine_and_the_json_every_count() {
         report.ddm.reference.multiplications
     );
     assert!(json["idm"]["generated"]["comparisons"].is_null());
+}
+
+#[test]
+fn the_fk_calls_are_their_steps_and_the_rate_maps() {
+    for name in ["sample", "asymmetric"] {
+        let geometry = example(name);
+        let report = measure(&geometry, name).expect("regular");
+        let fk = report.fk;
+        let step = expand::expand::<FkStep>(&geometry, Rules::all())
+            .dag
+            .op_counts();
+        let rates = expand::expand::<FkRates>(&geometry, Rules::all())
+            .dag
+            .op_counts();
+        assert_eq!(fk.step, Counts::from(step));
+        assert_eq!(fk.rates, Counts::from(rates));
+        // A millisecond from the pose: Newton's quadratic convergence takes
+        // one or two steps; from home, three to five (docs/fk.md).
+        assert!(
+            (1..=3).contains(&fk.tracking_steps),
+            "{name}: {}",
+            fk.tracking_steps
+        );
+        assert!(
+            (3..=5).contains(&fk.home_steps),
+            "{name}: {}",
+            fk.home_steps
+        );
+        let passes = fk.tracking_steps + 1;
+        assert_eq!(
+            fk.tracking.total,
+            passes * step.operations() + rates.operations()
+        );
+        assert_eq!(
+            fk.tracking.multiplications,
+            passes * step.multiplications + rates.multiplications
+        );
+        assert_eq!(
+            fk.tracking_with_idm.total,
+            fk.tracking.total + report.idm.generated.total
+        );
+        assert_eq!(fk.from_home.total, (fk.home_steps + 1) * step.operations());
+    }
 }
