@@ -274,18 +274,56 @@ impl Chain {
 
     /// `J⁻¹ v`: the joint rates for a tip velocity `v` (linear in it).
     fn inverse<S: Scalar>(&self, pose: &ChainPose<S>, v: Vec3<S>) -> ([S; 3], Vec3<S>) {
-        let qd1 = dot(pose.n, v) / pose.gain;
-        let v_c = match self.joint {
-            Joint::Crank { radius, .. } => scale(combo([(radius, qd1)]), pose.t),
-            Joint::Slider => vec_k(self.s, qd1),
-        };
-        let relative = sub(v, v_c);
+        let (qd1, relative) = self.actuated_rate(pose, v);
         // n × ṅ: the rod's angular velocity normal to n.
         let normal = scale_k(1.0 / self.rod_length, cross(pose.n, relative));
         let qd3 = dot(normal, pose.w);
         let turn = dot(normal, pose.y) / pose.sine;
         let qd2 = if self.rotary() { turn - qd1 } else { turn };
         ([qd1, qd2, qd3], relative)
+    }
+
+    /// `q̇1` for a tip velocity `v`, and `v_B − v_C`: the actuator's rate
+    /// needs only the rod's line, not the U joint's angles.
+    fn actuated_rate<S: Scalar>(&self, pose: &ChainPose<S>, v: Vec3<S>) -> (S, Vec3<S>) {
+        let qd1 = dot(pose.n, v) / pose.gain;
+        let v_c = match self.joint {
+            Joint::Crank { radius, .. } => scale(combo([(radius, qd1)]), pose.t),
+            Joint::Slider => vec_k(self.s, qd1),
+        };
+        (qd1, sub(v, v_c))
+    }
+
+    /// `q̈1` and `a_C` for a tip acceleration `a_b`, from the rod's fixed
+    /// length: `d²/dt² |B − C|² = 0`, `ℓ n·(a_B − a_C) + |v_B − v_C|² = 0`.
+    fn actuated_accel<S: Scalar>(
+        &self,
+        pose: &ChainPose<S>,
+        qd1: S,
+        relative: Vec3<S>,
+        a_b: Vec3<S>,
+    ) -> (S, Vec3<S>) {
+        let l = self.rod_length;
+        let spread = dot(relative, relative);
+        match self.joint {
+            Joint::Crank { radius, .. } => {
+                // a_C = r (q̈1 t − q̇1² e_c).
+                let centripetal = combo([(radius, qd1 * qd1)]);
+                let qdd1 = (dot(pose.n, a_b)
+                    + combo([(1.0 / l, spread)])
+                    + centripetal * dot(pose.n, pose.e_c))
+                    / pose.gain;
+                let a_c = sub(
+                    scale(combo([(radius, qdd1)]), pose.t),
+                    scale(centripetal, pose.e_c),
+                );
+                (qdd1, a_c)
+            }
+            Joint::Slider => {
+                let qdd1 = (dot(pose.n, a_b) + combo([(1.0 / l, spread)])) / pose.gain;
+                (qdd1, vec_k(self.s, qdd1))
+            }
+        }
     }
 
     fn rates<S: Scalar>(&self, pose: &ChainPose<S>, v_b: Vec3<S>) -> ChainRates<S> {
@@ -313,27 +351,7 @@ impl Chain {
     ) -> ChainAccel<S> {
         let [qd1, _, qd3] = rates.qd;
         let l = self.rod_length;
-        // d²/dt² |B − C|² = 0: ℓ n·(a_B − a_C) + |v_B − v_C|² = 0.
-        let spread = dot(rates.relative, rates.relative);
-        let (qdd1, a_c) = match self.joint {
-            Joint::Crank { radius, .. } => {
-                // a_C = r (q̈1 t − q̇1² e_c).
-                let centripetal = combo([(radius, qd1 * qd1)]);
-                let qdd1 = (dot(pose.n, a_b)
-                    + combo([(1.0 / l, spread)])
-                    + centripetal * dot(pose.n, pose.e_c))
-                    / pose.gain;
-                let a_c = sub(
-                    scale(combo([(radius, qdd1)]), pose.t),
-                    scale(centripetal, pose.e_c),
-                );
-                (qdd1, a_c)
-            }
-            Joint::Slider => {
-                let qdd1 = (dot(pose.n, a_b) + combo([(1.0 / l, spread)])) / pose.gain;
-                (qdd1, vec_k(self.s, qdd1))
-            }
-        };
+        let (qdd1, a_c) = self.actuated_accel(pose, qd1, rates.relative, a_b);
         // ω̇_rod normal to n: n × ((a_B − a_C)/ℓ − ω × (ω × n)).
         let omega = rates.omega_rod;
         let bend = sub(
@@ -616,5 +634,26 @@ impl Leg for Chain {
         std::array::from_fn(|r| {
             std::array::from_fn(|c| inv[0][r] * m[0][c] + inv[1][r] * m[1][c] + inv[2][r] * m[2][c])
         })
+    }
+
+    /// The crank's angle or the slider's position, `q1`.
+    const ACTUATED: usize = 0;
+
+    /// `q̇1 = n·v_B / (j1·n)`: the rod's line over the actuator's gain.
+    fn actuated_gradient<S: Scalar>(&self, pose: &ChainPose<S>) -> Vec3<S> {
+        let inverse_gain = S::constant(1.0) / pose.gain;
+        scale(inverse_gain, pose.n)
+    }
+
+    /// `q̈1` from the rod's fixed length (`Chain::actuated_accel`), with
+    /// `q̇1` from the same line: neither needs the U joint's angles.
+    fn actuated_acceleration<S: Scalar>(
+        &self,
+        pose: &ChainPose<S>,
+        tip_velocity: Vec3<S>,
+        tip_acceleration: Vec3<S>,
+    ) -> S {
+        let (qd1, relative) = self.actuated_rate(pose, tip_velocity);
+        self.actuated_accel(pose, qd1, relative, tip_acceleration).0
     }
 }
