@@ -33,6 +33,7 @@ pub mod macro_support;
 pub mod model;
 pub mod numbers;
 pub mod ops;
+pub mod parameters;
 pub mod reference;
 pub mod scalar;
 pub mod simulate;

@@ -38,6 +38,7 @@ mod idm;
 mod leg;
 mod measures;
 mod platform;
+mod regressor;
 
 #[cfg(test)]
 mod tests;
@@ -53,6 +54,7 @@ use crate::state::{
 
 use leg::LegPose;
 pub use measures::Measures;
+pub use regressor::Motion;
 
 /// The scalars the reference computes over: f64, or any real field that
 /// nalgebra's factorizations accept.
