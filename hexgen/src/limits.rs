@@ -542,6 +542,19 @@ pub fn platform_rcond(columns: &[[f64; 6]; 6], radius: f64) -> f64 {
     if max > 0.0 { min / max } else { 0.0 }
 }
 
+/// `|R_kk| / |R_00|` of the column-scaled stacked regressor under which a
+/// column is a combination of the others (`parameters::Base`): a true
+/// combination leaves rounding (seen 8e-16 for the examples), the least
+/// excited independent column of random workspace motion is far above
+/// (seen 1.8e-3).
+pub const BASE_RANK_TOLERANCE: f64 = 1e-9;
+
+/// The largest condition number of the column-scaled observation matrix
+/// that identification accepts (`parameters::identify`): past it some
+/// combination of base parameters is barely excited and its estimate is
+/// noise. Random workspace motion gives a few thousand for the examples.
+pub const IDENTIFY_MAX_CONDITION: f64 = 1e6;
+
 #[cfg(test)]
 mod tests {
     use super::*;

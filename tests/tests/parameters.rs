@@ -148,3 +148,162 @@ fn base_parameters_group_as_mechanics_says() {
         }
     }
 }
+
+/// The sample with other inertial parameters and friction than its file:
+/// the same kinematics, a heavier, off-centre platform, other legs, and
+/// friction everywhere.
+fn other_robot() -> hexgen::Geometry {
+    let mut robot = example("sample");
+    robot.platform.mass = 21.3;
+    robot.platform.com = [0.012, -0.008, 0.071];
+    robot.platform.inertia = [
+        [0.52, 0.011, -0.004],
+        [0.011, 0.47, 0.006],
+        [-0.004, 0.006, 0.83],
+    ];
+    for (i, leg) in robot.legs.iter_mut().enumerate() {
+        let k = i as f64;
+        leg.cylinder.mass = 2.2 + 0.1 * k;
+        leg.cylinder.com = [0.003, -0.002, 0.16];
+        leg.rod.mass = 1.1 + 0.05 * k;
+        leg.rod.com = [-0.001, 0.002, -0.19];
+        leg.rod.inertia[0][0] = 0.013;
+        leg.actuator.inertia = 0.3 + 0.01 * k;
+        leg.actuator.viscous = 11.0 + k;
+        leg.actuator.coulomb = 3.0 + 0.2 * k;
+        leg.u_joint_viscous = [0.7, 0.4 + 0.05 * k];
+    }
+    robot
+}
+
+/// `count` random workspace motions of `geometry` with the forces `truth`
+/// needs for them, plus `noise` (uniform in ±noise·√3: standard deviation
+/// `noise`).
+fn measurements(
+    truth: &hexgen::Geometry,
+    seed: u64,
+    count: usize,
+    noise: f64,
+) -> Vec<parameters::Measurement> {
+    use rand::{RngExt, SeedableRng};
+    let reference = Reference::new(truth.clone());
+    let mut sampler = WorkspaceSampler::new(truth, seed);
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed ^ 0x5eed);
+    (0..count)
+        .map(|_| {
+            let input = sampler.idm_input();
+            let forces = reference.idm(&input).expect("a workspace state").forces;
+            let forces =
+                forces.map(|f| f + noise * 3f64.sqrt() * (2.0 * rng.random::<f64>() - 1.0));
+            parameters::Measurement { input, forces }
+        })
+        .collect()
+}
+
+/// From noise-free forces of [`other_robot`], the identified parameters
+/// predict its IDM forces on fresh states to 1e-8 relative, and they are
+/// its base parameters (the file's values play no part).
+#[test]
+fn identification_recovers_another_robot_exactly() {
+    let file = example("sample");
+    let truth = other_robot();
+    let base = Base::of(&file, 1).expect("base parameters");
+    let samples = measurements(&truth, 11, 200, 0.0);
+    let estimate = parameters::identify(&file, &base, &samples).expect("identified");
+    let expected = base.values(&Standard::of(&truth));
+    let deviation = relative_deviation(&estimate.values, &expected);
+    assert!(
+        deviation <= 1e-8,
+        "the base parameters are off by {deviation:e}"
+    );
+    let reference = Reference::new(file.clone());
+    let robot = Reference::new(truth.clone());
+    let chi = nalgebra::DVector::from_vec(estimate.values.clone());
+    let mut worst = 0.0f64;
+    for sample in measurements(&truth, 12, 1000, 0.0) {
+        let w = reference
+            .regressor(&sample.input)
+            .expect("a workspace state");
+        let predicted = base.reduce(&w) * &chi;
+        let forces = robot.idm(&sample.input).expect("the same").forces;
+        worst = worst.max(relative_deviation(predicted.as_slice(), &forces));
+    }
+    assert!(worst <= 1e-8, "predicted forces off by {worst:e}");
+    assert!(estimate.residual_rms <= 1e-9, "{}", estimate.residual_rms);
+}
+
+/// With 0.5 N of noise on every force, the estimate's error is what its
+/// covariance `C` says: `eᵀ C⁻¹ e` is a χ² of 112 degrees of freedom (mean
+/// 112, standard deviation 15), here within 4 standard deviations of its
+/// mean, and no parameter is more than 4σ off (a chance of 0.7 % over 112;
+/// "every one within 3σ" fails one seed in four). The predicted forces are
+/// within 1e-2 relative (of each state's force vector) on fresh states.
+#[test]
+fn identification_under_noise_is_within_its_sigma() {
+    let file = example("sample");
+    let truth = other_robot();
+    let base = Base::of(&file, 1).expect("base parameters");
+    let samples = measurements(&truth, 21, 2000, 0.5);
+    let estimate = parameters::identify(&file, &base, &samples).expect("identified");
+    let expected = base.values(&Standard::of(&truth));
+    let names = base.names();
+    let error = nalgebra::DVector::from_fn(base.len(), |k, _| estimate.values[k] - expected[k]);
+    let solved = estimate
+        .covariance
+        .clone()
+        .cholesky()
+        .expect("a covariance is positive definite")
+        .solve(&error);
+    let chi2 = error.dot(&solved);
+    let dof = base.len() as f64;
+    let spread = (2.0 * dof).sqrt();
+    assert!(
+        (chi2 - dof).abs() <= 4.0 * spread,
+        "eᵀ C⁻¹ e = {chi2} for {dof} parameters"
+    );
+    for k in 0..base.len() {
+        let z = error[k] / estimate.sigma[k];
+        assert!(z.abs() <= 4.0, "{}: {z} σ off", names[k]);
+    }
+    let reference = Reference::new(file.clone());
+    let robot = Reference::new(truth.clone());
+    let chi = nalgebra::DVector::from_vec(estimate.values.clone());
+    for sample in measurements(&truth, 22, 1000, 0.0) {
+        let w = reference
+            .regressor(&sample.input)
+            .expect("a workspace state");
+        let predicted = base.reduce(&w) * &chi;
+        let forces = robot.idm(&sample.input).expect("the same").forces;
+        let deviation = relative_deviation(predicted.as_slice(), &forces);
+        assert!(deviation <= 1e-2, "predicted forces off by {deviation:e}");
+    }
+}
+
+/// Too few samples, and samples that never move (friction and inertia
+/// unexcited), are refused by name.
+#[test]
+fn identification_refuses_what_cannot_determine_the_parameters() {
+    let file = example("sample");
+    let base = Base::of(&file, 1).expect("base parameters");
+    let few = measurements(&file, 31, base.len() / 6, 0.0);
+    match parameters::identify(&file, &base, &few) {
+        Err(parameters::IdentifyError::TooFewSamples { given, needed }) => {
+            assert_eq!((given, needed), (base.len() / 6, base.len() / 6 + 1));
+        }
+        other => panic!("{other:?}"),
+    }
+    let mut still = measurements(&file, 32, 200, 0.0);
+    for sample in &mut still {
+        sample.input.state.velocity = [0.0; 3];
+        sample.input.state.angular_velocity = [0.0; 3];
+        sample.input.accel.acceleration = [0.0; 3];
+        sample.input.accel.angular_acceleration = [0.0; 3];
+    }
+    match parameters::identify(&file, &base, &still) {
+        Err(error @ parameters::IdentifyError::PoorlyExcited { .. }) => {
+            let message = error.to_string();
+            assert!(message.contains("do not excite"), "{message}");
+        }
+        other => panic!("{other:?}"),
+    }
+}

@@ -18,7 +18,7 @@ use nalgebra::DMatrix;
 
 use super::standard::{COUNT, Standard, names};
 use crate::geometry::Geometry;
-use crate::limits::ModelError;
+use crate::limits::{self, ModelError};
 use crate::reference::Reference;
 use crate::state::WorkspaceSampler;
 
@@ -26,10 +26,9 @@ use crate::state::WorkspaceSampler;
 pub const STATES: usize = 100;
 
 /// `|R_kk| / |R_00|` under which the scaled stack's column `k` (pivoted)
-/// is a combination of the columns before it. A true combination leaves
-/// rounding (~1e-15); the least excited independent column of the example
-/// geometries is far above (`Base::gap`).
-pub const RANK_TOLERANCE: f64 = 1e-9;
+/// is a combination of the columns before it
+/// ([`limits::BASE_RANK_TOLERANCE`]).
+pub const RANK_TOLERANCE: f64 = limits::BASE_RANK_TOLERANCE;
 
 /// A coefficient `β_kd` whose share `|β_kd| ‖W_d‖ / ‖W_k‖` is under this is
 /// rounding, not a combination.
