@@ -10,9 +10,12 @@
 //! line was answered, 1 when any line was an error (or the output or input
 //! failed; a closed output pipe ends the command quietly), 2 when the
 //! geometry file is refused or the engine is not available (message on
-//! stderr, nothing on stdout).
+//! stderr, nothing on stdout). With `--parameters P.json` the reference
+//! answers with those base parameters (`docs/parameters.md`), and the IDM's
+//! answer leaves out the spherical joints' forces, which they do not fix;
+//! a file of another kinematics is refused (exit 2).
 
-mod input;
+pub(crate) mod input;
 
 use std::io::{self, BufRead, BufReader, BufWriter, Read, Write};
 use std::path::Path;
@@ -25,7 +28,7 @@ use serde::Serialize;
 use crate::{EngineName, Model};
 use input::LineError;
 
-pub fn run(model: Model, path: &Path, engine: EngineName) -> ExitCode {
+pub fn run(model: Model, path: &Path, engine: EngineName, parameters: Option<&Path>) -> ExitCode {
     let geometry = match Geometry::from_path(path) {
         Ok(geometry) => geometry,
         Err(error) => {
@@ -33,10 +36,20 @@ pub fn run(model: Model, path: &Path, engine: EngineName) -> ExitCode {
             return ExitCode::from(2);
         }
     };
-    let engine = engine.build(geometry);
+    let engine = match parameters {
+        None => engine.build(geometry),
+        Some(file) => match with_parameters(model, &geometry, engine, file) {
+            Ok(engine) => engine,
+            Err(message) => {
+                eprintln!("error: {message}");
+                return ExitCode::from(2);
+            }
+        },
+    };
+    let parameterised = parameters.is_some();
     let input = BufReader::new(io::stdin().lock());
     let output = BufWriter::new(io::stdout().lock());
-    match serve(model, engine.as_ref(), input, output) {
+    match serve(model, engine.as_ref(), parameterised, input, output) {
         Ok(Answered::All) => ExitCode::SUCCESS,
         Ok(Answered::SomeErrors) => ExitCode::from(1),
         Err(error) if error.kind() == io::ErrorKind::BrokenPipe => ExitCode::from(1),
@@ -59,6 +72,7 @@ enum Answered {
 fn serve<R: Read, W: Write>(
     model: Model,
     engine: &dyn Engine,
+    parameterised: bool,
     mut input: BufReader<R>,
     mut output: W,
 ) -> io::Result<Answered> {
@@ -73,6 +87,9 @@ fn serve<R: Read, W: Write>(
         let line = bytes.strip_suffix(b"\n").unwrap_or(&bytes);
         let line = line.strip_suffix(b"\r").unwrap_or(line);
         let written = match std::str::from_utf8(line) {
+            Ok(line) if parameterised && matches!(model, Model::Idm) => {
+                respond(&mut output, without_spherical_forces(engine, line))?
+            }
             Ok(line) => answer(model, engine, line, &mut output)?,
             Err(_) => respond::<()>(&mut output, Err(LineError::NotUtf8))?,
         };
@@ -143,4 +160,57 @@ fn respond<T: Serialize>(
 fn write_json(output: &mut impl Write, value: &impl Serialize) -> io::Result<()> {
     serde_json::to_writer(&mut *output, value).map_err(io::Error::from)?;
     output.write_all(b"\n")
+}
+
+/// The reference's models with the base parameters of `file` (P.json).
+fn with_parameters(
+    model: Model,
+    geometry: &Geometry,
+    engine: EngineName,
+    file: &Path,
+) -> Result<Box<dyn Engine>, String> {
+    if matches!(model, Model::Fk) {
+        return Err("--parameters: the forward kinematics has no dynamic parameters".into());
+    }
+    if engine != EngineName::Reference {
+        return Err(
+            "--parameters runs on the reference engine so far (the symbolic model has no \
+             run-time parameters yet)"
+                .into(),
+        );
+    }
+    let text = std::fs::read_to_string(file).map_err(|e| format!("{}: {e}", file.display()))?;
+    let parameters: hexgen::parameters::ParametersFile =
+        serde_json::from_str(&text).map_err(|e| format!("{}: {e}", file.display()))?;
+    let base = hexgen::parameters::Base::of(geometry, crate::parameters::SEED)
+        .map_err(|e| e.to_string())?;
+    let values = parameters
+        .values_for(geometry, &base)
+        .map_err(|e| format!("{}: {e}", file.display()))?;
+    Ok(Box::new(hexgen::parameters::WithParameters::new(
+        geometry, base, &values,
+    )))
+}
+
+/// The IDM's answer without its spherical joints' forces, in `eval.md`'s
+/// order: base parameters do not determine them (`identify.md`).
+#[derive(Serialize)]
+struct WithoutSphericalForces {
+    forces: [f64; 6],
+    joint_positions: [[f64; 3]; 6],
+    joint_velocities: [[f64; 3]; 6],
+    joint_accelerations: [[f64; 3]; 6],
+}
+
+fn without_spherical_forces(
+    engine: &dyn Engine,
+    line: &str,
+) -> Result<WithoutSphericalForces, LineError> {
+    let output = answer_with::<Idm>(engine, line)?;
+    Ok(WithoutSphericalForces {
+        forces: output.forces,
+        joint_positions: output.joint_positions,
+        joint_velocities: output.joint_velocities,
+        joint_accelerations: output.joint_accelerations,
+    })
 }

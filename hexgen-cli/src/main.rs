@@ -5,6 +5,7 @@ mod eval;
 mod generate;
 mod human;
 mod ops;
+mod parameters;
 mod plot;
 mod simulate;
 
@@ -43,6 +44,28 @@ enum Command {
         /// Which implementation answers.
         #[arg(long, value_enum, default_value_t = EngineName::Reference)]
         engine: EngineName,
+        /// Base parameters (P.json of `hexgen parameters` or `hexgen
+        /// identify`) in place of the file's (idm and ddm, the reference).
+        #[arg(long)]
+        parameters: Option<PathBuf>,
+    },
+    /// The base parameters of a geometry: the combinations of its standard
+    /// inertial and friction parameters that the forces determine.
+    Parameters {
+        /// The geometry file (TOML).
+        geometry: PathBuf,
+        /// Write them, with the file's values, to this JSON file.
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+    },
+    /// Estimate the base parameters from measured forces (JSON Lines on
+    /// standard input: the idm keys and "forces") by weighted least squares.
+    Identify {
+        /// The geometry file (TOML): the kinematics.
+        geometry: PathBuf,
+        /// The JSON file of the estimates (the plot goes beside it, as .svg).
+        #[arg(short, long)]
+        output: PathBuf,
     },
     /// Track a manoeuvre by computed torque; write a CSV and SVG plots.
     Simulate {
@@ -166,7 +189,12 @@ fn main() -> ExitCode {
             model,
             geometry,
             engine,
-        } => eval::run(model, &geometry, engine),
+            parameters,
+        } => eval::run(model, &geometry, engine, parameters.as_deref()),
+        Command::Parameters { geometry, output } => {
+            parameters::run_parameters(&geometry, output.as_deref())
+        }
+        Command::Identify { geometry, output } => parameters::run_identify(&geometry, &output),
         Command::Simulate {
             geometry,
             plant,

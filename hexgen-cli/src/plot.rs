@@ -321,3 +321,81 @@ fn fk(run: &Run, path: &Path) -> Result {
     root.present()?;
     Ok(())
 }
+
+/// `hexgen identify`'s plot: each force the estimate predicts against the
+/// one measured, a colour per leg, and the line where they are equal.
+pub fn measured_against_predicted(
+    measured: &[[f64; 6]],
+    predicted: &[[f64; 6]],
+    path: &Path,
+) -> io::Result<()> {
+    scatter(measured, predicted, path).map_err(|e| io::Error::other(e.to_string()))
+}
+
+fn scatter(measured: &[[f64; 6]], predicted: &[[f64; 6]], path: &Path) -> Result {
+    let root = SVGBackend::new(path, (SIZE.0, SIZE.0)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let all = measured
+        .iter()
+        .chain(predicted)
+        .flat_map(|f| f.iter().copied());
+    let (lo, hi) = all.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+        (lo.min(v), hi.max(v))
+    });
+    let range = padded(lo, hi);
+    let format = label_format(&range);
+    let mut chart = ChartBuilder::on(&root)
+        .caption(
+            "Identified model: predicted against measured forces",
+            ("sans-serif", 22),
+        )
+        .margin(14)
+        .x_label_area_size(44)
+        .y_label_area_size(80)
+        .build_cartesian_2d(range.clone(), range.clone())?;
+    chart
+        .configure_mesh()
+        .x_desc("measured force (N)")
+        .y_desc("predicted force (N)")
+        .x_label_formatter(&format)
+        .y_label_formatter(&format)
+        .label_style(("sans-serif", 14))
+        .axis_desc_style(("sans-serif", 16))
+        .draw()?;
+    // At most MAX_POINTS samples, every k-th one.
+    let stride = measured.len().div_ceil(MAX_POINTS).max(1);
+    for (leg, colour) in COLOURS.iter().enumerate() {
+        let colour = *colour;
+        let points: Vec<(f64, f64)> = measured
+            .iter()
+            .zip(predicted)
+            .step_by(stride)
+            .map(|(m, p)| (m[leg], p[leg]))
+            .collect();
+        chart
+            .draw_series(
+                points
+                    .into_iter()
+                    .map(|p| Circle::new(p, 2, colour.filled())),
+            )?
+            .label(format!("leg {}", leg + 1))
+            .legend(move |(x, y)| Circle::new((x + 10, y), 3, colour.filled()));
+    }
+    let style = BLACK.stroke_width(1);
+    chart
+        .draw_series(LineSeries::new(
+            [(range.start, range.start), (range.end, range.end)],
+            style,
+        ))?
+        .label("predicted = measured")
+        .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], style));
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperLeft)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 14))
+        .draw()?;
+    root.present()?;
+    Ok(())
+}

@@ -230,6 +230,27 @@ fn identification_recovers_another_robot_exactly() {
     }
     assert!(worst <= 1e-8, "predicted forces off by {worst:e}");
     assert!(estimate.residual_rms <= 1e-9, "{}", estimate.residual_rms);
+
+    // The DDM follows from the base parameters alone: with the estimate it
+    // is the other robot's, for the forces of another motion.
+    let identified = parameters::WithParameters::new(&file, base.clone(), &estimate.values);
+    let mut worst = 0.0f64;
+    for sample in measurements(&truth, 13, 300, 0.0) {
+        let input = hexgen::state::DdmInput {
+            state: sample.input.state,
+            forces: sample.forces,
+        };
+        let ours = identified.ddm(&input).expect("computable");
+        let theirs = robot.ddm(&input).expect("computable");
+        let flat = |a: &hexgen::state::PlatformAcceleration| {
+            [a.acceleration, a.angular_acceleration].concat()
+        };
+        worst = worst.max(relative_deviation(&flat(&ours.accel), &flat(&theirs.accel)));
+        // And it undoes the motion the forces came from.
+        let back = relative_deviation(&flat(&ours.accel), &flat(&sample.input.accel));
+        assert!(back <= 1e-8, "{back:e}");
+    }
+    assert!(worst <= 1e-8, "DDM accelerations off by {worst:e}");
 }
 
 /// With 0.5 N of noise on every force, the estimate's error is what its

@@ -11,12 +11,14 @@ mod base;
 mod file;
 mod fingerprint;
 mod identify;
+mod models;
 mod standard;
 
 pub use base::{Base, BaseError, RANK_TOLERANCE, STATES, combination_name, stacked_regressor};
 pub use file::{Entry, Identification, ParametersFile};
 pub use fingerprint::fingerprint;
 pub use identify::{Estimate, IdentifyError, MAX_CONDITION, Measurement, identify};
+pub use models::WithParameters;
 pub use standard::{
     BODY_PARAMETERS, COUNT, Inertial, LEG_PARAMETERS, LegParameters, PER_LEG, Standard, names,
 };

@@ -1,0 +1,198 @@
+//! `hexgen parameters` and `hexgen identify` (`identify.md`): a geometry's base parameters, and their estimate from measured forces.
+//!
+//! Exit status: 0 when done; 2 when the geometry file, an input line or the
+//! samples as a whole are refused (message on stderr, no file written); 1
+//! when a file cannot be written.
+
+use std::io::{self, BufRead};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use hexgen::Geometry;
+use hexgen::model::Idm;
+use hexgen::parameters::{self, Base, Measurement, ParametersFile};
+
+use crate::eval::input;
+use crate::human::number;
+
+/// The seed of the workspace states that decide the base parameters: the
+/// same for every command, so that `identify` and `eval --parameters` find
+/// the same set as `parameters`.
+pub const SEED: u64 = 0x6261_7365;
+
+fn fail(code: u8, message: impl std::fmt::Display) -> ExitCode {
+    eprintln!("error: {message}");
+    ExitCode::from(code)
+}
+
+/// The geometry and its base parameters.
+pub fn base_of(path: &Path) -> Result<(Geometry, Base), String> {
+    let geometry = Geometry::from_path(path).map_err(|e| e.to_string())?;
+    let base = Base::of(&geometry, SEED).map_err(|e| e.to_string())?;
+    Ok((geometry, base))
+}
+
+/// Writes `file` as pretty JSON, creating its folder.
+fn write(file: &ParametersFile, path: &Path) -> io::Result<()> {
+    if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
+        std::fs::create_dir_all(parent)?;
+    }
+    let text = serde_json::to_string_pretty(file).map_err(io::Error::other)?;
+    std::fs::write(path, text + "\n")
+}
+
+/// `hexgen parameters GEOMETRY [-o P.json]`.
+pub fn run_parameters(path: &Path, output: Option<&Path>) -> ExitCode {
+    let (geometry, base) = match base_of(path) {
+        Ok(x) => x,
+        Err(message) => return fail(2, message),
+    };
+    let file = ParametersFile::nominal(&geometry, &base);
+    // The file first: a reader that closes stdout early still gets it.
+    if let Some(output) = output {
+        if let Err(e) = write(&file, output) {
+            return fail(1, format!("{}: {e}", output.display()));
+        }
+    }
+    println!(
+        "{}: {} base parameters of {} standard (the rank of the regressor over {} random \
+         workspace states: |R_kk|/|R_00| down to {:.1e} kept, {:.1e} and under dropped); \
+         kinematics {}",
+        geometry.name,
+        base.len(),
+        parameters::COUNT,
+        parameters::STATES,
+        base.gap.0,
+        base.gap.1,
+        file.kinematics
+    );
+    if !file.no_effect.is_empty() {
+        println!("no effect on the forces: {}", file.no_effect.join(", "));
+    }
+    println!("{:>4}  {:>14}  base parameter", "#", "value");
+    for (k, entry) in file.parameters.iter().enumerate() {
+        println!("{:>4}  {:>14}  {}", k + 1, six(entry.value), entry.name);
+    }
+    if let Some(output) = output {
+        println!("wrote {}", output.display());
+    }
+    ExitCode::SUCCESS
+}
+
+/// One line of `identify`'s input: the `idm` keys and `"forces"`.
+fn measurement(line: &str) -> Result<Measurement, String> {
+    let input = input::parse::<Idm>(line).map_err(|e| e.to_string())?;
+    let value: serde_json::Value = serde_json::from_str(line).map_err(|e| e.to_string())?;
+    let forces = value
+        .get("forces")
+        .ok_or_else(|| "missing key \"forces\"".to_string())?;
+    let forces: [f64; 6] = serde_json::from_value(forces.clone())
+        .map_err(|_| format!("\"forces\" must be six numbers, not {forces}"))?;
+    if let Some(i) = forces.iter().position(|f| !f.is_finite()) {
+        return Err(format!("\"forces\"[{i}] is not a finite number"));
+    }
+    Ok(Measurement { input, forces })
+}
+
+/// `hexgen identify GEOMETRY -o P.json < samples.jsonl`.
+pub fn run_identify(path: &Path, output: &Path) -> ExitCode {
+    let (geometry, base) = match base_of(path) {
+        Ok(x) => x,
+        Err(message) => return fail(2, message),
+    };
+    let mut samples = Vec::new();
+    for (index, line) in io::stdin().lock().lines().enumerate() {
+        let line = match line {
+            Ok(line) => line,
+            Err(e) => return fail(2, format!("line {}: {e}", index + 1)),
+        };
+        match measurement(line.trim_end_matches('\r')) {
+            Ok(sample) => samples.push(sample),
+            Err(message) => return fail(2, format!("line {}: {message}", index + 1)),
+        }
+    }
+    let estimate = match parameters::identify(&geometry, &base, &samples) {
+        Ok(estimate) => estimate,
+        // One sample per line: a refused sample's index is its line's.
+        Err(parameters::IdentifyError::Refused { index, error }) => {
+            return fail(
+                2,
+                format!("line {}: the model refuses its motion: {error}", index + 1),
+            );
+        }
+        Err(error) => return fail(2, error),
+    };
+    let mut file = ParametersFile::new(&geometry, &base, &estimate.values);
+    for (entry, &sigma) in file.parameters.iter_mut().zip(&estimate.sigma) {
+        entry.sigma = Some(sigma);
+        entry.relative_sigma_percent = Some(100.0 * sigma / entry.value.abs());
+    }
+    file.identification = Some(parameters::Identification {
+        samples: samples.len(),
+        condition_number: estimate.condition_number,
+        residual_rms: estimate.residual_rms,
+        weights: estimate.weights,
+    });
+    println!(
+        "identified {} base parameters of `{}` from {} samples ({} equations): condition number \
+         {}, residual RMS {} N",
+        base.len(),
+        geometry.name,
+        samples.len(),
+        6 * samples.len(),
+        number(estimate.condition_number),
+        number(estimate.residual_rms)
+    );
+    println!(
+        "{:>4}  {:>14}  {:>11}  {:>9}  base parameter",
+        "#", "estimate", "σ", "%σ"
+    );
+    for (k, entry) in file.parameters.iter().enumerate() {
+        let percent = entry.relative_sigma_percent.unwrap_or(f64::NAN);
+        println!(
+            "{:>4}  {:>14}  {:>11}  {:>9}  {}",
+            k + 1,
+            six(entry.value),
+            number(entry.sigma.unwrap_or(f64::NAN)),
+            if percent.is_finite() {
+                format!("{}%", number(percent))
+            } else {
+                "∞".into()
+            },
+            entry.name
+        );
+    }
+    if let Err(e) = write(&file, output) {
+        return fail(1, format!("{}: {e}", output.display()));
+    }
+    let plot = plot_path(output);
+    let measured: Vec<[f64; 6]> = samples.iter().map(|s| s.forces).collect();
+    if let Err(e) = crate::plot::measured_against_predicted(&measured, &estimate.predicted, &plot) {
+        return fail(1, format!("{}: {e}", plot.display()));
+    }
+    println!("wrote {}, {}", output.display(), plot.display());
+    ExitCode::SUCCESS
+}
+
+/// `P.json` → `P.svg`.
+fn plot_path(output: &Path) -> PathBuf {
+    output.with_extension("svg")
+}
+
+/// `x` to six significant digits, trailing zeros dropped (a parameter's
+/// value; P.json holds every digit).
+fn six(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return format!("{x}");
+    }
+    let magnitude = x.abs().log10().floor() as i32;
+    if (-3..6).contains(&magnitude) {
+        let decimals = (5 - magnitude).max(0) as usize;
+        let text = format!("{x:.decimals$}");
+        if text.contains('.') {
+            return text.trim_end_matches('0').trim_end_matches('.').to_string();
+        }
+        return text;
+    }
+    format!("{x:.5e}")
+}

@@ -1,0 +1,102 @@
+//! The IDM and the DDM with base parameters in place of the file's: `hexgen eval --parameters`.
+//!
+//! The forces are `W_b(X, v, v̇) χ_b` (the reference's regressor, its base
+//! columns). They are affine in the acceleration, `τ = A(X, v) v̇ + c(X, v)`,
+//! so the DDM is `v̇ = A⁻¹ (τ − c)` with `c` the forces at rest and `A`'s
+//! columns the forces of each unit acceleration less `c`. The joint
+//! coordinates and rates are the kinematics', the same for any parameters;
+//! the spherical joints' forces are not determined by base parameters
+//! (`identify.md`) and are not given.
+
+use nalgebra::{DVector, Matrix6, Vector6};
+
+use super::Base;
+use crate::engine::Engine;
+use crate::geometry::Geometry;
+use crate::limits::ModelError;
+use crate::reference::Reference;
+use crate::state::{DdmInput, DdmOutput, IdmInput, IdmOutput, PlatformAcceleration};
+
+/// A robot's kinematics with base parameters of its own.
+pub struct WithParameters {
+    reference: Reference,
+    base: Base,
+    values: DVector<f64>,
+}
+
+impl WithParameters {
+    /// `geometry`'s kinematics with the values `values` of its base
+    /// parameters `base`.
+    pub fn new(geometry: &Geometry, base: Base, values: &[f64]) -> WithParameters {
+        WithParameters {
+            reference: Reference::new(geometry.clone()),
+            base,
+            values: DVector::from_row_slice(values),
+        }
+    }
+
+    /// `W_b χ_b` at `input`.
+    pub fn forces(&self, input: &IdmInput) -> Result<[f64; 6], ModelError> {
+        let w = self.reference.regressor(input)?;
+        let tau = self.base.reduce(&w) * &self.values;
+        let forces = [0, 1, 2, 3, 4, 5].map(|i| tau[i]);
+        if forces.iter().all(|f| f.is_finite()) {
+            Ok(forces)
+        } else {
+            Err(ModelError::NonFiniteResult)
+        }
+    }
+
+    /// The IDM's answer with these parameters; its `spherical_forces` are
+    /// NaN (not determined by base parameters: leave them out).
+    pub fn idm(&self, input: &IdmInput) -> Result<IdmOutput, ModelError> {
+        let forces = self.forces(input)?;
+        let kinematics = self.reference.idm(input)?;
+        Ok(IdmOutput {
+            forces,
+            spherical_forces: [[f64::NAN; 3]; 6],
+            ..kinematics
+        })
+    }
+
+    /// The DDM with these parameters.
+    pub fn ddm(&self, input: &DdmInput) -> Result<DdmOutput, ModelError> {
+        let at = |accel: [f64; 6]| IdmInput {
+            state: input.state,
+            accel: PlatformAcceleration {
+                acceleration: [accel[0], accel[1], accel[2]],
+                angular_acceleration: [accel[3], accel[4], accel[5]],
+            },
+        };
+        let rest = Vector6::from(self.forces(&at([0.0; 6]))?);
+        let mut matrix = Matrix6::zeros();
+        for k in 0..6 {
+            let mut unit = [0.0; 6];
+            unit[k] = 1.0;
+            let column = Vector6::from(self.forces(&at(unit))?) - rest;
+            matrix.set_column(k, &column);
+        }
+        let accel = matrix
+            .lu()
+            .solve(&(Vector6::from(input.forces) - rest))
+            .ok_or(ModelError::MassMatrixSingular)?;
+        let accel: [f64; 6] = accel.into();
+        let kinematics = self.reference.idm(&at(accel))?;
+        let output = DdmOutput {
+            accel: at(accel).accel,
+            joint_accelerations: kinematics.joint_accelerations,
+        };
+        crate::state::check_finite_output(&output)?;
+        Ok(output)
+    }
+}
+
+impl Engine for WithParameters {
+    fn idm(&self, input: &IdmInput) -> Result<IdmOutput, ModelError> {
+        WithParameters::idm(self, input)
+    }
+
+    fn ddm(&self, input: &DdmInput) -> Result<DdmOutput, ModelError> {
+        WithParameters::ddm(self, input)
+    }
+}
