@@ -258,7 +258,8 @@ fn identification_recovers_another_robot_exactly() {
 /// 112, standard deviation 15), here within 4 standard deviations of its
 /// mean, and no parameter is more than 4σ off (a chance of 0.7 % over 112;
 /// "every one within 3σ" fails one seed in four). The predicted forces are
-/// within 1e-2 relative (of each state's force vector) on fresh states.
+/// within 1e-2 relative (of each state's force vector) on fresh states, the
+/// DDM's accelerations within 1e-1.
 #[test]
 fn identification_under_noise_is_within_its_sigma() {
     let file = example("sample");
@@ -297,6 +298,22 @@ fn identification_under_noise_is_within_its_sigma() {
         let forces = robot.idm(&sample.input).expect("the same").forces;
         let deviation = relative_deviation(predicted.as_slice(), &forces);
         assert!(deviation <= 1e-2, "predicted forces off by {deviation:e}");
+    }
+    // The DDM with the estimate: the accelerations to 1e-1 relative on each
+    // state (an error in the weight shows in a small acceleration).
+    let identified = parameters::WithParameters::new(&file, base.clone(), &estimate.values);
+    for sample in measurements(&truth, 23, 300, 0.0) {
+        let input = hexgen::state::DdmInput {
+            state: sample.input.state,
+            forces: sample.forces,
+        };
+        let flat = |a: &hexgen::state::PlatformAcceleration| {
+            [a.acceleration, a.angular_acceleration].concat()
+        };
+        let ours = flat(&identified.ddm(&input).expect("computable").accel);
+        let theirs = flat(&robot.ddm(&input).expect("computable").accel);
+        let deviation = relative_deviation(&ours, &theirs);
+        assert!(deviation <= 1e-1, "DDM accelerations off by {deviation:e}");
     }
 }
 
