@@ -40,6 +40,7 @@ mod leg;
 mod measures;
 mod placed;
 mod platform;
+mod regressor;
 
 #[cfg(test)]
 mod tests;
@@ -55,6 +56,7 @@ use crate::state::{
 
 pub use measures::Measures;
 use placed::Placed;
+pub use regressor::Motion;
 
 /// The scalars the reference computes over: f64, or any real field that
 /// nalgebra's factorizations accept.
