@@ -319,7 +319,7 @@ pub enum RefusalFields {
 }
 
 /// Every refusal, in the order generated code declares (and checks) them.
-/// A model of U-P-S legs declares those of [`UPS_REFUSALS`] only (the
+/// A model of U-P-S legs declares those [`ups_refusal`] keeps only (the
 /// others belong to the leg kinds of `legs.md`), in this order.
 pub const REFUSALS: [Refusal; 11] = [
     Refusal {
