@@ -146,6 +146,47 @@ fn emitted_code_has_no_panic_allocation_or_indexing() {
     }
 }
 
+/// The methods called with an argument: `.name(` then something but `)`.
+fn methods_with_arguments(code: &str) -> Vec<&str> {
+    code.match_indices('(')
+        .filter(|&(at, _)| !code[at + 1..].starts_with(')'))
+        .filter_map(|(at, _)| {
+            let before = &code[..at];
+            let rest = before.trim_end_matches(|c: char| c.is_ascii_alphanumeric() || c == '_');
+            let name = &before[rest.len()..];
+            (rest.ends_with('.') && !name.is_empty()).then_some(name)
+        })
+        .collect()
+}
+
+#[test]
+fn the_method_guard_sees_methods_with_arguments() {
+    assert_eq!(
+        methods_with_arguments("let x = a.max(b).sqrt(); f64::min(a, b)"),
+        ["max"]
+    );
+}
+
+/// Two-operand float operations are function calls (`f64::max(a, b)`),
+/// not methods: clippy's `unwrap_or_default` lint asks of every
+/// one-argument method call whether its receiver's type is certain, and
+/// answers for a `let` by asking again of its initializer, exponentially
+/// in the depth of straight-line code (a rotary module kept `cargo clippy`
+/// busy for more than half an hour; CI timed out).
+#[test]
+fn float_operations_of_two_operands_are_not_method_calls() {
+    // The checks' range tests and the `Display` and rotation-check helpers.
+    let allowed = ["contains", "all", "filter", "try_for_each", "write_str"];
+    for (what, source) in renders() {
+        for name in methods_with_arguments(&code(&source)) {
+            assert!(
+                allowed.contains(&name),
+                "{what}: a method call `.{name}(…)`"
+            );
+        }
+    }
+}
+
 #[test]
 fn emitted_code_names_its_source_version_and_says_do_not_edit() {
     let geometry = example("sample");

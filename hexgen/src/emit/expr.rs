@@ -169,6 +169,19 @@ impl Builder {
         atom(quote!(#receiver.#method(#(#args),*)))
     }
 
+    /// `f64::function(args…)`: a core method of two or more operands,
+    /// called as a function. Clippy's `unwrap_or_default` asks of every
+    /// one-argument method call whether its receiver's type is certain,
+    /// and answers for a `let` by asking of its initializer, unmemoised:
+    /// exponential in the depth of straight-line code (the rotary module's
+    /// `a.max(b)` calls kept `cargo clippy` busy for more than half an
+    /// hour). A function call has no receiver.
+    pub(super) fn associated(&self, function: &str, args: &[&Expression]) -> Expression {
+        let ty = self.float.ty();
+        let function = Ident::new(function, Span::call_site());
+        self.call(quote!(#ty::#function), args)
+    }
+
     /// `path(args…)`: a free function of the float type.
     pub(super) fn call(&self, function: TokenStream, args: &[&Expression]) -> Expression {
         // The parameters' types type the arguments: no literal needs a suffix.
@@ -179,7 +192,8 @@ impl Builder {
     /// `√a`, `atan2(y, x)` or `asin(a)` through the chosen [`Math`].
     pub(super) fn math(&self, function: &str, args: &[&Expression]) -> Expression {
         match (self.math, args) {
-            (Math::Std, [receiver, rest @ ..]) => self.method(function, receiver, rest),
+            (Math::Std, [receiver]) => self.method(function, receiver, &[]),
+            (Math::Std, _) => self.associated(function, args),
             _ => {
                 let name = Ident::new(&self.float.libm(function), Span::call_site());
                 self.call(quote!(::libm::#name), args)

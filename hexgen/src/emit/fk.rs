@@ -138,7 +138,7 @@ pub(super) fn function(
     let residual = errors[1..]
         .iter()
         .fold(builder.method("abs", &errors[0], &[]), |m, e| {
-            builder.method("max", &m, &[&builder.method("abs", e, &[])])
+            builder.associated("max", &[&m, &builder.method("abs", e, &[])])
         })
         .into_tokens();
     let stroke_check = refusals(&strokes, float);

@@ -112,15 +112,15 @@ pub(super) fn lower(dag: &Dag, inputs: &[Ident], builder: &Builder) -> Lowered {
             Node::Abs(a) => builder.method("abs", &operand(a), &[]),
             Node::Copysign(a, b) => {
                 let (a, b) = (operand(a), operand(b));
-                builder.method("copysign", &a, &[&b])
+                builder.associated("copysign", &[&a, &b])
             }
             Node::Min(a, b) => {
                 let (a, b) = (operand(a), operand(b));
-                builder.method("min", &a, &[&b])
+                builder.associated("min", &[&a, &b])
             }
             Node::Max(a, b) => {
                 let (a, b) = (operand(a), operand(b));
-                builder.method("max", &a, &[&b])
+                builder.associated("max", &[&a, &b])
             }
             Node::Atan2(y, x) => {
                 let (y, x) = (operand(y), operand(x));
@@ -221,16 +221,16 @@ mod tests {
         assert_eq!(f64_std(|[a, b, _]| (a + b).sqrt()), "letx0=(p0+p1).sqrt();");
         assert_eq!(
             f64_std(|[a, b, c]| a.atan2(b * c)),
-            "letx0=p0.atan2(p1*p2);"
+            "letx0=f64::atan2(p0,p1*p2);"
         );
         assert_eq!(
             f64_std(|[a, b, _]| a.min(b).sqrt()),
-            "letx0=p0.min(p1).sqrt();"
+            "letx0=f64::min(p0,p1).sqrt();"
         );
         // Commutative operands are ordered oldest first: max(min(a, b), a) is max(a, …).
         assert_eq!(
             f64_std(|[a, b, _]| a.min(b).max(a)),
-            "letx0=p0.max(p0.min(p1));"
+            "letx0=f64::max(p0,f64::min(p0,p1));"
         );
         let libm = |float| {
             lowered(float, Math::Libm, |[a, b, c]| {
