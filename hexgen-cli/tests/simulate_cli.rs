@@ -367,7 +367,7 @@ fn a_run_on_encoders_plots_the_forward_kinematics() {
     assert_eq!(code, 0, "{stderr}");
     assert!(
         stdout.contains("feedback: encoders of 1 µm resolution")
-            && stdout.contains("by the reference's forward kinematics")
+            && stdout.contains("by the symbolic engine's forward kinematics")
             && stdout.contains(", 0 faults;"),
         "{stdout}"
     );
