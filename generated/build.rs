@@ -8,6 +8,8 @@ fn main() {
         .geometry(root.join("geometries/sample.toml"))
         .geometry(root.join("geometries/asymmetric.toml"))
         .geometry(root.join("geometries/sample-payload.toml"))
+        .geometry(root.join("geometries/rotary.toml"))
+        .geometry(root.join("geometries/hexaglide.toml"))
         .compile()
         .unwrap_or_else(|error| panic!("{error}"));
     // What a controller reads: the IDM's forces, the DDM's platform acceleration.

@@ -2,9 +2,10 @@
 //! looks like.
 //!
 //! `build.rs` runs `hexgen::Builder` on `geometries/sample.toml`,
-//! `geometries/asymmetric.toml` and `geometries/sample-payload.toml` (the
-//! sample carrying a payload, the plant of the closed-loop simulation); each
-//! becomes `$OUT_DIR/<name>.rs`, one
+//! `geometries/asymmetric.toml`, `geometries/sample-payload.toml` (the
+//! sample carrying a payload, the plant of the closed-loop simulation),
+//! `geometries/rotary.toml` and `geometries/hexaglide.toml` (the leg kinds
+//! of `docs/legs.md`); each becomes `$OUT_DIR/<name>.rs`, one
 //! `pub mod` that this file includes; [`controller::sample`] is the same
 //! geometry with only what a controller reads (`hexgen::Builder::outputs`),
 //! [`batch::sample`] the same with the batch functions too
@@ -30,6 +31,8 @@
 include!(concat!(env!("OUT_DIR"), "/sample.rs"));
 include!(concat!(env!("OUT_DIR"), "/asymmetric.rs"));
 include!(concat!(env!("OUT_DIR"), "/sample_payload.rs"));
+include!(concat!(env!("OUT_DIR"), "/rotary.rs"));
+include!(concat!(env!("OUT_DIR"), "/hexaglide.rs"));
 
 /// The sample's models with only what a controller reads: the IDM computes
 /// the forces alone (no joint angles, no spherical forces), the DDM the

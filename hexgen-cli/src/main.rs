@@ -5,6 +5,7 @@ mod eval;
 mod generate;
 mod human;
 mod ops;
+mod parameters;
 mod plot;
 mod simulate;
 
@@ -43,6 +44,28 @@ enum Command {
         /// Which implementation answers.
         #[arg(long, value_enum, default_value_t = EngineName::Reference)]
         engine: EngineName,
+        /// Base parameters (P.json of `hexgen parameters` or `hexgen
+        /// identify`) in place of the file's (idm and ddm, the reference).
+        #[arg(long)]
+        parameters: Option<PathBuf>,
+    },
+    /// The base parameters of a geometry: the combinations of its standard
+    /// inertial and friction parameters that the forces determine.
+    Parameters {
+        /// The geometry file (TOML).
+        geometry: PathBuf,
+        /// Write them, with the file's values, to this JSON file.
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+    },
+    /// Estimate the base parameters from measured forces (JSON Lines on
+    /// standard input: the idm keys and "forces") by weighted least squares.
+    Identify {
+        /// The geometry file (TOML): the kinematics.
+        geometry: PathBuf,
+        /// The JSON file of the estimates (the plot goes beside it, as .svg).
+        #[arg(short, long)]
+        output: PathBuf,
     },
     /// Track a manoeuvre by computed torque; write a CSV and SVG plots.
     Simulate {
@@ -75,6 +98,14 @@ enum Command {
         /// models (by default the graph the generator emits, interpreted).
         #[arg(long, value_enum, default_value_t = EngineName::Symbolic)]
         engine: EngineName,
+        /// What the controller sees: the plant's true pose, or its encoders
+        /// through the forward kinematics (needs --encoder-resolution).
+        #[arg(long, value_enum, default_value_t = simulate::FeedbackName::Pose)]
+        feedback: simulate::FeedbackName,
+        /// The encoders' step, in the actuated coordinates' unit (m for a
+        /// U-P-S leg's length), with --feedback encoders.
+        #[arg(long, allow_negative_numbers = true)]
+        encoder_resolution: Option<f64>,
     },
     /// Write the generated Rust module of a geometry's models.
     Generate {
@@ -166,7 +197,12 @@ fn main() -> ExitCode {
             model,
             geometry,
             engine,
-        } => eval::run(model, &geometry, engine),
+            parameters,
+        } => eval::run(model, &geometry, engine, parameters.as_deref()),
+        Command::Parameters { geometry, output } => {
+            parameters::run_parameters(&geometry, output.as_deref())
+        }
+        Command::Identify { geometry, output } => parameters::run_identify(&geometry, &output),
         Command::Simulate {
             geometry,
             plant,
@@ -177,6 +213,8 @@ fn main() -> ExitCode {
             damping,
             out,
             engine,
+            feedback,
+            encoder_resolution,
         } => simulate::run(&simulate::Options {
             geometry,
             plant,
@@ -187,6 +225,8 @@ fn main() -> ExitCode {
             damping,
             out,
             engine,
+            feedback,
+            encoder_resolution,
         }),
         Command::Generate {
             geometry,

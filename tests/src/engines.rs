@@ -1,6 +1,7 @@
 //! Every engine available to the physics checks, built for one geometry.
 
 use hexgen::expand::Interpreted;
+use hexgen::geometry::LegKind;
 use hexgen::reference::Reference;
 use hexgen::{Engine, Geometry};
 
@@ -15,7 +16,24 @@ use crate::{EXAMPLES, example};
 /// compiled module. For an example of [`EXAMPLES`] (or the example with
 /// massless legs) there must be one: that is asserted, so that no check
 /// on the examples silently runs without the generated code.
+///
+/// A geometry with a leg of another kind than U-P-S (`legs.md`) gets the
+/// engines that compute it: the reference, the symbolic interpreter, and
+/// the generated code where its module is compiled in (the second
+/// formulation knows U-P-S legs only).
 pub fn all(geometry: &Geometry) -> Vec<(&'static str, Box<dyn Engine>)> {
+    let ups = geometry
+        .legs
+        .iter()
+        .all(|leg| matches!(leg.kind, LegKind::Ups));
+    if !ups {
+        let mut engines: Vec<(&'static str, Box<dyn Engine>)> = vec![
+            ("reference", Box::new(Reference::new(geometry.clone()))),
+            ("symbolic", Box::new(Interpreted::new(geometry.clone()))),
+        ];
+        engines.extend(crate::generated::engines(geometry));
+        return engines;
+    }
     let mut engines: Vec<(&'static str, Box<dyn Engine>)> = vec![
         (
             "second formulation",
@@ -32,6 +50,27 @@ pub fn all(geometry: &Geometry) -> Vec<(&'static str, Box<dyn Engine>)> {
         );
     }
     engines.extend(generated);
+    engines
+}
+
+/// The engines of [`all`] that compute the forward kinematics: every one
+/// but the second formulation (a check of the dynamics alone). For an
+/// example the reference, the symbolic interpreter and generated code are
+/// among them (asserted).
+pub fn fk(geometry: &Geometry) -> Vec<(&'static str, Box<dyn Engine>)> {
+    let engines: Vec<_> = all(geometry)
+        .into_iter()
+        .filter(|(name, _)| *name != "second formulation")
+        .collect();
+    if example_of(geometry).is_some() {
+        let names: Vec<&str> = engines.iter().map(|(name, _)| *name).collect();
+        assert!(
+            ["reference", "symbolic", "generated"]
+                .iter()
+                .all(|want| names.iter().any(|name| name.starts_with(want))),
+            "{names:?}"
+        );
+    }
     engines
 }
 

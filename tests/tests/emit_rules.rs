@@ -2,8 +2,8 @@
 //! always gives the same bytes, and what the builder writes.
 //!
 //! The textual checks are a cheap guard on the rendered source (no panic
-//! path, no allocation, no run-time indexing); the link-time proof that no
-//! panic remains is another test's.
+//! path, no allocation, no run-time indexing, no loop but `fk`'s bounded
+//! one); the link-time proof that no panic remains is another test's.
 
 use hexgen::emit::{self, Math, Options, Precision};
 use hexgen::{Builder, Geometry};
@@ -115,13 +115,22 @@ fn emitted_code_has_no_panic_allocation_or_indexing() {
                 "{what}: emitted code contains `{word}`"
             );
         }
-        // Straight-line: no loop at all.
+        // Straight-line but for the forward kinematics' search: one
+        // bounded `for`, in each `fk` function and nowhere else.
+        let searches = code.matches("pub fn fk(").count() + code.matches("pub fn fk_f32(").count();
+        let mut bounded = 0;
         for line in code.lines().map(str::trim_start) {
-            let looping = ["for ", "while ", "loop "]
+            if line == "for iterations in 0..=FK_MAX_ITERATIONS {" {
+                bounded += 1;
+                continue;
+            }
+            let looping = ["for ", "while ", "loop ", "loop{"]
                 .iter()
                 .any(|l| line.starts_with(l));
             assert!(!looping, "{what}: a loop: {line}");
         }
+        assert!(searches > 0, "{what}: no fk");
+        assert_eq!(bounded, searches, "{what}: one bounded loop per fk");
         if let Some(at) = first_index(&code) {
             panic!(
                 "{what}: indexing at `{}`",
@@ -164,6 +173,47 @@ fn emitted_code_has_no_panic_allocation_or_indexing() {
     }
 }
 
+/// The methods called with an argument: `.name(` then something but `)`.
+fn methods_with_arguments(code: &str) -> Vec<&str> {
+    code.match_indices('(')
+        .filter(|&(at, _)| !code[at + 1..].starts_with(')'))
+        .filter_map(|(at, _)| {
+            let before = &code[..at];
+            let rest = before.trim_end_matches(|c: char| c.is_ascii_alphanumeric() || c == '_');
+            let name = &before[rest.len()..];
+            (rest.ends_with('.') && !name.is_empty()).then_some(name)
+        })
+        .collect()
+}
+
+#[test]
+fn the_method_guard_sees_methods_with_arguments() {
+    assert_eq!(
+        methods_with_arguments("let x = a.max(b).sqrt(); f64::min(a, b)"),
+        ["max"]
+    );
+}
+
+/// Two-operand float operations are function calls (`f64::max(a, b)`),
+/// not methods: clippy's `unwrap_or_default` lint asks of every
+/// one-argument method call whether its receiver's type is certain, and
+/// answers for a `let` by asking again of its initializer, exponentially
+/// in the depth of straight-line code (a rotary module kept `cargo clippy`
+/// busy for more than half an hour; CI timed out).
+#[test]
+fn float_operations_of_two_operands_are_not_method_calls() {
+    // The checks' range tests and the `Display` and rotation-check helpers.
+    let allowed = ["contains", "all", "filter", "try_for_each", "write_str"];
+    for (what, source) in renders() {
+        for name in methods_with_arguments(&code(&source)) {
+            assert!(
+                allowed.contains(&name),
+                "{what}: a method call `.{name}(…)`"
+            );
+        }
+    }
+}
+
 #[test]
 fn emitted_code_names_its_source_version_and_says_do_not_edit() {
     let geometry = example("sample");
@@ -185,6 +235,10 @@ fn emitted_code_names_its_source_version_and_says_do_not_edit() {
         "pub fn ddm(input: &DdmInput<f64>) -> Result<DdmOutput<f64>, Error>",
         "pub fn idm_f32(input: &IdmInput<f32>) -> Result<IdmOutput<f32>, Error>",
         "pub fn ddm_f32(input: &DdmInput<f32>) -> Result<DdmOutput<f32>, Error>",
+        "pub fn fk(input: &FkInput<f64>) -> Result<FkOutput<f64>, Error>",
+        "pub fn fk_f32(input: &FkInput<f32>) -> Result<FkOutput<f32>, Error>",
+        "pub fn fk_rates(input: &FkRatesInput<f64>) -> Result<FkRatesOutput<f64>, Error>",
+        "pub fn fk_rates_f32(input: &FkRatesInput<f32>) -> Result<FkRatesOutput<f32>, Error>",
     ] {
         assert!(source.contains(function), "missing `{function}`");
     }
@@ -194,6 +248,18 @@ fn emitted_code_names_its_source_version_and_says_do_not_edit() {
         hexgen::limits::U_JOINT_MIN_SINE
     );
     assert!(source.contains(&limit), "{limit}");
+    for constant in [
+        format!(
+            "pub const FK_TOLERANCE: f64 = {:?};",
+            hexgen::limits::FK_TOLERANCE
+        ),
+        format!(
+            "pub const FK_MAX_ITERATIONS: usize = {};",
+            hexgen::limits::FK_MAX_ITERATIONS
+        ),
+    ] {
+        assert!(source.contains(&constant), "{constant}");
+    }
 }
 
 #[test]

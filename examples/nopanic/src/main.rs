@@ -1,10 +1,13 @@
 //! A link-time proof that the generated models cannot panic.
 //!
-//! Each wrapper below calls one generated function, `idm`, `ddm`,
-//! `idm_f32` and `ddm_f32` of both example geometries (`hexgen-generated`)
-//! and of the sample with only a controller's outputs (`controller::sample`),
-//! the batch functions (`batch::sample`: `idm_batch`, …), and the
-//! firmware's control step. With the feature `prove` each carries
+//! Each wrapper below calls one generated function, `idm`, `ddm`, `fk`,
+//! `fk_rates` and their `_f32` twins of the example geometries
+//! (`hexgen-generated`: the sample, the asymmetric, the rotary and the
+//! hexaglide) and of the sample with only a controller's outputs
+//! (`controller::sample`), those and the batch functions of
+//! `batch::sample` (`idm_batch`, `ddm_batch`, `fk_rates_batch` and their
+//! `_f32` twins), and the firmware's control step (its FK, then its IDM).
+//! With the feature `prove` each carries
 //! dtolnay's `#[no_panic]`: a guard whose `Drop`, run only if the body
 //! unwinds, calls a symbol that exists nowhere. If the optimiser cannot
 //! delete every unwinding path, the link fails naming the wrapper:
@@ -33,12 +36,68 @@ use std::hint::black_box;
 
 use hexgen_firmware::Controller;
 
-/// Wrappers `idm`, `ddm`, `idm_f32`, `ddm_f32` of one generated module.
+/// Wrappers of every function of one generated module, f64 and f32; with
+/// `batch`, its batch functions too.
 macro_rules! wrappers {
     ($name:ident, $($module:ident)::+) => {
+        wrappers!(@ $name, [$($module)::+], {});
+    };
+    ($name:ident, $($module:ident)::+, batch) => {
+        wrappers!(@ $name, [$($module)::+], {
+            #[cfg_attr(feature = "prove", no_panic::no_panic)]
+            #[inline(never)]
+            pub fn idm_batch(states: &[IdmInput<f64>; 4]) -> [Result<IdmOutput<f64>, Error>; 4] {
+                generated::idm_batch(states)
+            }
+
+            #[cfg_attr(feature = "prove", no_panic::no_panic)]
+            #[inline(never)]
+            pub fn ddm_batch(states: &[DdmInput<f64>; 4]) -> [Result<DdmOutput<f64>, Error>; 4] {
+                generated::ddm_batch(states)
+            }
+
+            #[cfg_attr(feature = "prove", no_panic::no_panic)]
+            #[inline(never)]
+            pub fn fk_rates_batch(
+                states: &[FkRatesInput<f64>; 4],
+            ) -> [Result<FkRatesOutput<f64>, Error>; 4] {
+                generated::fk_rates_batch(states)
+            }
+
+            #[cfg_attr(feature = "prove", no_panic::no_panic)]
+            #[inline(never)]
+            pub fn idm_batch_f32(
+                states: &[IdmInput<f32>; 4],
+            ) -> [Result<IdmOutput<f32>, Error>; 4] {
+                generated::idm_batch_f32(states)
+            }
+
+            #[cfg_attr(feature = "prove", no_panic::no_panic)]
+            #[inline(never)]
+            pub fn ddm_batch_f32(
+                states: &[DdmInput<f32>; 4],
+            ) -> [Result<DdmOutput<f32>, Error>; 4] {
+                generated::ddm_batch_f32(states)
+            }
+
+            #[cfg_attr(feature = "prove", no_panic::no_panic)]
+            #[inline(never)]
+            pub fn fk_rates_batch_f32(
+                states: &[FkRatesInput<f32>; 4],
+            ) -> [Result<FkRatesOutput<f32>, Error>; 4] {
+                generated::fk_rates_batch_f32(states)
+            }
+        });
+    };
+    (@ $name:ident, [$($module:ident)::+], {$($batch:tt)*}) => {
         pub mod $name {
-            use generated::{DdmInput, DdmOutput, Error, IdmInput, IdmOutput};
+            use generated::{
+                DdmInput, DdmOutput, Error, FkInput, FkOutput, FkRatesInput, FkRatesOutput,
+                IdmInput, IdmOutput,
+            };
             use hexgen_generated::$($module)::+ as generated;
+
+            $($batch)*
 
             #[cfg_attr(feature = "prove", no_panic::no_panic)]
             #[inline(never)]
@@ -63,6 +122,30 @@ macro_rules! wrappers {
             pub fn ddm_f32(input: &DdmInput<f32>) -> Result<DdmOutput<f32>, Error> {
                 generated::ddm_f32(input)
             }
+
+            #[cfg_attr(feature = "prove", no_panic::no_panic)]
+            #[inline(never)]
+            pub fn fk(input: &FkInput<f64>) -> Result<FkOutput<f64>, Error> {
+                generated::fk(input)
+            }
+
+            #[cfg_attr(feature = "prove", no_panic::no_panic)]
+            #[inline(never)]
+            pub fn fk_f32(input: &FkInput<f32>) -> Result<FkOutput<f32>, Error> {
+                generated::fk_f32(input)
+            }
+
+            #[cfg_attr(feature = "prove", no_panic::no_panic)]
+            #[inline(never)]
+            pub fn fk_rates(input: &FkRatesInput<f64>) -> Result<FkRatesOutput<f64>, Error> {
+                generated::fk_rates(input)
+            }
+
+            #[cfg_attr(feature = "prove", no_panic::no_panic)]
+            #[inline(never)]
+            pub fn fk_rates_f32(input: &FkRatesInput<f32>) -> Result<FkRatesOutput<f32>, Error> {
+                generated::fk_rates_f32(input)
+            }
         }
     };
 }
@@ -72,41 +155,13 @@ mod wrapped {
 
     wrappers!(sample, sample);
     wrappers!(asymmetric, asymmetric);
+    wrappers!(rotary, rotary);
+    wrappers!(hexaglide, hexaglide);
     wrappers!(controller, controller::sample);
+    wrappers!(batch, batch::sample, batch);
 
-    /// The batch functions of `hexgen_generated::batch::sample`.
-    pub mod batch {
-        use hexgen_generated::batch::sample::{
-            DdmInput, DdmOutput, Error, IdmInput, IdmOutput, ddm_batch, ddm_batch_f32, idm_batch,
-            idm_batch_f32,
-        };
-
-        #[cfg_attr(feature = "prove", no_panic::no_panic)]
-        #[inline(never)]
-        pub fn idm(states: &[IdmInput<f64>; 4]) -> [Result<IdmOutput<f64>, Error>; 4] {
-            idm_batch(states)
-        }
-
-        #[cfg_attr(feature = "prove", no_panic::no_panic)]
-        #[inline(never)]
-        pub fn ddm(states: &[DdmInput<f64>; 4]) -> [Result<DdmOutput<f64>, Error>; 4] {
-            ddm_batch(states)
-        }
-
-        #[cfg_attr(feature = "prove", no_panic::no_panic)]
-        #[inline(never)]
-        pub fn idm_f32(states: &[IdmInput<f32>; 4]) -> [Result<IdmOutput<f32>, Error>; 4] {
-            idm_batch_f32(states)
-        }
-
-        #[cfg_attr(feature = "prove", no_panic::no_panic)]
-        #[inline(never)]
-        pub fn ddm_f32(states: &[DdmInput<f32>; 4]) -> [Result<DdmOutput<f32>, Error>; 4] {
-            ddm_batch_f32(states)
-        }
-    }
-
-    /// The firmware's whole step: table look-up, IDM, fault policy.
+    /// The firmware's whole step: table look-up, simulated sensors, FK from
+    /// the previous pose, IDM, fault policy.
     #[cfg_attr(feature = "prove", no_panic::no_panic)]
     #[inline(never)]
     pub fn control_step(controller: &mut Controller, tick: usize) -> [f32; 6] {
@@ -122,9 +177,22 @@ fn main() {
 /// shows the answers, so that no wrapper is dead code.
 fn exercise(sample_height: f64, asymmetric_height: f64) -> String {
     let mut line = String::new();
+    // The FK's measured lengths: those the module's own IDM gives (`own`),
+    // or given (the controller's IDM computes no joint positions).
+    macro_rules! lengths {
+        (own, $idm:ident) => {
+            $idm.map(|out| out.joint_positions.map(|q| q[2]))
+                .unwrap_or_default()
+        };
+        ($given:expr, $idm:ident) => {
+            $given
+        };
+    }
+    // Runs every scalar wrapper of one module; its value is the FK's lengths.
     macro_rules! run {
-        ($name:ident, $($module:ident)::+, $height:expr) => {{
-            use hexgen_generated::$($module)::+::{DdmInput, IdmInput};
+        ($name:ident, $($module:ident)::+, $height:expr, $lengths:tt) => {{
+            use hexgen_generated::$($module)::+ as module;
+            use module::{DdmInput, IdmInput};
             let rotation = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
             let idm_input = black_box(IdmInput {
                 position: [0.0, 0.0, $height],
@@ -152,34 +220,76 @@ fn exercise(sample_height: f64, asymmetric_height: f64) -> String {
                 forces: forces.map(|f| f as f32),
                 ..DdmInput::default()
             }));
+            // The FK of the lengths the IDM gives, from home; its rates at the answer.
+            let lengths: [f64; 6] = lengths!($lengths, idm);
+            let fk = wrapped::$name::fk(&black_box(module::FkInput {
+                actuator_positions: lengths,
+                guess_position: module::HOME_POSITION,
+                guess_rotation: module::HOME_ROTATION,
+            }));
+            let rates = wrapped::$name::fk_rates(&black_box(module::FkRatesInput {
+                position: idm_input.position,
+                rotation,
+                actuator_rates: [0.01; 6],
+                actuator_accelerations: [0.1; 6],
+            }));
+            #[allow(clippy::cast_possible_truncation)]
+            let narrow = |rows: [[f64; 3]; 3]| rows.map(|row| row.map(|x| x as f32));
+            #[allow(clippy::cast_possible_truncation)]
+            let f32_fk = wrapped::$name::fk_f32(&black_box(module::FkInput {
+                actuator_positions: lengths.map(|q| q as f32),
+                guess_position: module::HOME_POSITION.map(|x| x as f32),
+                guess_rotation: narrow(module::HOME_ROTATION),
+            }));
+            #[allow(clippy::cast_possible_truncation)]
+            let f32_rates = wrapped::$name::fk_rates_f32(&black_box(module::FkRatesInput {
+                position: [0.0, 0.0, $height as f32],
+                rotation: narrow(rotation),
+                actuator_rates: [0.01; 6],
+                actuator_accelerations: [0.1; 6],
+            }));
             line.push_str(&format!(
-                "{}: idm {:?}, ddm {:?}, idm_f32 {:?}, ddm_f32 {:?}; ",
+                "{}: idm {:?}, ddm {:?}, idm_f32 {:?}, ddm_f32 {:?}, fk {:?}, fk_rates {:?}, fk_f32 {:?}, fk_rates_f32 {:?}; ",
                 stringify!($name),
                 forces,
                 ddm.map(|out| out.acceleration),
                 f32_idm.map(|out| out.forces),
                 f32_ddm.map(|out| out.acceleration),
+                fk.map(|out| (out.position, out.iterations)),
+                rates.map(|out| out.velocity),
+                f32_fk.map(|out| (out.position, out.iterations)),
+                f32_rates.map(|out| out.velocity),
             ));
+            lengths
         }};
     }
-    run!(sample, sample, sample_height);
-    run!(asymmetric, asymmetric, asymmetric_height);
-    run!(controller, controller::sample, sample_height);
+    let sample_lengths = run!(sample, sample, sample_height, own);
+    run!(asymmetric, asymmetric, asymmetric_height, own);
+    run!(rotary, rotary, black_box(0.625), own);
+    run!(hexaglide, hexaglide, black_box(0.418), own);
+    run!(controller, controller::sample, sample_height, sample_lengths);
+    run!(batch, batch::sample, sample_height, own);
     {
-        use hexgen_generated::batch::sample::{DdmInput, IdmInput};
+        use hexgen_generated::batch::sample::{DdmInput, FkRatesInput, IdmInput};
         let heights = black_box([0.58, 0.6, 0.62, 2.0]);
         let states = heights.map(|height| IdmInput {
             position: [0.0, 0.0, height],
             rotation: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
             ..IdmInput::default()
         });
-        let forces =
-            wrapped::batch::idm(&states).map(|out| out.map(|o| o.forces).unwrap_or_default());
-        let ddm = wrapped::batch::ddm(&black_box(std::array::from_fn(|k| DdmInput {
+        let forces = wrapped::batch::idm_batch(&states)
+            .map(|out| out.map(|o| o.forces).unwrap_or_default());
+        let ddm = wrapped::batch::ddm_batch(&black_box(std::array::from_fn(|k| DdmInput {
             position: states[k].position,
             rotation: states[k].rotation,
             forces: forces[k],
             ..DdmInput::default()
+        })));
+        let rates = wrapped::batch::fk_rates_batch(&black_box(states.map(|s| FkRatesInput {
+            position: s.position,
+            rotation: s.rotation,
+            actuator_rates: [0.01; 6],
+            actuator_accelerations: [0.1; 6],
         })));
         #[allow(clippy::cast_possible_truncation)]
         let f32_states = states.map(|s| IdmInput {
@@ -187,20 +297,31 @@ fn exercise(sample_height: f64, asymmetric_height: f64) -> String {
             rotation: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
             ..IdmInput::default()
         });
-        let f32_idm = wrapped::batch::idm_f32(&f32_states);
+        let f32_idm = wrapped::batch::idm_batch_f32(&f32_states);
         #[allow(clippy::cast_possible_truncation)]
-        let f32_ddm = wrapped::batch::ddm_f32(&black_box(std::array::from_fn(|k| DdmInput {
-            position: f32_states[k].position,
-            rotation: f32_states[k].rotation,
-            forces: forces[k].map(|f| f as f32),
-            ..DdmInput::default()
+        let f32_ddm = wrapped::batch::ddm_batch_f32(&black_box(std::array::from_fn(|k| {
+            DdmInput {
+                position: f32_states[k].position,
+                rotation: f32_states[k].rotation,
+                forces: forces[k].map(|f| f as f32),
+                ..DdmInput::default()
+            }
         })));
+        let f32_rates =
+            wrapped::batch::fk_rates_batch_f32(&black_box(f32_states.map(|s| FkRatesInput {
+                position: s.position,
+                rotation: s.rotation,
+                actuator_rates: [0.01; 6],
+                actuator_accelerations: [0.1; 6],
+            })));
         line.push_str(&format!(
-            "batch: idm {:?}, ddm {:?}, idm_f32 {:?}, ddm_f32 {:?}; ",
+            "batch: idm {:?}, ddm {:?}, fk_rates {:?}, idm_f32 {:?}, ddm_f32 {:?}, fk_rates_f32 {:?}; ",
             forces,
             ddm.map(|out| out.map(|o| o.acceleration)),
+            rates.map(|out| out.map(|o| o.velocity)),
             f32_idm.map(|out| out.map(|o| o.forces)),
             f32_ddm.map(|out| out.map(|o| o.acceleration)),
+            f32_rates.map(|out| out.map(|o| o.velocity)),
         ));
     }
     let mut controller = Controller::new();

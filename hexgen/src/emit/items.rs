@@ -11,9 +11,18 @@ use crate::model::Model;
 use crate::numbers::{Block, Numbers};
 
 /// The thresholds of [`crate::limits`], as public constants of the module:
-/// the f64 ones, and (`*_F32`, as `f32`) those of the f32 functions.
-pub(super) fn thresholds() -> TokenStream {
-    let f64s = limits::THRESHOLDS.iter().map(|t| {
+/// the f64 ones, and (`*_F32`, as `f32`) those of the f32 functions. Those
+/// of the leg kinds of `legs.md` only where the robot has such a leg
+/// (`other_kinds`), so that a module of U-P-S legs declares what it did
+/// before they existed.
+pub(super) fn thresholds(other_kinds: bool) -> TokenStream {
+    let count = if other_kinds {
+        limits::THRESHOLDS.len()
+    } else {
+        limits::UPS_THRESHOLDS
+    };
+    let thresholds = &limits::THRESHOLDS[..count];
+    let f64s = thresholds.iter().map(|t| {
         let name = format_ident!("{}", t.name);
         let value = Float::F64.literal(t.f64, false).0;
         let doc = format!(" {} (`hexgen::limits::{}`)", t.doc, t.name);
@@ -22,7 +31,7 @@ pub(super) fn thresholds() -> TokenStream {
             pub const #name: f64 = #value;
         }
     });
-    let f32s = limits::THRESHOLDS.iter().map(|t| {
+    let f32s = thresholds.iter().map(|t| {
         let name = format_ident!("{}_F32", t.name);
         let value = Float::F32.literal(t.f32, false).0;
         let doc = format!(
@@ -56,65 +65,10 @@ pub(super) fn thresholds() -> TokenStream {
 /// those chosen); each with its numbers as one flat array in field order
 /// (`eval.md`'s order), for logging, a foreign caller or a test harness.
 pub(super) fn structs<M: Model>(outputs: &[Block]) -> TokenStream {
-    let one = |name: Ident, doc: &str, blocks: Vec<Block>| {
-        let doc = super::doc(doc.trim_end());
-        let fields = blocks.iter().map(|block| {
-            let key = format_ident!("{}", block.key);
-            let ty = field_type(block);
-            let doc = super::doc(block.doc.trim_end());
-            quote! {
-                #doc
-                pub #key: #ty,
-            }
-        });
-        let len: usize = blocks.iter().map(Block::len).sum();
-        let len = Literal::usize_unsuffixed(len);
-        // One name per number, in order, and the fields filled from them.
-        let mut k = 0;
-        let mut names = Vec::new();
-        let filled: Vec<TokenStream> = blocks
-            .iter()
-            .map(|block| {
-                let key = format_ident!("{}", block.key);
-                let mut items = (0..block.len()).map(|_| {
-                    let name = format_ident!("n{k}");
-                    k += 1;
-                    names.push(name.clone());
-                    quote!(#name)
-                });
-                let value = nested(&block.shape, &mut items);
-                quote!(#key: #value)
-            })
-            .collect();
-        quote! {
-            #doc
-            #[derive(Clone, Copy, Debug, Default, PartialEq)]
-            pub struct #name<T> {
-                #(#fields)*
-            }
-
-            impl<T: Copy> #name<T> {
-                /// How many numbers it holds.
-                pub const LEN: usize = #len;
-
-                /// It from its numbers in field order.
-                pub fn from_array(numbers: [T; #len]) -> Self {
-                    let [#(#names),*] = numbers;
-                    #name { #(#filled),* }
-                }
-
-                /// Its numbers in field order.
-                pub fn to_array(&self) -> [T; #len] {
-                    let #name { #(#filled),* } = *self;
-                    [#(#names),*]
-                }
-            }
-        }
-    };
-    let input = one(
-        format_ident!("{}Input", M::TYPES),
+    let input = plain(
+        &format_ident!("{}Input", M::TYPES),
         M::Input::<f64>::doc(),
-        M::Input::<f64>::block_list(),
+        &M::Input::<f64>::block_list(),
     );
     let all = M::Output::<f64>::block_list();
     let doc = if outputs == all.as_slice() {
@@ -122,16 +76,78 @@ pub(super) fn structs<M: Model>(outputs: &[Block]) -> TokenStream {
     } else {
         format!("{}{}", M::Output::<f64>::doc(), super::chosen(outputs))
     };
-    let output = one(format_ident!("{}Output", M::TYPES), &doc, outputs.to_vec());
+    let output = plain(&format_ident!("{}Output", M::TYPES), &doc, outputs);
     quote!(#input #output)
 }
 
-/// The error enum, every one of [`limits::REFUSALS`] in its order (the
-/// same enum in every generated module, whatever its legs and models), and
-/// its `Display` (legs counted from 1 there, as in the geometry file; `leg`
+/// One plain struct of `blocks`, generic over the float type, with its
+/// numbers as one flat array in field order.
+pub(super) fn plain(name: &Ident, doc: &str, blocks: &[Block]) -> TokenStream {
+    let doc = super::doc(doc.trim_end());
+    let fields = blocks.iter().map(|block| {
+        let key = format_ident!("{}", block.key);
+        let ty = field_type(block);
+        let doc = super::doc(block.doc.trim_end());
+        quote! {
+            #doc
+            pub #key: #ty,
+        }
+    });
+    let len: usize = blocks.iter().map(Block::len).sum();
+    let len = Literal::usize_unsuffixed(len);
+    // One name per number, in order, and the fields filled from them.
+    let mut k = 0;
+    let mut names = Vec::new();
+    let filled: Vec<TokenStream> = blocks
+        .iter()
+        .map(|block| {
+            let key = format_ident!("{}", block.key);
+            let mut items = (0..block.len()).map(|_| {
+                let name = format_ident!("n{k}");
+                k += 1;
+                names.push(name.clone());
+                quote!(#name)
+            });
+            let value = nested(&block.shape, &mut items);
+            quote!(#key: #value)
+        })
+        .collect();
+    quote! {
+        #doc
+        #[derive(Clone, Copy, Debug, Default, PartialEq)]
+        pub struct #name<T> {
+            #(#fields)*
+        }
+
+        impl<T: Copy> #name<T> {
+            /// How many numbers it holds.
+            pub const LEN: usize = #len;
+
+            /// It from its numbers in field order.
+            pub fn from_array(numbers: [T; #len]) -> Self {
+                let [#(#names),*] = numbers;
+                #name { #(#filled),* }
+            }
+
+            /// Its numbers in field order.
+            pub fn to_array(&self) -> [T; #len] {
+                let #name { #(#filled),* } = *self;
+                [#(#names),*]
+            }
+        }
+    }
+}
+
+/// The error enum, the [`limits::REFUSALS`] in their order (the same enum
+/// in every generated module of U-P-S legs whatever its models; every one
+/// where the robot has a leg of another kind, `other_kinds`), and its
+/// `Display` (legs counted from 1 there, as in the geometry file; `leg`
 /// itself is 0-based).
-pub(super) fn error() -> TokenStream {
-    let refusals = &limits::REFUSALS;
+pub(super) fn error(other_kinds: bool) -> TokenStream {
+    let refusals: Vec<_> = limits::REFUSALS
+        .iter()
+        .filter(|r| other_kinds || limits::ups_refusal(r))
+        .collect();
     let variants = refusals.iter().map(|r| {
         let variant = format_ident!("{}", r.variant);
         let doc = format!(" {}", r.doc);

@@ -8,6 +8,11 @@
 //! - `pub fn idm(&IdmInput<f64>) -> Result<IdmOutput<f64>, Error>`, and the
 //!   same for every model, and `idm_f32`, … over `f32` (the same graph,
 //!   its constants rounded to `f32`), as [`Options::precision`] asks;
+//! - `pub fn fk(&FkInput<f64>) -> Result<FkOutput<f64>, Error>` (and
+//!   `fk_f32`): the forward kinematics' search, the one loop of the module,
+//!   a `for` over at most `FK_MAX_ITERATIONS + 1` passes of the
+//!   straight-line Newton step ([`crate::model::FkStep`]'s graph); its rate
+//!   maps are the model `fk_rates`;
 //! - the plain structs they take and give, generic over the float type;
 //! - `Error`, the thresholds of [`crate::limits`] as constants, the home
 //!   pose, `rotation_from_rpy` and `check_rotation`.
@@ -16,13 +21,15 @@
 //! refuses a non-finite input, computes one `let` per graph node used more
 //! than once (every other node inlined into its user, constants as
 //! literals), runs the checks in the order of [`crate::limits::verdict`],
-//! refuses a non-finite result and returns the output struct. Nothing in it
+//! refuses a non-finite result and returns the output struct (`fk` runs
+//! the step's in the order of [`crate::model::fk::search`]). Nothing in it
 //! can panic or allocate, and it needs only `core`; square roots, `atan2`,
 //! `asin`, `sin` and `cos` go through [`Math`]. The same geometry and
 //! options always give the same tokens: names follow the graph's order
 //! (`x0, x1, …`), no hash map is iterated.
 
 mod expr;
+mod fk;
 mod float;
 mod items;
 mod lanes;
@@ -42,7 +49,7 @@ use quote::{format_ident, quote};
 
 use crate::expand::{self, Expanded};
 use crate::geometry::Geometry;
-use crate::model::{Ddm, Idm, Model};
+use crate::model::{Ddm, FkRates, FkStep, Idm, Model};
 use crate::numbers::{Block, Numbers};
 use crate::symbolic::{Dag, Node, OpCounts, Rules};
 use float::Float;
@@ -118,8 +125,8 @@ struct Emitted {
     /// Its input and output structs, the output's with the given blocks.
     structs: fn(&[Block]) -> TokenStream,
     function: fn(&Geometry, &Expanded, Float, Math) -> TokenStream,
-    /// Its batch function over four states.
-    batch: fn(&Geometry, &Expanded, Float, Math) -> TokenStream,
+    /// Its batch function over four states, if it has one.
+    batch: Option<fn(&Geometry, &Expanded, Float, Math) -> TokenStream>,
 }
 
 impl Emitted {
@@ -129,7 +136,7 @@ impl Emitted {
             expanded: expand::expand::<M>(geometry, Rules::all()),
             structs: items::structs::<M>,
             function: model::function::<M>,
-            batch: lanes::function::<M>,
+            batch: Some(lanes::function::<M>),
         }
     }
 
@@ -140,15 +147,30 @@ impl Emitted {
             None => std::borrow::Cow::Borrowed(&self.expanded),
         }
     }
+
+    /// The forward kinematics' search around its Newton step ([`fk`]): all
+    /// of the step's outputs, which the loop needs (not one of
+    /// [`output_blocks`]), and no batch function (each state's search
+    /// takes its own number of steps).
+    fn fk(geometry: &Geometry) -> Self {
+        Emitted {
+            name: FkStep::NAME,
+            expanded: expand::expand::<FkStep>(geometry, Rules::all()),
+            structs: |_| fk::items(),
+            function: fk::function,
+            batch: None,
+        }
+    }
 }
 
 /// Each model's name and output blocks, in the module's order: what
-/// [`Outputs`] checks names against.
+/// [`Outputs`] checks names against. Every model but the forward
+/// kinematics' step, whose search needs all of it.
 fn output_blocks() -> Vec<(&'static str, Vec<Block>)> {
     fn of<M: Model>() -> (&'static str, Vec<Block>) {
         (M::NAME, M::Output::<f64>::block_list())
     }
-    vec![of::<Idm>(), of::<Ddm>()]
+    vec![of::<Idm>(), of::<Ddm>(), of::<FkRates>()]
 }
 
 /// The pipeline behind every way in (the Builder, `hexapod!`, `hexgen
@@ -181,7 +203,12 @@ impl<'g> Module<'g> {
     pub fn expand(geometry: &'g Geometry) -> Self {
         Module {
             geometry,
-            models: vec![Emitted::new::<Idm>(geometry), Emitted::new::<Ddm>(geometry)],
+            models: vec![
+                Emitted::new::<Idm>(geometry),
+                Emitted::new::<Ddm>(geometry),
+                Emitted::fk(geometry),
+                Emitted::new::<FkRates>(geometry),
+            ],
         }
     }
 
@@ -220,7 +247,11 @@ impl<'g> Module<'g> {
                 const _: &[u8] = include_bytes!(#path);
             )
         });
-        let thresholds = items::thresholds();
+        let other_kinds = geometry
+            .legs
+            .iter()
+            .any(|leg| !matches!(leg.kind, crate::geometry::LegKind::Ups));
+        let thresholds = items::thresholds(other_kinds);
         let home = pose::home(geometry);
         let selected: Vec<_> = self
             .models
@@ -228,7 +259,7 @@ impl<'g> Module<'g> {
             .map(|m| (m, m.selected(&options.outputs)))
             .collect();
         let structs = selected.iter().map(|(m, e)| (m.structs)(&e.blocks));
-        let error = items::error();
+        let error = items::error(other_kinds);
         let uses_sign = selected.iter().any(|(_, e)| uses_sign(&e.dag));
         let mut functions = TokenStream::new();
         for &float in options.precision.floats() {
@@ -237,7 +268,9 @@ impl<'g> Module<'g> {
             }
             if options.batch {
                 for (m, expanded) in &selected {
-                    functions.extend((m.batch)(geometry, expanded, float, options.math));
+                    if let Some(batch) = m.batch {
+                        functions.extend(batch(geometry, expanded, float, options.math));
+                    }
                 }
                 functions.extend(lanes::helpers(float, options.math, uses_sign));
             }
@@ -342,11 +375,11 @@ fn module_doc(geometry: &Geometry, options: &Options, cost: &Cost) -> String {
     };
     let math = match options.math {
         Math::Libm => {
-            "Square roots, `atan2` and `asin` come from the `libm` crate: the code\n \
+            "Square roots, `atan2`, `asin`, `sin` and `cos` come from the `libm` crate: the code\n \
              needs only `core` and `libm` (on x86-64 with AVX, square roots are the\n \
              target's `vsqrtsd` instead, through `core::arch`)."
         }
-        Math::Std => "Square roots, `atan2` and `asin` are `std`'s methods.",
+        Math::Std => "Square roots, `atan2`, `asin`, `sin` and `cos` are `std`'s methods.",
     };
     let costs: String = cost
         .models
@@ -371,7 +404,9 @@ fn module_doc(geometry: &Geometry, options: &Options, cost: &Cost) -> String {
          generated by hexgen {version}. Do not edit: change the geometry file and\n \
          generate again.\n\n \
          Straight-line code with the geometry's numbers folded in (customized\n \
-         symbolic Khalil-Guegan models): no loop, no allocation, no panic.\n \
+         symbolic Khalil-Guegan models): no allocation, no panic, and no loop\n \
+         but `fk`'s, at most [`FK_MAX_ITERATIONS`] + 1 passes of its Newton\n \
+         step.\n \
          {math}\n\n \
          Each model checks, in the order of [`Error`]: every input finite, every\n \
          leg within its stroke, each leg away from its singularities, the\n \
@@ -410,12 +445,16 @@ mod tests {
         )
         .expect("the sample");
         let module = Module::expand(&geometry);
+        // Every model but the forward kinematics' step, whose search reads
+        // all of it.
         let emitted: Vec<(&str, Vec<Block>)> = module
             .models
             .iter()
+            .filter(|m| m.name != FkStep::NAME)
             .map(|m| (m.name, m.expanded.blocks.clone()))
             .collect();
         assert_eq!(output_blocks(), emitted);
+        assert!(Outputs::all().keep(FkStep::NAME, &["position"]).is_err());
     }
 
     #[test]

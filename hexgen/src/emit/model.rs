@@ -144,23 +144,50 @@ pub(super) fn lints(float: Float) -> TokenStream {
     }
 }
 
-/// The model's checks in [`limits::in_order`]'s order: every leg's stroke
-/// at once (the error names each leg out), then the others in the model's
-/// order. Written so that a NaN fails.
+/// The model's checks in [`limits::verdict`]'s order: each leg's reach
+/// (RUS, PUS), every leg's stroke at once (the error names each leg out),
+/// then the others in the model's order. Written so that a NaN fails.
 pub(super) fn verdict(expanded: &Expanded, float: Float, lowered: &Lowered) -> TokenStream {
+    refusals(&measures(expanded, lowered), float)
+}
+
+/// Each check of `expanded` with the expression of its measure.
+pub(super) fn measures<'a>(
+    expanded: &Expanded,
+    lowered: &'a Lowered,
+) -> Vec<(Check, &'a Expression)> {
+    expanded
+        .checks
+        .iter()
+        .copied()
+        .zip(&lowered.outputs[expanded.outputs..])
+        .collect()
+}
+
+/// The refusals of `measures`, in [`limits::verdict`]'s order: each leg's
+/// reach (RUS, PUS), every leg's stroke at once, then the others.
+pub(super) fn refusals(measures: &[(Check, &Expression)], float: Float) -> TokenStream {
     let builder = Builder {
         float,
         math: Math::Std,
         lanes: false,
     };
-    let measures: Vec<(Check, &Expression)> = expanded
-        .checks
-        .iter()
-        .copied()
-        .zip(&lowered.outputs[expanded.outputs..])
-        .collect();
-    let (strokes, others) = limits::in_order(&measures);
+    let (strokes, others) = limits::in_order(measures);
+    let (reaches, others): (Vec<_>, Vec<_>) = others
+        .into_iter()
+        .partition(|(check, _)| matches!(check, Check::Reach { .. }));
     let mut out = TokenStream::new();
+    for (check, value) in reaches {
+        let leg = Literal::usize_unsuffixed(check.leg().unwrap_or_default());
+        let nan = builder.method("is_nan", value, &[]).into_tokens();
+        let value = (*value).clone().into_tokens();
+        let zero = float.literal(0.0, false).0;
+        out.extend(quote! {
+            if #nan || #value < #zero {
+                return Err(Error::Unreachable { leg: #leg });
+            }
+        });
+    }
     if !strokes.is_empty() {
         let mut outside = vec![quote!(false); 6];
         for (check, value) in strokes {

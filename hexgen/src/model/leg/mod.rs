@@ -10,8 +10,10 @@
 //! puts on the platform normal to that line, and what the actuator adds
 //! along it) and its inertia seen at the S joint ([`Leg::inertia_at_tip`]).
 
+mod chain;
 mod ups;
 
+pub use chain::Chain;
 pub use ups::Ups;
 
 use super::Scalar;
@@ -110,17 +112,44 @@ pub trait Leg {
     /// `Λ`, its inertia seen at the S joint (symmetric, F0): the slope of
     /// its force on the platform in its tip's acceleration.
     fn inertia_at_tip<S: Scalar>(&self, pose: &Self::Pose<S>) -> [[S; 3]; 3];
+
+    /// Which of `[q1, q2, q3]` its actuator drives (the forward
+    /// kinematics' `actuator_positions`): 2 for a U-P-S leg's length.
+    const ACTUATED: usize;
+    /// `∂q/∂B`, the actuated coordinate's gradient in the tip's position
+    /// (F0): `q̇ = gradient · v_B`, the leg's row `[gradient; r × gradient]`
+    /// of the actuator Jacobian. For a U-P-S leg, its line `u`.
+    fn actuated_gradient<S: Scalar>(&self, pose: &Self::Pose<S>) -> Vec3<S>;
+    /// `q̈` of the actuated coordinate when its tip moves at `tip_velocity`
+    /// and accelerates at `tip_acceleration`: `gradient · a_B` and the
+    /// drift the forward kinematics' acceleration map needs. Defined
+    /// wherever the actuator's is, whatever its passive joints do.
+    fn actuated_acceleration<S: Scalar>(
+        &self,
+        pose: &Self::Pose<S>,
+        tip_velocity: Vec3<S>,
+        tip_acceleration: Vec3<S>,
+    ) -> S;
 }
 
 /// The legs a geometry can hold, each with its folded constants.
+// Six of them, built once per robot: their size does not matter, and a box
+// would cost the `Copy` the models rely on.
+#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Copy, Debug)]
 pub enum LegConstants {
     Ups(Ups),
+    /// A RUS or PUS leg (`legs.md`).
+    Chain(Chain),
 }
 
 impl LegConstants {
+    /// The constants of `leg`, whatever its kind.
     pub fn new(leg: &geometry::Leg) -> Self {
-        LegConstants::Ups(Ups::new(leg))
+        match Chain::new(leg) {
+            Some(chain) => LegConstants::Chain(chain),
+            None => LegConstants::Ups(Ups::new(leg)),
+        }
     }
 }
 
@@ -130,6 +159,7 @@ macro_rules! on_leg {
     ($constants:expr, $leg:ident => $body:expr) => {
         match $constants {
             $crate::model::leg::LegConstants::Ups($leg) => $body,
+            $crate::model::leg::LegConstants::Chain($leg) => $body,
         }
     };
 }
