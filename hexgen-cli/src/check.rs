@@ -11,7 +11,7 @@
 
 mod scan;
 
-use std::io::{self, BufWriter, Write};
+use std::io::{self, Write};
 use std::path::Path;
 use std::process::ExitCode;
 
@@ -34,19 +34,15 @@ pub fn run(path: &Path) -> ExitCode {
     let reference = Reference::new(geometry);
     let home = reference.idm(&at_rest_at_home(reference.geometry()));
     let scan = scan::scan(reference.geometry());
-    let mut out = BufWriter::new(io::stdout().lock());
-    let printed = summary(&mut out, reference.geometry())
-        .and_then(|()| match &home {
-            Ok(home) => home_forces(&mut out, home),
-            Err(_) => Ok(()),
-        })
-        .and_then(|()| margins(&mut out, &scan))
-        .and_then(|()| out.flush());
-    if let Err(error) = printed {
-        if error.kind() != io::ErrorKind::BrokenPipe {
-            eprintln!("error: {error}");
+    let printed = crate::stdout::write(|out| {
+        summary(out, reference.geometry())?;
+        if let Ok(home) = &home {
+            home_forces(out, home)?;
         }
-        return ExitCode::from(1);
+        margins(out, &scan)
+    });
+    if let Err(error) = printed {
+        return crate::stdout::failed(&error);
     }
     if let Err(error) = home {
         eprintln!("error: the home pose cannot be computed: {error}");
@@ -91,7 +87,7 @@ fn vector(v: &[f64]) -> String {
     format!("[{}]", items.join(", "))
 }
 
-fn body(out: &mut impl Write, name: &str, body: &Body, frame: &str) -> io::Result<()> {
+fn body(out: &mut dyn Write, name: &str, body: &Body, frame: &str) -> io::Result<()> {
     let inertia: Vec<String> = body.inertia.iter().map(|row| vector(row)).collect();
     writeln!(
         out,
@@ -102,7 +98,7 @@ fn body(out: &mut impl Write, name: &str, body: &Body, frame: &str) -> io::Resul
     )
 }
 
-fn leg(out: &mut impl Write, index: usize, leg: &Leg) -> io::Result<()> {
+fn leg(out: &mut dyn Write, index: usize, leg: &Leg) -> io::Result<()> {
     let actuator = &leg.actuator;
     writeln!(out, "leg {}", index + 1)?;
     writeln!(
@@ -143,7 +139,7 @@ fn leg(out: &mut impl Write, index: usize, leg: &Leg) -> io::Result<()> {
 }
 
 /// Everything the models use, as the reader understood it.
-fn summary(out: &mut impl Write, geometry: &Geometry) -> io::Result<()> {
+fn summary(out: &mut dyn Write, geometry: &Geometry) -> io::Result<()> {
     writeln!(out, "geometry \"{}\": valid", geometry.name)?;
     writeln!(out, "gravity   {} m/s² (F0)", vector(&geometry.gravity))?;
     body(out, "platform", &geometry.platform, "Fp")?;
@@ -166,7 +162,7 @@ fn summary(out: &mut impl Write, geometry: &Geometry) -> io::Result<()> {
 }
 
 /// The reference IDM at home, at rest: joint positions and actuator forces.
-fn home_forces(out: &mut impl Write, home: &IdmOutput) -> io::Result<()> {
+fn home_forces(out: &mut dyn Write, home: &IdmOutput) -> io::Result<()> {
     writeln!(out, "home pose at rest (reference IDM):")?;
     writeln!(out, "  leg  {:<10} {:<10} {:<10} tau", "q1", "q2", "q3")?;
     for (i, (q, tau)) in home.joint_positions.iter().zip(&home.forces).enumerate() {
@@ -184,7 +180,7 @@ fn home_forces(out: &mut impl Write, home: &IdmOutput) -> io::Result<()> {
 }
 
 /// The scan's worst margins, one line per limit.
-fn margins(out: &mut impl Write, scan: &Scan) -> io::Result<()> {
+fn margins(out: &mut dyn Write, scan: &Scan) -> io::Result<()> {
     writeln!(
         out,
         "workspace box, {} poses ({} per axis, corners included), worst of each limit:",

@@ -8,6 +8,7 @@ mod ops;
 mod parameters;
 mod plot;
 mod simulate;
+mod stdout;
 
 use std::path::PathBuf;
 use std::process::ExitCode;

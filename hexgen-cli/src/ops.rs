@@ -5,7 +5,6 @@
 //! the reference refuses the counting state or the output fails (a closed
 //! pipe quietly).
 
-use std::io::{self, Write};
 use std::path::Path;
 use std::process::ExitCode;
 
@@ -45,16 +44,5 @@ pub fn run(path: &Path, format: OpsFormat) -> ExitCode {
         OpsFormat::Table => Format::Table,
         OpsFormat::Json => Format::Json,
     };
-    let mut out = io::stdout().lock();
-    match out
-        .write_all(report.render(format).as_bytes())
-        .and_then(|()| out.flush())
-    {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(error) if error.kind() == io::ErrorKind::BrokenPipe => ExitCode::from(1),
-        Err(error) => {
-            eprintln!("error: {error}");
-            ExitCode::from(1)
-        }
-    }
+    crate::stdout::report(|out| out.write_all(report.render(format).as_bytes()))
 }

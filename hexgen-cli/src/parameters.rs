@@ -54,29 +54,42 @@ pub fn run_parameters(path: &Path, output: Option<&Path>) -> ExitCode {
             return fail(1, format!("{}: {e}", output.display()));
         }
     }
-    println!(
-        "{}: {} base parameters of {} standard (the rank of the regressor over {} random \
-         workspace states: |R_kk|/|R_00| down to {:.1e} kept, {:.1e} and under dropped); \
-         kinematics {}",
-        geometry.name,
-        base.len(),
-        parameters::COUNT,
-        parameters::STATES,
-        base.gap.0,
-        base.gap.1,
-        file.kinematics
-    );
-    if !file.no_effect.is_empty() {
-        println!("no effect on the forces: {}", file.no_effect.join(", "));
-    }
-    println!("{:>4}  {:>14}  base parameter", "#", "value");
-    for (k, entry) in file.parameters.iter().enumerate() {
-        println!("{:>4}  {:>14}  {}", k + 1, six(entry.value), entry.name);
-    }
-    if let Some(output) = output {
-        println!("wrote {}", output.display());
-    }
-    ExitCode::SUCCESS
+    crate::stdout::report(|out| {
+        writeln!(
+            out,
+            "{}: {} base parameters of {} standard (the rank of the regressor over {} random \
+             workspace states: |R_kk|/|R_00| down to {:.1e} kept, {:.1e} and under dropped); \
+             kinematics {}",
+            geometry.name,
+            base.len(),
+            parameters::COUNT,
+            parameters::STATES,
+            base.gap.0,
+            base.gap.1,
+            file.kinematics
+        )?;
+        if !file.no_effect.is_empty() {
+            writeln!(
+                out,
+                "no effect on the forces: {}",
+                file.no_effect.join(", ")
+            )?;
+        }
+        writeln!(out, "{:>4}  {:>14}  base parameter", "#", "value")?;
+        for (k, entry) in file.parameters.iter().enumerate() {
+            writeln!(
+                out,
+                "{:>4}  {:>14}  {}",
+                k + 1,
+                six(entry.value),
+                entry.name
+            )?;
+        }
+        if let Some(output) = output {
+            writeln!(out, "wrote {}", output.display())?;
+        }
+        Ok(())
+    })
 }
 
 /// One line of `identify`'s input: the `idm` keys and `"forces"`.
@@ -133,35 +146,6 @@ pub fn run_identify(path: &Path, output: &Path) -> ExitCode {
         residual_rms: estimate.residual_rms,
         weights: estimate.weights,
     });
-    println!(
-        "identified {} base parameters of `{}` from {} samples ({} equations): condition number \
-         {}, residual RMS {} N",
-        base.len(),
-        geometry.name,
-        samples.len(),
-        6 * samples.len(),
-        number(estimate.condition_number),
-        number(estimate.residual_rms)
-    );
-    println!(
-        "{:>4}  {:>14}  {:>11}  {:>9}  base parameter",
-        "#", "estimate", "σ", "%σ"
-    );
-    for (k, entry) in file.parameters.iter().enumerate() {
-        let percent = entry.relative_sigma_percent.unwrap_or(f64::NAN);
-        println!(
-            "{:>4}  {:>14}  {:>11}  {:>9}  {}",
-            k + 1,
-            six(entry.value),
-            number(entry.sigma.unwrap_or(f64::NAN)),
-            if percent.is_finite() {
-                format!("{}%", number(percent))
-            } else {
-                "∞".into()
-            },
-            entry.name
-        );
-    }
     if let Err(e) = write(&file, output) {
         return fail(1, format!("{}: {e}", output.display()));
     }
@@ -170,8 +154,42 @@ pub fn run_identify(path: &Path, output: &Path) -> ExitCode {
     if let Err(e) = crate::plot::measured_against_predicted(&measured, &estimate.predicted, &plot) {
         return fail(1, format!("{}: {e}", plot.display()));
     }
-    println!("wrote {}, {}", output.display(), plot.display());
-    ExitCode::SUCCESS
+    crate::stdout::report(|out| {
+        writeln!(
+            out,
+            "identified {} base parameters of `{}` from {} samples ({} equations): condition number \
+             {}, residual RMS {} N",
+            base.len(),
+            geometry.name,
+            samples.len(),
+            6 * samples.len(),
+            number(estimate.condition_number),
+            number(estimate.residual_rms)
+        )?;
+        writeln!(
+            out,
+            "{:>4}  {:>14}  {:>11}  {:>9}  base parameter",
+            "#", "estimate", "σ", "%σ"
+        )?;
+        for (k, entry) in file.parameters.iter().enumerate() {
+            let percent = entry.relative_sigma_percent.unwrap_or(f64::NAN);
+            writeln!(
+                out,
+                "{:>4}  {:>14}  {:>11}  {:>9}  {}",
+                k + 1,
+                six(entry.value),
+                number(entry.sigma.unwrap_or(f64::NAN)),
+                if percent.is_finite() {
+                    format!("{}%", number(percent))
+                } else {
+                    "∞".into()
+                },
+                entry.name
+            )?;
+        }
+        writeln!(out, "wrote {}, {}", output.display(), plot.display())?;
+        Ok(())
+    })
 }
 
 /// `P.json` → `P.svg`.

@@ -245,19 +245,28 @@ fn simulate(options: &Options) -> Result<(), (u8, String)> {
         let written = plot::write_plots(&run, out).map_err(|e| failed(out, e))?;
         files.extend(written.iter().map(|f| out.join(f).display().to_string()));
     }
-    println!("controller model: {}; plant: {}", model.name, plant.name);
-    if let Feedback::Encoders { resolution } = config.feedback {
-        println!(
-            "feedback: encoders of {} resolution, rates by difference, pose and twist by {} \
-             forward kinematics from the previous sample's",
-            quantity(resolution, "m"),
-            controller_engine.fk_name(options.engine)
-        );
-    }
-    if !run.samples.is_empty() {
-        println!("{}", Report(&run));
-    }
-    println!("wrote {}", files.join(", "));
+    crate::stdout::write(|out| {
+        writeln!(
+            out,
+            "controller model: {}; plant: {}",
+            model.name, plant.name
+        )?;
+        if let Feedback::Encoders { resolution } = config.feedback {
+            writeln!(
+                out,
+                "feedback: encoders of {} resolution, rates by difference, pose and twist by {} \
+                 forward kinematics from the previous sample's",
+                quantity(resolution, "m"),
+                controller_engine.fk_name(options.engine)
+            )?;
+        }
+        if !run.samples.is_empty() {
+            writeln!(out, "{}", Report(&run))?;
+        }
+        writeln!(out, "wrote {}", files.join(", "))?;
+        Ok(())
+    })
+    .map_err(|e| (1, format!("cannot write standard output: {e}")))?;
     match stop {
         None => Ok(()),
         Some(failure) => {

@@ -40,12 +40,15 @@ fn hexgen(args: &[&str], stdin: &str) -> (i32, String, String) {
         .stderr(Stdio::piped())
         .spawn()
         .expect("the hexgen binary runs");
-    child
+    // A command that refuses its geometry exits before it reads stdin.
+    let written = child
         .stdin
         .take()
         .expect("piped")
-        .write_all(stdin.as_bytes())
-        .expect("written");
+        .write_all(stdin.as_bytes());
+    if let Err(error) = written {
+        assert_eq!(error.kind(), std::io::ErrorKind::BrokenPipe, "{error}");
+    }
     let out = child.wait_with_output().expect("it ends");
     (
         out.status.code().unwrap_or(-1),
@@ -242,5 +245,30 @@ fn identify_and_eval_refuse_by_name() {
         stderr.contains("runs on the reference engine so far"),
         "{stderr}"
     );
+    std::fs::remove_dir_all(&dir).expect("clean up");
+}
+
+/// A reader that closes its end before the table is printed (`| head -0`)
+/// ends the command with status 1, quietly, and the file is written first.
+#[test]
+fn a_closed_output_pipe_ends_parameters_quietly_after_the_file() {
+    let dir = scratch("parameters-closed");
+    let file = dir.join("P.json");
+    let sample = geometry("sample");
+    let mut child = Command::new(BIN)
+        .args(["parameters", sample.to_str().expect("UTF-8"), "-o"])
+        .arg(&file)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the hexgen binary runs");
+    drop(child.stdout.take());
+    let out = child.wait_with_output().expect("it ends");
+    let stderr = String::from_utf8(out.stderr).expect("UTF-8");
+    assert!(stderr.is_empty(), "quietly: {stderr}");
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    let written: ParametersFile =
+        serde_json::from_str(&std::fs::read_to_string(&file).expect("written")).expect("JSON");
+    assert!(!written.parameters.is_empty());
     std::fs::remove_dir_all(&dir).expect("clean up");
 }
