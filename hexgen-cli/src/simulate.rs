@@ -101,10 +101,7 @@ struct WithFk {
 
 impl WithFk {
     fn new(models: Box<dyn Engine>, geometry: &Geometry) -> Self {
-        let home = Pose {
-            position: geometry.home.position,
-            rotation: hexgen::state::rpy_to_rotation(geometry.home.rpy_deg.map(f64::to_radians)),
-        };
+        let home = Pose::home(geometry);
         let probe = FkInput {
             actuator_positions: reference::actuator_positions(geometry, &home),
             actuator_rates: None,

@@ -354,7 +354,38 @@ fn first_non_finite(keys: &[(&'static str, &[f64])]) -> Result<(), ModelError> {
     }
 }
 
+impl Pose {
+    /// The geometry's home pose.
+    pub fn home(geometry: &Geometry) -> Pose {
+        Pose {
+            position: geometry.home.position,
+            rotation: rpy_to_rotation(geometry.home.rpy_deg.map(f64::to_radians)),
+        }
+    }
+}
+
 impl FkInput {
+    /// The checks every engine makes before its search, in this order:
+    /// every number finite, accelerations only with rates, the guess's
+    /// rotation; then the pose the search starts from (the guess, or home).
+    ///
+    /// # Errors
+    ///
+    /// The first failed check.
+    pub fn start(&self, geometry: &Geometry) -> Result<Pose, ModelError> {
+        self.check_finite()?;
+        if self.actuator_accelerations.is_some() && self.actuator_rates.is_none() {
+            return Err(ModelError::AccelerationsWithoutRates);
+        }
+        match self.guess {
+            Some(guess) => {
+                crate::limits::check_rotation(&guess.rotation)?;
+                Ok(guess)
+            }
+            None => Ok(Pose::home(geometry)),
+        }
+    }
+
     /// The first check of every engine: each input number is finite.
     pub fn check_finite(&self) -> Result<(), ModelError> {
         let none: &[f64] = &[];

@@ -13,10 +13,7 @@ use hexgen::limits::{self, Check, ModelError};
 use hexgen::model::fk::{self, Search};
 use hexgen::model::{Ddm, FkRates, Idm, Model};
 use hexgen::numbers::Numbers;
-use hexgen::state::{
-    DdmInput, DdmOutput, FkInput, FkOutput, FkRatesInput, FkSearchInput, IdmInput, IdmOutput, Pose,
-    Twist,
-};
+use hexgen::state::{DdmInput, DdmOutput, FkInput, FkOutput, FkSearchInput, IdmInput, IdmOutput};
 use hexgen::{Engine, Geometry};
 
 /// A generated refusal, without numbers: the variant and its legs.
@@ -219,40 +216,14 @@ pub fn engine_fk<G: Generated + ?Sized>(
         Err(error) if Refusal::of(&error) == refusal => error,
         _ => unknown_numbers(refusal),
     })?;
-    let rates = match input.actuator_rates {
-        Some(actuator_rates) => {
-            let at = FkRatesInput {
-                position: found.position,
-                rotation: found.rotation,
-                actuator_rates,
-                actuator_accelerations: input.actuator_accelerations.unwrap_or([0.0; 6]),
-            };
-            let rates =
-                answer::<FkRates, G>(generated, Precision::F64, &at).map_err(|refusal| {
-                    match refusal {
-                        Refusal::PlatformSingular => ModelError::FkSingular {
-                            iteration: found.iterations,
-                            rcond: f64::NAN,
-                        },
-                        refusal => unknown_numbers(refusal),
-                    }
-                })?;
-            Some(rates)
-        }
-        None => None,
-    };
-    Ok(FkOutput {
-        pose: Pose {
-            position: found.position,
-            rotation: found.rotation,
-        },
-        twist: rates.map(|r| Twist {
-            velocity: r.velocity,
-            angular_velocity: r.angular_velocity,
-        }),
-        accel: rates.and_then(|r| input.actuator_accelerations.map(|_| r.accel)),
-        iterations: found.iterations,
-        residual: found.residual,
+    found.answer(input, |at| {
+        answer::<FkRates, G>(generated, Precision::F64, at).map_err(|refusal| match refusal {
+            Refusal::PlatformSingular => ModelError::FkSingular {
+                iteration: found.iterations,
+                rcond: f64::NAN,
+            },
+            refusal => unknown_numbers(refusal),
+        })
     })
 }
 

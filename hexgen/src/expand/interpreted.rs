@@ -12,9 +12,7 @@ use crate::limits::{self, Check, ModelError};
 use crate::model::fk::{self, FkRates, FkStep};
 use crate::model::{Answer, Ddm, Idm, Model};
 use crate::numbers::Numbers;
-use crate::state::{
-    self, DdmInput, DdmOutput, FkInput, FkOutput, FkRatesInput, IdmInput, IdmOutput, Pose, Twist,
-};
+use crate::state::{self, DdmInput, DdmOutput, FkInput, FkOutput, IdmInput, IdmOutput};
 use crate::symbolic::{Program, Rules};
 
 /// One model's graph, ready to run, and what its trailing outputs check.
@@ -98,38 +96,17 @@ impl Engine for Interpreted {
     fn fk(&self, input: &FkInput) -> Result<FkOutput, ModelError> {
         let start = fk::search_input(&self.geometry, input)?;
         let found = fk::search(&start, |at| self.fk_step.run::<FkStep>(at))?;
-        let rates = match input.actuator_rates {
-            Some(actuator_rates) => {
-                let Answer { output, checks } = self.fk_rates.run::<FkRates>(&FkRatesInput {
-                    position: found.position,
-                    rotation: found.rotation,
-                    actuator_rates,
-                    actuator_accelerations: input.actuator_accelerations.unwrap_or([0.0; 6]),
-                });
-                limits::verdict(&checks).map_err(|error| match error {
-                    ModelError::PlatformSingular { rcond } => ModelError::FkSingular {
-                        iteration: found.iterations,
-                        rcond,
-                    },
-                    error => error,
-                })?;
-                Some(output)
-            }
-            None => None,
-        };
-        let output = FkOutput {
-            pose: Pose {
-                position: found.position,
-                rotation: found.rotation,
-            },
-            twist: rates.map(|r| Twist {
-                velocity: r.velocity,
-                angular_velocity: r.angular_velocity,
-            }),
-            accel: rates.and_then(|r| input.actuator_accelerations.map(|_| r.accel)),
-            iterations: found.iterations,
-            residual: found.residual,
-        };
+        let output = found.answer(input, |at| {
+            let Answer { output, checks } = self.fk_rates.run::<FkRates>(at);
+            limits::verdict(&checks).map_err(|error| match error {
+                ModelError::PlatformSingular { rcond } => ModelError::FkSingular {
+                    iteration: found.iterations,
+                    rcond,
+                },
+                error => error,
+            })?;
+            Ok(output)
+        })?;
         output.check_finite()?;
         Ok(output)
     }

@@ -23,8 +23,8 @@ use crate::geometry::Geometry;
 use crate::limits::{self, Check, ModelError};
 use crate::numbers::Number;
 use crate::state::{
-    FkInput, FkRatesInput, FkRatesOutput, FkSearchInput, FkStepOutput, IdmInput,
-    PlatformAcceleration, PlatformState, Pose,
+    FkInput, FkOutput, FkRatesInput, FkRatesOutput, FkSearchInput, FkStepOutput, IdmInput,
+    PlatformAcceleration, PlatformState, Pose, Twist,
 };
 
 /// One Newton step of the forward kinematics, as [`Model`] describes it.
@@ -310,6 +310,44 @@ pub struct Search {
     pub residual: f64,
 }
 
+impl Search {
+    /// Every engine's answer from the pose found: with rates given, `rates`
+    /// (the rate maps at that pose; its refusal is the answer's), then the
+    /// twist, and the acceleration when accelerations were given.
+    ///
+    /// # Errors
+    ///
+    /// What `rates` refuses.
+    pub fn answer(
+        &self,
+        input: &FkInput,
+        rates: impl FnOnce(&FkRatesInput) -> Result<FkRatesOutput, ModelError>,
+    ) -> Result<FkOutput, ModelError> {
+        let rates = match input.actuator_rates {
+            Some(actuator_rates) => Some(rates(&FkRatesInput {
+                position: self.position,
+                rotation: self.rotation,
+                actuator_rates,
+                actuator_accelerations: input.actuator_accelerations.unwrap_or([0.0; 6]),
+            })?),
+            None => None,
+        };
+        Ok(FkOutput {
+            pose: Pose {
+                position: self.position,
+                rotation: self.rotation,
+            },
+            twist: rates.map(|r| Twist {
+                velocity: r.velocity,
+                angular_velocity: r.angular_velocity,
+            }),
+            accel: rates.and_then(|r| input.actuator_accelerations.map(|_| r.accel)),
+            iterations: self.iterations,
+            residual: self.residual,
+        })
+    }
+}
+
 /// The search, over f64, with `step` one [`FkStep`] of the geometry (its
 /// equations, or their graph interpreted): what the generated `fk` does, in
 /// the same order. Each measured position within its stroke (the step's
@@ -377,28 +415,14 @@ pub fn search(
     unreachable!("the last iteration returns")
 }
 
-/// What every engine but the reference checks before the search, in its
-/// order: every number finite, accelerations only with rates, the guess's
-/// rotation; and the search's input (from home when there is no guess).
+/// The checks before the search ([`FkInput::start`]) and the search's
+/// input (from home when there is no guess).
 ///
 /// # Errors
 ///
 /// The first failed check.
 pub fn search_input(geometry: &Geometry, input: &FkInput) -> Result<FkSearchInput, ModelError> {
-    input.check_finite()?;
-    if input.actuator_accelerations.is_some() && input.actuator_rates.is_none() {
-        return Err(ModelError::AccelerationsWithoutRates);
-    }
-    let guess = match input.guess {
-        Some(guess) => {
-            limits::check_rotation(&guess.rotation)?;
-            guess
-        }
-        None => Pose {
-            position: geometry.home.position,
-            rotation: crate::state::rpy_to_rotation(geometry.home.rpy_deg.map(f64::to_radians)),
-        },
-    };
+    let guess = input.start(geometry)?;
     Ok(FkSearchInput {
         actuator_positions: input.actuator_positions,
         guess_position: guess.position,

@@ -22,27 +22,14 @@ use nalgebra::{Matrix3, Matrix6, Rotation3, Vector3, Vector6};
 use super::actuation::Actuation;
 use crate::geometry::{Geometry, LegKind};
 use crate::limits::{self, Check, Coordinate, ModelError};
-use crate::state::{FkInput, FkOutput, PlatformAcceleration, Pose, Twist, rpy_to_rotation};
+use crate::state::{FkInput, FkOutput, PlatformAcceleration, Pose, Twist};
 
 /// The forward kinematics of `input`, after the checks in this order:
 /// every number finite, accelerations only with rates, the guess's
 /// rotation, each measured position inside its leg's stroke (in leg order);
 /// then the search's own refusals (a singular `J`, no convergence).
 pub(super) fn fk(geometry: &Geometry, input: &FkInput) -> Result<FkOutput, ModelError> {
-    input.check_finite()?;
-    if input.actuator_accelerations.is_some() && input.actuator_rates.is_none() {
-        return Err(ModelError::AccelerationsWithoutRates);
-    }
-    let guess = match input.guess {
-        Some(guess) => {
-            limits::check_rotation(&guess.rotation)?;
-            guess
-        }
-        None => Pose {
-            position: geometry.home.position,
-            rotation: rpy_to_rotation(geometry.home.rpy_deg.map(f64::to_radians)),
-        },
-    };
+    let guess = input.start(geometry)?;
     let strokes: Vec<(Check, f64)> = geometry
         .legs
         .iter()
