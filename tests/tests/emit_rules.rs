@@ -131,7 +131,7 @@ fn emitted_code_has_no_panic_allocation_or_indexing() {
         }
         assert!(searches > 0, "{what}: no fk");
         assert_eq!(bounded, searches, "{what}: one bounded loop per fk");
-        if let Some(at) = first_index(&code) {
+        if let Some(at) = first_index(code) {
             panic!(
                 "{what}: indexing at `{}`",
                 &code[at.saturating_sub(30)..at + 5]

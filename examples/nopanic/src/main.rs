@@ -267,7 +267,12 @@ fn exercise(sample_height: f64, asymmetric_height: f64) -> String {
     run!(asymmetric, asymmetric, asymmetric_height, own);
     run!(rotary, rotary, black_box(0.625), own);
     run!(hexaglide, hexaglide, black_box(0.418), own);
-    run!(controller, controller::sample, sample_height, sample_lengths);
+    run!(
+        controller,
+        controller::sample,
+        sample_height,
+        sample_lengths
+    );
     run!(batch, batch::sample, sample_height, own);
     {
         use hexgen_generated::batch::sample::{DdmInput, FkRatesInput, IdmInput};
@@ -277,8 +282,8 @@ fn exercise(sample_height: f64, asymmetric_height: f64) -> String {
             rotation: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
             ..IdmInput::default()
         });
-        let forces = wrapped::batch::idm_batch(&states)
-            .map(|out| out.map(|o| o.forces).unwrap_or_default());
+        let forces =
+            wrapped::batch::idm_batch(&states).map(|out| out.map(|o| o.forces).unwrap_or_default());
         let ddm = wrapped::batch::ddm_batch(&black_box(std::array::from_fn(|k| DdmInput {
             position: states[k].position,
             rotation: states[k].rotation,
@@ -299,14 +304,13 @@ fn exercise(sample_height: f64, asymmetric_height: f64) -> String {
         });
         let f32_idm = wrapped::batch::idm_batch_f32(&f32_states);
         #[allow(clippy::cast_possible_truncation)]
-        let f32_ddm = wrapped::batch::ddm_batch_f32(&black_box(std::array::from_fn(|k| {
-            DdmInput {
+        let f32_ddm =
+            wrapped::batch::ddm_batch_f32(&black_box(std::array::from_fn(|k| DdmInput {
                 position: f32_states[k].position,
                 rotation: f32_states[k].rotation,
                 forces: forces[k].map(|f| f as f32),
                 ..DdmInput::default()
-            }
-        })));
+            })));
         let f32_rates =
             wrapped::batch::fk_rates_batch_f32(&black_box(f32_states.map(|s| FkRatesInput {
                 position: s.position,

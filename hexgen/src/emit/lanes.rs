@@ -71,6 +71,20 @@ pub(super) fn helpers(float: Float, math: Math, uses_sign: bool) -> TokenStream 
             }
         }
     });
+    // `lane0(outputs)`: one state's numbers out of an array of lanes. A
+    // path call, not `outputs.map(…)`: clippy's method lints follow a
+    // method's receiver back through every `let` before it, exponentially
+    // in the depth of straight-line code (see `emit::expr`).
+    let lane = (0..LANES).map(|k| {
+        let name = format_ident!("lane{k}");
+        let pattern = (0..LANES).map(|j| if j == k { quote!(x) } else { quote!(_) });
+        quote! {
+            #[inline(always)]
+            pub(super) fn #name<const N: usize>(a: [Lanes; N]) -> [#ty; N] {
+                <[Lanes; N]>::map(a, |[#(#pattern),*]| x)
+            }
+        }
+    });
     quote! {
         /// Lane-wise operations over four numbers, one per state of a
         /// batch: plain arrays the compiler turns into SIMD instructions.
@@ -90,6 +104,8 @@ pub(super) fn helpers(float: Float, math: Math, uses_sign: bool) -> TokenStream 
                 let ([a0, a1, a2, a3], [b0, b1, b2, b3]) = (a, b);
                 [f(a0, b0), f(a1, b1), f(a2, b2), f(a3, b3)]
             }
+
+            #(#lane)*
 
             #[inline(always)]
             pub(super) fn splat(x: #ty) -> Lanes {
@@ -266,12 +282,10 @@ pub(super) fn function<M: Model>(
     let module = format_ident!("lanes{}", float.fn_suffix());
     let used = used(expanded).into_iter().map(ident);
     let verdict_name = format_ident!("{}_verdict{}", M::NAME, float.fn_suffix());
-    // Lane k of an array of lanes: `outputs.map(|[_, x, _, _]| x)`.
-    let answers = (0..LANES).map(|k| {
-        let pattern = (0..LANES).map(|j| if j == k { quote!(x) } else { quote!(_) });
-        let pattern = quote!([#(#pattern),*]);
-        let lane = &lanes[k];
-        quote!(#verdict_name(#lane, outputs.map(|#pattern| x), checks.map(|#pattern| x)))
+    // Each state's verdict on its lane of the outputs and checks.
+    let answers = lanes.iter().enumerate().map(|(k, state)| {
+        let lane = format_ident!("lane{k}");
+        quote!(#verdict_name(#state, #module::#lane(outputs), #module::#lane(checks)))
     });
 
     let name = format_ident!("{}_batch{}", M::NAME, float.fn_suffix());

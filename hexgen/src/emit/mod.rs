@@ -118,15 +118,18 @@ pub fn models(geometry: &Geometry, options: &Options) -> TokenStream {
     Module::expand(geometry).tokens(options)
 }
 
+/// What writes one of a model's functions (scalar or batch) from its graph.
+type EmitFunction = fn(&Geometry, &Expanded, Float, Math) -> TokenStream;
+
 /// One model, expanded, with what the emitter needs of its description.
 struct Emitted {
     name: &'static str,
     expanded: Expanded,
     /// Its input and output structs, the output's with the given blocks.
     structs: fn(&[Block]) -> TokenStream,
-    function: fn(&Geometry, &Expanded, Float, Math) -> TokenStream,
+    function: EmitFunction,
     /// Its batch function over four states, if it has one.
-    batch: Option<fn(&Geometry, &Expanded, Float, Math) -> TokenStream>,
+    batch: Option<EmitFunction>,
 }
 
 impl Emitted {
