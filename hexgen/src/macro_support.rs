@@ -182,12 +182,11 @@ mod tests {
             .expect("the IDM's output struct");
         assert!(idm_output.contains("pub forces"), "{idm_output}");
         assert!(!idm_output.contains("joint_positions"), "{idm_output}");
-        assert!(!code.contains(". atan2 ("), "no joint angle is computed");
+        // `f64::atan2(y, x)` in the tokens' spacing.
+        let atan2 = "f64 :: atan2 (";
+        assert!(!code.contains(atan2), "no joint angle is computed");
         let full = hexapod(quote!("geometries/sample.toml", math = std), Some(&root()));
-        assert!(
-            full.to_string().contains(". atan2 ("),
-            "the full IDM has them"
-        );
+        assert!(full.to_string().contains(atan2), "the full IDM has them");
         assert!(code.contains("pub joint_accelerations"), "the DDM's stay");
         let unknown = hexapod(
             quote!("geometries/sample.toml", idm = [force]),
