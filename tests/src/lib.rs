@@ -5,6 +5,7 @@ pub mod dual;
 pub mod engines;
 pub mod fk;
 pub mod generated;
+pub mod geometry_text;
 pub mod physics;
 pub mod scaling;
 pub mod second_formulation;

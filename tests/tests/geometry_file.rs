@@ -4,107 +4,14 @@
 use hexgen::Geometry;
 use hexgen::geometry::GeometryError;
 use hexgen::limits::U_JOINT_MIN_SINE;
-use hexgen_tests::{example, geometry_path};
+use hexgen_tests::example;
+use hexgen_tests::geometry_text::{
+    append, block, edit, header_index, header_line, remove, set, text,
+};
 
 const ORIGIN: &str = "broken.toml";
 
 // ---------------------------------------------------------------- helpers
-
-/// The text of a bundled geometry.
-fn text(name: &str) -> String {
-    let path = geometry_path(name);
-    std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
-}
-
-/// The 0-based index of the header line of `table` (`"platform"`,
-/// `"leg.rod"`, or `"legs[3]"` for the third `[[legs]]` entry).
-fn header_index(lines: &[&str], table: &str) -> usize {
-    let found = match table.strip_prefix("legs[") {
-        Some(rest) => {
-            let n: usize = rest.trim_end_matches(']').parse().expect("legs[n]");
-            lines
-                .iter()
-                .enumerate()
-                .filter(|(_, l)| uncommented(l) == "[[legs]]")
-                .nth(n - 1)
-        }
-        None => lines
-            .iter()
-            .enumerate()
-            .find(|(_, l)| uncommented(l) == format!("[{table}]")),
-    };
-    found.unwrap_or_else(|| panic!("no table `{table}`")).0
-}
-
-/// A line without its comment and surrounding blanks.
-fn uncommented(line: &str) -> &str {
-    line.split('#').next().unwrap_or("").trim()
-}
-
-/// The 0-based range of the key lines of `table` (up to the next header).
-fn block(lines: &[&str], table: &str) -> std::ops::Range<usize> {
-    let start = header_index(lines, table) + 1;
-    let end = (start..lines.len())
-        .find(|&i| lines[i].trim_start().starts_with('['))
-        .unwrap_or(lines.len());
-    start..end
-}
-
-/// 1-based line of the header of `table`.
-fn header_line(text: &str, table: &str) -> usize {
-    header_index(&text.lines().collect::<Vec<_>>(), table) + 1
-}
-
-/// Sets `key = value` in `table` (replacing the key's line, or adding one
-/// right under the header); returns the new text and the key's 1-based line.
-fn set(text: &str, table: &str, key: &str, value: &str) -> (String, usize) {
-    let mut lines: Vec<&str> = text.lines().collect();
-    let range = block(&lines, table);
-    let new = format!("{key} = {value}");
-    let at = match range
-        .clone()
-        .find(|&i| lines[i].split('=').next().map(str::trim) == Some(key))
-    {
-        Some(i) => {
-            lines[i] = &new;
-            i
-        }
-        None => {
-            lines.insert(range.start, &new);
-            range.start
-        }
-    };
-    (lines.join("\n") + "\n", at + 1)
-}
-
-/// Removes the line of `key` in `table`, which must exist.
-fn remove(text: &str, table: &str, key: &str) -> String {
-    let mut lines: Vec<&str> = text.lines().collect();
-    let range = block(&lines, table);
-    let i = range
-        .clone()
-        .find(|&i| lines[i].split('=').next().map(str::trim) == Some(key))
-        .unwrap_or_else(|| panic!("no `{key}` in `{table}`"));
-    lines.remove(i);
-    lines.join("\n") + "\n"
-}
-
-/// Inserts `snippet` (whole lines) at the end of `table`'s block; returns
-/// the new text and the 1-based line of the snippet's first line.
-fn append(text: &str, table: &str, snippet: &str) -> (String, usize) {
-    let mut lines: Vec<&str> = text.lines().collect();
-    let at = block(&lines, table).end;
-    for (k, line) in snippet.lines().enumerate() {
-        lines.insert(at + k, line);
-    }
-    (lines.join("\n") + "\n", at + 1)
-}
-
-/// Replaces the one occurrence of `from`.
-fn edit(text: &str, from: &str, to: &str) -> String {
-    assert_eq!(text.matches(from).count(), 1, "`{from}` must occur once");
-    text.replacen(from, to, 1)
-}
 
 /// The refusal of a file that must be refused.
 fn refused(text: &str) -> GeometryError {

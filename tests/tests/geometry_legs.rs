@@ -4,79 +4,12 @@
 
 use hexgen::Geometry;
 use hexgen::geometry::{GeometryError, LegKind};
-use hexgen_tests::{example, geometry_path};
+use hexgen_tests::example;
+use hexgen_tests::geometry_text::{header_line, remove, set, text};
 
 const ORIGIN: &str = "broken.toml";
 
 // ---------------------------------------------------------------- helpers
-
-fn text(name: &str) -> String {
-    let path = geometry_path(name);
-    std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
-}
-
-fn uncommented(line: &str) -> &str {
-    line.split('#').next().unwrap_or("").trim()
-}
-
-/// The 0-based index of the header of `table` (`"leg.actuator"`, or
-/// `"legs[3]"` for the third `[[legs]]` entry).
-fn header_index(lines: &[&str], table: &str) -> usize {
-    let found = match table.strip_prefix("legs[") {
-        Some(rest) => {
-            let n: usize = rest.trim_end_matches(']').parse().expect("legs[n]");
-            lines
-                .iter()
-                .enumerate()
-                .filter(|(_, l)| uncommented(l) == "[[legs]]")
-                .nth(n - 1)
-        }
-        None => lines
-            .iter()
-            .enumerate()
-            .find(|(_, l)| uncommented(l) == format!("[{table}]")),
-    };
-    found.unwrap_or_else(|| panic!("no table `{table}`")).0
-}
-
-/// 1-based line of the header of `table`.
-fn header_line(text: &str, table: &str) -> usize {
-    header_index(&text.lines().collect::<Vec<_>>(), table) + 1
-}
-
-/// Sets `key = value` in `table` (replacing the key's line, or adding one
-/// right under the header); the new text and the key's 1-based line.
-fn set(text: &str, table: &str, key: &str, value: &str) -> (String, usize) {
-    let mut lines: Vec<&str> = text.lines().collect();
-    let start = header_index(&lines, table) + 1;
-    let end = (start..lines.len())
-        .find(|&i| lines[i].trim_start().starts_with('['))
-        .unwrap_or(lines.len());
-    let new = format!("{key} = {value}");
-    let at = match (start..end).find(|&i| lines[i].split('=').next().map(str::trim) == Some(key)) {
-        Some(i) => {
-            lines[i] = &new;
-            i
-        }
-        None => {
-            lines.insert(start, &new);
-            start
-        }
-    };
-    (lines.join("\n") + "\n", at + 1)
-}
-
-/// Removes `key`'s line from `table`.
-fn remove(text: &str, table: &str, key: &str) -> String {
-    let (marked, line) = set(text, table, key, "0");
-    let mut lines: Vec<&str> = marked.lines().collect();
-    lines.remove(line - 1);
-    assert!(
-        text.lines().count() == lines.len() + 1,
-        "no `{key}` in `{table}`"
-    );
-    lines.join("\n") + "\n"
-}
 
 fn refused(text: &str) -> GeometryError {
     match Geometry::from_toml_str(text, ORIGIN) {

@@ -41,7 +41,8 @@ fn sign(x: f64) -> f64 {
     }
 }
 
-/// `(F, N_O)` of a body with parameters `body` in the axes `frame`.
+/// `(F, N_O)` of a body with parameters `body` in the axes `frame`
+/// (exactly zero for a body with none, whatever the motion).
 fn wrench(
     body: &Inertial,
     frame: &Matrix3<f64>,
@@ -53,17 +54,6 @@ fn wrench(
     if body.0 == [0.0; 10] {
         return (Vector3::zeros(), Vector3::zeros());
     }
-    body_wrench(body, frame, origin_acceleration, omega, omega_dot, gravity)
-}
-
-fn body_wrench(
-    body: &Inertial,
-    frame: &Matrix3<f64>,
-    origin_acceleration: &Vector3<f64>,
-    omega: &Vector3<f64>,
-    omega_dot: &Vector3<f64>,
-    gravity: &Vector3<f64>,
-) -> (Vector3<f64>, Vector3<f64>) {
     let ms = frame * body.first_moment();
     let j = frame * body.tensor() * frame.transpose();
     let a = origin_acceleration - gravity;
