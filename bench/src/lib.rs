@@ -20,8 +20,9 @@ use hexgen::reference::Reference;
 use hexgen::state::{DdmInput, IdmInput, WorkspaceSampler};
 use hexgen::{Engine, Geometry};
 
-/// The example geometries, as `geometries/NAME.toml`.
-pub const GEOMETRIES: [&str; 2] = ["sample", "asymmetric"];
+/// The example geometries, as `geometries/NAME.toml`: the two U-P-S
+/// hexapods, the rotary one (R-U-S legs) and the hexaglide (P-U-S legs).
+pub const GEOMETRIES: [&str; 4] = ["sample", "asymmetric", "rotary", "hexaglide"];
 
 /// How many states each benchmark cycles through.
 pub const STATES: usize = 256;
@@ -228,7 +229,9 @@ mod tests {
     #[test]
     fn every_function_name_reads_back() {
         let all = Function::all();
-        assert_eq!(all.len(), 24);
+        // Every engine of the sample's two models, and the default builds
+        // and the reference of the other three geometries'.
+        assert_eq!(all.len(), 2 * EngineKind::ALL.len() + 3 * 2 * 3);
         for function in all {
             assert_eq!(function.to_string().parse::<Function>(), Ok(function));
         }

@@ -96,6 +96,8 @@ macro_rules! generated {
 
 generated!(sample, hexgen_generated::sample);
 generated!(asymmetric, hexgen_generated::asymmetric);
+generated!(rotary, hexgen_generated::rotary);
+generated!(hexaglide, hexgen_generated::hexaglide);
 generated!(sample_std, crate::std_math::sample);
 generated!(sample_controller, hexgen_generated::controller::sample);
 generated!(sample_batch, hexgen_generated::batch::sample);
@@ -238,6 +240,18 @@ pub fn visit(
         ("asymmetric", model, EngineKind::F64 | EngineKind::F32) => {
             visit_generated!(
                 asymmetric,
+                model,
+                function.engine.is_f32(),
+                workload,
+                visitor
+            )
+        }
+        ("rotary", model, EngineKind::F64 | EngineKind::F32) => {
+            visit_generated!(rotary, model, function.engine.is_f32(), workload, visitor)
+        }
+        ("hexaglide", model, EngineKind::F64 | EngineKind::F32) => {
+            visit_generated!(
+                hexaglide,
                 model,
                 function.engine.is_f32(),
                 workload,
