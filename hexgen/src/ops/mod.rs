@@ -25,7 +25,7 @@ use crate::limits::ModelError;
 use crate::model::{FkRates, FkStep};
 use crate::reference::Reference;
 use crate::state::{
-    DdmInput, FkSearchInput, IdmInput, PlatformAcceleration, PlatformState, WorkspaceSampler,
+    DdmInput, FkSearchInput, IdmInput, PlatformAcceleration, PlatformState, Pose, WorkspaceSampler,
     rpy_to_rotation,
 };
 use crate::symbolic::{OpCounts, Rules};
@@ -246,10 +246,14 @@ pub fn measure(geometry: &Geometry, name: &str) -> Result<OpsReport, ModelError>
 fn fk_ops(geometry: &Geometry, reference: &Reference, idm: Counts) -> Result<FkOps, ModelError> {
     use crate::model::fk::{fk_step, search};
     let state = counting_state(geometry).state;
-    let positions = reference
-        .idm_over::<f64>(&counting_state(geometry))?
-        .joint_positions
-        .map(|q| q[2]);
+    // What the actuators read there, whatever the legs' kind (legs.md).
+    let positions = crate::reference::actuator_positions(
+        geometry,
+        &Pose {
+            position: state.position,
+            rotation: state.rotation,
+        },
+    );
     let dt = 1e-3;
     let before: [f64; 3] = std::array::from_fn(|k| state.position[k] - dt * state.velocity[k]);
     // R a millisecond before: exp(−[ω dt]×) R.
@@ -274,11 +278,15 @@ fn fk_ops(geometry: &Geometry, reference: &Reference, idm: Counts) -> Result<FkO
     let mut home_steps = 0;
     for _ in 0..SAMPLED_STATES {
         let state = sampler.idm_input();
-        let Ok(idm) = reference.idm_over::<f64>(&state) else {
+        if reference.idm_over::<f64>(&state).is_err() {
             continue;
+        }
+        let pose = Pose {
+            position: state.state.position,
+            rotation: state.state.rotation,
         };
         let start = FkSearchInput {
-            actuator_positions: idm.joint_positions.map(|q| q[2]),
+            actuator_positions: crate::reference::actuator_positions(geometry, &pose),
             guess_position: geometry.home.position,
             guess_rotation: home,
         };

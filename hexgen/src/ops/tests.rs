@@ -84,7 +84,9 @@ fn the_table_has_a_row_per_model_and_engine_and_the_json_every_count() {
 
 #[test]
 fn the_fk_calls_are_their_steps_and_the_rate_maps() {
-    for name in ["sample", "asymmetric"] {
+    // Every leg kind: the actuators' positions are the actuated joint's,
+    // a U-P-S leg's q3 but an R-U-S or P-U-S leg's q1 (legs.md).
+    for name in ["sample", "asymmetric", "rotary", "hexaglide"] {
         let geometry = example(name);
         let report = measure(&geometry, name).expect("regular");
         let fk = report.fk;
