@@ -31,6 +31,10 @@ struct Tick {
 fn ticks(geometry: &Geometry) -> Vec<Tick> {
     let reference = Reference::new(geometry.clone());
     let manoeuvre = Manoeuvre::new(geometry, 4.0);
+    // What each leg's actuator reads: its actuated joint (legs.md).
+    let actuated = |joints: &[[f64; 3]; 6]| -> [f64; 6] {
+        std::array::from_fn(|i| joints[i][geometry.legs[i].kind.actuated()])
+    };
     let at = |k: usize| {
         let target = manoeuvre.at(1.0 + k as f64 * 1e-3);
         IdmInput {
@@ -47,8 +51,8 @@ fn ticks(geometry: &Geometry) -> Vec<Tick> {
             let before = at(k - 1).state;
             Tick {
                 truth,
-                positions: idm.joint_positions.map(|q| q[2]),
-                rates: idm.joint_velocities.map(|q| q[2]),
+                positions: actuated(&idm.joint_positions),
+                rates: actuated(&idm.joint_velocities),
                 previous: Pose {
                     position: before.position,
                     rotation: before.rotation,
@@ -145,6 +149,8 @@ macro_rules! generated {
 fn fk(c: &mut Criterion) {
     generated!(c, "sample", sample);
     generated!(c, "asymmetric", asymmetric);
+    generated!(c, "rotary", rotary);
+    generated!(c, "hexaglide", hexaglide);
 }
 
 criterion_group!(benches, fk);

@@ -16,24 +16,25 @@ use nalgebra::{Matrix3, Rotation3, Vector3};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-/// Each leg's actuated coordinate among its `[q1, q2, q3]`: a U-P-S leg's
-/// length q3 (the R-U-S and P-U-S legs of `legs.md` actuate q1).
-pub fn actuated(joints: &[[f64; 3]; 6]) -> [f64; 6] {
-    joints.map(|q| q[2])
+/// Each leg's actuated coordinate among its `[q1, q2, q3]`
+/// ([`LegKind::actuated`](hexgen::geometry::LegKind::actuated)).
+pub fn actuated(geometry: &Geometry, joints: &[[f64; 3]; 6]) -> [f64; 6] {
+    std::array::from_fn(|i| joints[i][geometry.legs[i].kind.actuated()])
 }
 
 /// What the actuators of a robot in `input`'s motion measure, per the IDM,
 /// with `guess` (or none: home) as where to start.
 pub fn measured(
     engine: &dyn Engine,
+    geometry: &Geometry,
     input: &IdmInput,
     guess: Option<Pose>,
 ) -> Result<FkInput, ModelError> {
     let idm = engine.idm(input)?;
     Ok(FkInput {
-        actuator_positions: actuated(&idm.joint_positions),
-        actuator_rates: Some(actuated(&idm.joint_velocities)),
-        actuator_accelerations: Some(actuated(&idm.joint_accelerations)),
+        actuator_positions: actuated(geometry, &idm.joint_positions),
+        actuator_rates: Some(actuated(geometry, &idm.joint_velocities)),
+        actuator_accelerations: Some(actuated(geometry, &idm.joint_accelerations)),
         guess,
     })
 }
@@ -204,7 +205,8 @@ pub fn round_trip(
     for k in 0..count {
         let truth = sampler.idm_input();
         let at = |what: &str| format!("{} round trip #{k} {what}", geometry.name);
-        let input = measured(engine, &truth, None).map_err(|e| format!("{}: {e}", at("idm")))?;
+        let input =
+            measured(engine, geometry, &truth, None).map_err(|e| format!("{}: {e}", at("idm")))?;
         let out = engine
             .fk(&input)
             .map_err(|e| format!("{}: {e}", at("fk")))?;
@@ -232,7 +234,8 @@ pub fn tracking(
             accel: target.accel,
         };
         let at = |what: &str| format!("{} tracking t = {} s {what}", geometry.name, k as f64 * dt);
-        let input = measured(engine, &truth, guess).map_err(|e| format!("{}: {e}", at("idm")))?;
+        let input =
+            measured(engine, geometry, &truth, guess).map_err(|e| format!("{}: {e}", at("idm")))?;
         let out = engine
             .fk(&input)
             .map_err(|e| format!("{}: {e}", at("fk")))?;
@@ -348,7 +351,7 @@ pub fn trial(engine: &dyn Engine, geometry: &Geometry, offset: [f64; 6]) -> Tria
         },
     };
     let distance = offset.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-    let positions = match measured(engine, &truth, None) {
+    let positions = match measured(engine, geometry, &truth, None) {
         Ok(input) => input.actuator_positions,
         Err(_) => {
             // The IDM refuses the pose itself (a singular one): no FK to try.

@@ -9,7 +9,7 @@ use hexgen::reference::Reference;
 use hexgen::state::{FkInput, Pose, rpy_to_rotation};
 use hexgen::{Engine, Geometry, ModelError};
 use hexgen_tests::physics::golden;
-use hexgen_tests::{EXAMPLES, engines, example, fk};
+use hexgen_tests::{EXAMPLES, LEG_KIND_EXAMPLES, engines, example, fk};
 
 #[test]
 fn fk_matches_golden_from_home() {
@@ -234,7 +234,8 @@ fn fk_f32_is_within_its_derived_bound() {
         let mut residual = 0.0f64;
         for k in 0..1000 {
             let truth = sampler.idm_input();
-            let input = fk::measured(&reference, &truth, None).expect("a workspace state");
+            let input =
+                fk::measured(&reference, &geometry, &truth, None).expect("a workspace state");
             let start = FkSearchInput {
                 actuator_positions: input.actuator_positions,
                 guess_position: geometry.home.position,
@@ -317,5 +318,44 @@ fn fk_f32_is_within_its_derived_bound() {
             "{name}: fk_f32 worst {worst:.2} u κ (bound {factor:.1}, d = {d}), residual up to \
              {residual:.1e}, steps {steps}; fk_rates_f32 worst {worst_rates:.2} u κ (bound {rates_depth})"
         );
+    }
+}
+
+/// The rotary and hexaglide hexapods: every engine's FK gives back
+/// workspace states from home and tracks the manoeuvre, as for the U-P-S
+/// examples (their actuators read q1, `legs.md`).
+#[test]
+fn fk_round_trips_and_tracks_on_the_other_leg_kinds() {
+    for name in LEG_KIND_EXAMPLES {
+        let geometry = example(name);
+        let engines = engines::fk(&geometry);
+        let names: Vec<&str> = engines.iter().map(|(name, _)| *name).collect();
+        assert!(
+            ["reference", "symbolic", "generated"]
+                .iter()
+                .all(|want| names.iter().any(|name| name.starts_with(want))),
+            "{name}: {names:?}"
+        );
+        for (engine_name, engine) in engines {
+            let a = fk::round_trip(engine.as_ref(), &geometry, 10_000, 31)
+                .unwrap_or_else(|e| panic!("{engine_name}: {e}"));
+            eprintln!(
+                "{engine_name}, {name} round trip: {:.1e} m, {:.1e} rad, rates {}, steps {}",
+                a.position,
+                a.angle,
+                a.worst_rate(),
+                a.iterations
+            );
+            assert!(a.position <= 1e-10 && a.angle <= 1e-10, "{a:?}");
+            assert!(a.worst_rate().relative() <= 1e-10, "{}", a.worst_rate());
+            let t = fk::tracking(engine.as_ref(), &geometry, 4.0, 1e-3)
+                .unwrap_or_else(|e| panic!("{engine_name}: {e}"));
+            eprintln!(
+                "{engine_name}, {name} tracking: {:.1e} m, {:.1e} rad, steps {}",
+                t.position, t.angle, t.iterations
+            );
+            assert!(t.iterations.max() <= Some(3), "{}", t.iterations);
+            assert!(t.position <= 1e-10 && t.angle <= 1e-10, "{t:?}");
+        }
     }
 }

@@ -25,6 +25,17 @@ impl LegKind {
             LegKind::Pus(_) => "PUS",
         }
     }
+
+    /// Which of a leg's `joint_positions = [q1, q2, q3]` its actuator
+    /// drives (`legs.md`): a U-P-S leg's length q3, the crank's angle or
+    /// the slider's position q1 of an R-U-S or P-U-S leg. What the
+    /// actuator's own sensor reads, the forward kinematics' input.
+    pub const fn actuated(&self) -> usize {
+        match self {
+            LegKind::Ups => 2,
+            LegKind::Rus(_) | LegKind::Pus(_) => 0,
+        }
+    }
 }
 
 /// The keys of a RUS leg (`legs.md`).
