@@ -187,6 +187,11 @@ pub fn run_identify(path: &Path, output: &Path) -> ExitCode {
                 entry.name
             )?;
         }
+        writeln!(
+            out,
+            "{}",
+            parameters::consistency(&geometry, &base, &estimate.values, &estimate.sigma)
+        )?;
         writeln!(out, "wrote {}, {}", output.display(), plot.display())?;
         Ok(())
     })

@@ -124,6 +124,8 @@ fn identify_then_eval_predicts_the_measured_robot() {
         "{stdout}"
     );
     assert!(dir.join("P.svg").exists(), "the plot");
+    // A real robot's parameters, recovered exactly: a robot can have them.
+    assert!(stdout.contains("\nphysically consistent: "), "{stdout}");
     let file: ParametersFile =
         serde_json::from_str(&std::fs::read_to_string(&out).expect("written")).expect("P.json");
     let identification = file

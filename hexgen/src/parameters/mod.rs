@@ -8,6 +8,7 @@
 //! [`fingerprint`].
 
 mod base;
+mod consistency;
 mod file;
 mod fingerprint;
 mod identify;
@@ -15,6 +16,7 @@ mod models;
 mod standard;
 
 pub use base::{Base, BaseError, RANK_TOLERANCE, STATES, combination_name, stacked_regressor};
+pub use consistency::{Consistency, SIGMAS, consistency, possible, witness};
 pub use file::{Entry, Identification, ParametersFile};
 pub use fingerprint::fingerprint;
 pub use identify::{Estimate, IdentifyError, MAX_CONDITION, Measurement, identify};

@@ -1,0 +1,187 @@
+//! Whether base parameters can be a physical robot's: masses and inertias a body can have, friction that dissipates.
+//!
+//! A body's ten are physically possible exactly when its pseudo-inertia
+//! `P = [[½ tr(J) 1 − J, MS], [MSᵀ, M]]` is positive semidefinite (Wensing,
+//! Kim and Slotine, 2017): mass ≥ 0, the inertia about the centre of mass
+//! positive semidefinite and within the triangle inequalities. Friction
+//! coefficients and the actuator's inertia are ≥ 0.
+//!
+//! Base parameters are combinations: one value has many standard sets. The
+//! answer is one of three. *Inconsistent* when a base parameter that is one
+//! standard parameter alone breaks its bound (no standard set can help).
+//! *Consistent* when a witness is possible: the file's standard set with
+//! each base parameter's own standard parameter moved so that the base
+//! values are the given ones. *Undecided* otherwise (a cleverer witness may
+//! exist; this does not search for one).
+
+use nalgebra::{Matrix3, Matrix4};
+
+use super::{BODY_PARAMETERS, Base, Inertial, PER_LEG, Standard, names};
+use crate::geometry::Geometry;
+
+/// Rounding allowance of the semidefiniteness test, relative to the
+/// pseudo-inertia's own diagonal (so a body in mm is the same problem).
+const TOLERANCE: f64 = 1e-9;
+
+/// What can be said of a set of base parameters.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Consistency {
+    /// Some physically possible standard set has these base parameters.
+    Consistent,
+    /// None has: base parameter `parameter` (its name) alone breaks `bound`.
+    Inconsistent { parameter: String, bound: String },
+    /// The witness from the file's values is not possible at `part` (a
+    /// body or a leg's friction), and no base parameter alone is out of
+    /// bounds.
+    Undecided { part: String },
+}
+
+impl std::fmt::Display for Consistency {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Consistency::Consistent => f.write_str(
+                "physically consistent: the file's standard parameters, moved to these base \
+                 values (within 3σ of a bound taken as at it), are masses, inertias and \
+                 friction a robot can have",
+            ),
+            Consistency::Inconsistent { parameter, bound } => {
+                write!(f, "physically inconsistent: {parameter} must be {bound}")
+            }
+            Consistency::Undecided { part } => write!(
+                f,
+                "physical consistency not shown: the file's standard parameters, moved to \
+                 these base values, give {part} values no robot has"
+            ),
+        }
+    }
+}
+
+/// The consistency of `values`, base parameters `base` of `geometry`,
+/// known to `sigma` (their standard deviations; zeros for exact values): a
+/// value less than [`SIGMAS`] σ below its bound is taken as at its bound.
+pub fn consistency(geometry: &Geometry, base: &Base, values: &[f64], sigma: &[f64]) -> Consistency {
+    let standard = names();
+    let mut moved = values.to_vec();
+    for (k, combination) in base.combinations.iter().enumerate() {
+        let alone = match combination.as_slice() {
+            [(own, _)] => Some(*own),
+            _ => None,
+        };
+        let Some(own) = alone.filter(|&own| nonnegative(own)) else {
+            continue;
+        };
+        let (value, sigma) = (values[k], sigma.get(k).copied().unwrap_or(0.0));
+        if value >= 0.0 {
+            continue;
+        }
+        if value >= -SIGMAS * sigma {
+            moved[k] = 0.0;
+            continue;
+        }
+        return Consistency::Inconsistent {
+            parameter: format!("{} (= {value}, σ {sigma})", standard[own]),
+            bound: "≥ 0".to_owned(),
+        };
+    }
+    let witness = witness(geometry, base, &moved);
+    match impossible_part(&witness) {
+        Some(part) => Consistency::Undecided { part },
+        None => Consistency::Consistent,
+    }
+}
+
+/// How many standard deviations below its bound an estimate may be and
+/// still count as at it: the margin within which an estimate is said to
+/// hold its true value.
+pub const SIGMAS: f64 = 3.0;
+
+/// The file's standard values with each base parameter's own one moved so
+/// that the base values are `values` (an own parameter appears in no other
+/// base parameter's combination).
+pub fn witness(geometry: &Geometry, base: &Base, values: &[f64]) -> Standard {
+    let mut standard = Standard::of(geometry).values();
+    for (combination, &value) in base.combinations.iter().zip(values) {
+        let (own, coefficient) = combination[0];
+        let others: f64 = combination[1..]
+            .iter()
+            .map(|&(k, beta)| beta * standard[k])
+            .sum();
+        standard[own] = (value - others) / coefficient;
+    }
+    Standard::from_values(&standard)
+}
+
+/// Whether a standard parameter is one that is never negative: a body's
+/// `XX`, `YY`, `ZZ` or `M` (about any origin), a leg's friction or its
+/// actuator's inertia.
+fn nonnegative(index: usize) -> bool {
+    let within_body = if index < 10 {
+        Some(index)
+    } else {
+        let at = (index - 10) % PER_LEG;
+        (at < 20).then_some(at % 10)
+    };
+    match within_body {
+        Some(k) => matches!(BODY_PARAMETERS[k], "XX" | "YY" | "ZZ" | "M"),
+        None => true,
+    }
+}
+
+/// The first part of `standard` no robot can have, by name.
+fn impossible_part(standard: &Standard) -> Option<String> {
+    if !possible(&standard.platform) {
+        return Some("the platform".into());
+    }
+    for (i, leg) in standard.legs.iter().enumerate() {
+        let n = i + 1;
+        if !possible(&leg.cylinder) {
+            return Some(format!("leg {n}'s cylinder (or crank, or slider)"));
+        }
+        if !possible(&leg.rod) {
+            return Some(format!("leg {n}'s rod"));
+        }
+        if leg.friction.iter().any(|&x| x.is_nan() || x < 0.0) {
+            return Some(format!("leg {n}'s friction or actuator inertia"));
+        }
+    }
+    None
+}
+
+/// Whether a body's ten are physically possible: its pseudo-inertia is
+/// positive semidefinite, with a rounding allowance of [`TOLERANCE`] of
+/// each block's own size (`tr Σ` for the inertia, `M` for the mass), so
+/// that the units do not matter, tested on the matrix scaled to a unit
+/// diagonal.
+pub fn possible(body: &Inertial) -> bool {
+    let j = body.tensor();
+    let sigma = Matrix3::identity() * (0.5 * j.trace()) - j;
+    let (h, m) = (body.first_moment(), body.mass());
+    if m.is_nan() || m < 0.0 || sigma.trace().is_nan() || sigma.trace() < 0.0 {
+        return false;
+    }
+    let mut p = Matrix4::zeros();
+    p.fixed_view_mut::<3, 3>(0, 0)
+        .copy_from(&(sigma + Matrix3::identity() * (TOLERANCE * sigma.trace())));
+    p.fixed_view_mut::<3, 1>(0, 3).copy_from(&h);
+    p.fixed_view_mut::<1, 3>(3, 0).copy_from(&h.transpose());
+    p[(3, 3)] = m * (1.0 + TOLERANCE);
+    if !p.iter().all(|x| x.is_finite()) {
+        return false;
+    }
+    let diagonal = p.diagonal();
+    for i in 0..4 {
+        // A zero diagonal entry needs a zero row (a 2x2 minor is negative
+        // otherwise).
+        let row_is_zero = (0..4).all(|k| k == i || p[(i, k)] == 0.0);
+        if diagonal[i] < 0.0 || (diagonal[i] == 0.0 && !row_is_zero) {
+            return false;
+        }
+    }
+    let scale = diagonal.map(|d| if d > 0.0 { 1.0 / d.sqrt() } else { 0.0 });
+    let unit = Matrix4::from_fn(|i, k| p[(i, k)] * scale[i] * scale[k]);
+    // Eigenvalues of a unit-diagonal matrix, to their own rounding.
+    unit.symmetric_eigenvalues().min() >= -1e-12
+}
+
+#[cfg(test)]
+mod tests;
