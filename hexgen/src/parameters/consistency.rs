@@ -16,7 +16,7 @@
 
 use nalgebra::{Matrix3, Matrix4};
 
-use super::{BODY_PARAMETERS, Base, Inertial, PER_LEG, Standard, names};
+use super::{BODY_PARAMETERS, Base, Inertial, Standard, names};
 use crate::geometry::Geometry;
 
 /// Rounding allowance of the semidefiniteness test, relative to the
@@ -28,8 +28,9 @@ const TOLERANCE: f64 = 1e-9;
 pub enum Consistency {
     /// Some physically possible standard set has these base parameters.
     Consistent,
-    /// None has: base parameter `parameter` (its name) alone breaks `bound`.
-    Inconsistent { parameter: String, bound: String },
+    /// None has: `parameter` (its name and value), a base parameter that is
+    /// one standard parameter alone, is below zero, which it never is.
+    Inconsistent { parameter: String },
     /// The witness from the file's values is not possible at `part` (a
     /// body or a leg's friction), and no base parameter alone is out of
     /// bounds.
@@ -44,8 +45,8 @@ impl std::fmt::Display for Consistency {
                  values (within 3σ of a bound taken as at it), are masses, inertias and \
                  friction a robot can have",
             ),
-            Consistency::Inconsistent { parameter, bound } => {
-                write!(f, "physically inconsistent: {parameter} must be {bound}")
+            Consistency::Inconsistent { parameter } => {
+                write!(f, "physically inconsistent: {parameter} must be ≥ 0")
             }
             Consistency::Undecided { part } => write!(
                 f,
@@ -80,7 +81,6 @@ pub fn consistency(geometry: &Geometry, base: &Base, values: &[f64], sigma: &[f6
         }
         return Consistency::Inconsistent {
             parameter: format!("{} (= {value}, σ {sigma})", standard[own]),
-            bound: "≥ 0".to_owned(),
         };
     }
     let witness = witness(geometry, base, &moved);
@@ -95,33 +95,30 @@ pub fn consistency(geometry: &Geometry, base: &Base, values: &[f64], sigma: &[f6
 /// hold its true value.
 pub const SIGMAS: f64 = 3.0;
 
-/// The file's standard values with each base parameter's own one moved so
-/// that the base values are `values` (an own parameter appears in no other
-/// base parameter's combination).
+/// The file's standard values with each base parameter's own one (its
+/// coefficient 1, first in [`Base::combinations`]) moved so that the base
+/// values are `values` (an own parameter appears in no other base
+/// parameter's combination).
 pub fn witness(geometry: &Geometry, base: &Base, values: &[f64]) -> Standard {
     let mut standard = Standard::of(geometry).values();
     for (combination, &value) in base.combinations.iter().zip(values) {
-        let (own, coefficient) = combination[0];
         let others: f64 = combination[1..]
             .iter()
             .map(|&(k, beta)| beta * standard[k])
             .sum();
-        standard[own] = (value - others) / coefficient;
+        standard[combination[0].0] = value - others;
     }
     Standard::from_values(&standard)
 }
 
 /// Whether a standard parameter is one that is never negative: a body's
 /// `XX`, `YY`, `ZZ` or `M` (about any origin), a leg's friction or its
-/// actuator's inertia.
+/// actuator's inertia. Read from where [`Standard::unit`] puts it.
 fn nonnegative(index: usize) -> bool {
-    let within_body = if index < 10 {
-        Some(index)
-    } else {
-        let at = (index - 10) % PER_LEG;
-        (at < 20).then_some(at % 10)
-    };
-    match within_body {
+    let unit = Standard::unit(index);
+    let mut bodies = std::iter::once(&unit.platform)
+        .chain(unit.legs.iter().flat_map(|leg| [&leg.cylinder, &leg.rod]));
+    match bodies.find_map(|body| body.0.iter().position(|&x| x != 0.0)) {
         Some(k) => matches!(BODY_PARAMETERS[k], "XX" | "YY" | "ZZ" | "M"),
         None => true,
     }

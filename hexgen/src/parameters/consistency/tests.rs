@@ -93,10 +93,13 @@ fn a_negative_friction_alone_is_inconsistent_and_names_it() {
         answer,
         Consistency::Inconsistent {
             parameter: "leg1.actuator.viscous (= -0.5, σ 0)".into(),
-            bound: "≥ 0".into()
         }
     );
-    assert!(answer.to_string().contains("leg1.actuator.viscous"));
+    assert!(
+        answer
+            .to_string()
+            .contains("leg1.actuator.viscous (= -0.5, σ 0) must be ≥ 0")
+    );
     // Within 3σ of its bound, it counts as at it.
     let mut sigma = vec![0.0; values.len()];
     sigma[k] = 0.2;
