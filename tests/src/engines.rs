@@ -8,40 +8,20 @@ use hexgen::{Engine, Geometry};
 use crate::generated::same_models;
 use crate::physics::statics::massless_legs;
 use crate::second_formulation::SecondFormulation;
-use crate::{EXAMPLES, example};
+use crate::{EXAMPLES, LEG_KIND_EXAMPLES, example};
 
 /// `(name, engine)` for each engine that implements [`Engine`] on this branch.
 ///
 /// The generated code is among them when `geometry` has the models of a
-/// compiled module. For an example of [`EXAMPLES`] (or the example with
-/// massless legs) there must be one: that is asserted, so that no check
-/// on the examples silently runs without the generated code.
+/// compiled module. For an example of [`EXAMPLES`] or
+/// [`LEG_KIND_EXAMPLES`] (or one of [`EXAMPLES`] with massless legs) there
+/// must be one: that is asserted, so that no check on the examples silently runs
+/// without the generated code.
 ///
 /// A geometry with a leg of another kind than U-P-S (`legs.md`) gets the
 /// engines that compute it: the reference, the symbolic interpreter, and
-/// the generated code where its module is compiled in (the second
-/// formulation knows U-P-S legs only).
+/// the generated code (the second formulation knows U-P-S legs only).
 pub fn all(geometry: &Geometry) -> Vec<(&'static str, Box<dyn Engine>)> {
-    let ups = geometry
-        .legs
-        .iter()
-        .all(|leg| matches!(leg.kind, LegKind::Ups));
-    if !ups {
-        let mut engines: Vec<(&'static str, Box<dyn Engine>)> = vec![
-            ("reference", Box::new(Reference::new(geometry.clone()))),
-            ("symbolic", Box::new(Interpreted::new(geometry.clone()))),
-        ];
-        engines.extend(crate::generated::engines(geometry));
-        return engines;
-    }
-    let mut engines: Vec<(&'static str, Box<dyn Engine>)> = vec![
-        (
-            "second formulation",
-            Box::new(SecondFormulation::new(geometry.clone())),
-        ),
-        ("reference", Box::new(Reference::new(geometry.clone()))),
-        ("symbolic", Box::new(Interpreted::new(geometry.clone()))),
-    ];
     let generated = crate::generated::engines(geometry);
     if let Some(example) = example_of(geometry) {
         assert!(
@@ -49,6 +29,19 @@ pub fn all(geometry: &Geometry) -> Vec<(&'static str, Box<dyn Engine>)> {
             "{example} has no generated engine: its module is not compiled into the tests"
         );
     }
+    let ups = geometry
+        .legs
+        .iter()
+        .all(|leg| matches!(leg.kind, LegKind::Ups));
+    let mut engines: Vec<(&'static str, Box<dyn Engine>)> = Vec::new();
+    if ups {
+        engines.push((
+            "second formulation",
+            Box::new(SecondFormulation::new(geometry.clone())),
+        ));
+    }
+    engines.push(("reference", Box::new(Reference::new(geometry.clone()))));
+    engines.push(("symbolic", Box::new(Interpreted::new(geometry.clone()))));
     engines.extend(generated);
     engines
 }
@@ -74,18 +67,20 @@ pub fn fk(geometry: &Geometry) -> Vec<(&'static str, Box<dyn Engine>)> {
     engines
 }
 
-/// The example whose models `geometry` has, as it or with massless legs.
+/// The example whose models `geometry` has: as it, or (a U-P-S example,
+/// whose massless variant is compiled too) with massless legs.
 fn example_of(geometry: &Geometry) -> Option<String> {
-    EXAMPLES.iter().find_map(|&name| {
-        let example = example(name);
-        if same_models(&example, geometry) {
-            Some(name.to_owned())
-        } else if same_models(&massless_legs(&example), geometry) {
-            Some(format!("{name} with massless legs"))
-        } else {
-            None
-        }
-    })
+    let itself = EXAMPLES
+        .iter()
+        .chain(&LEG_KIND_EXAMPLES)
+        .find(|&&name| same_models(&example(name), geometry));
+    if let Some(name) = itself {
+        return Some((*name).to_owned());
+    }
+    EXAMPLES
+        .iter()
+        .find(|&&name| same_models(&massless_legs(&example(name)), geometry))
+        .map(|name| format!("{name} with massless legs"))
 }
 
 #[cfg(test)]

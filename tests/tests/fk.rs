@@ -21,22 +21,46 @@ fn fk_matches_golden_from_home() {
     }
 }
 
+/// The FK from home on 10,000 workspace states of `geometry` (the IDM's
+/// joint coordinates turned round): the pose to 1e-10 m and rad, the twist
+/// and accelerations to 1e-10 of their scale.
+fn round_trip(engine_name: &str, engine: &dyn Engine, geometry: &Geometry) -> fk::Agreement {
+    let a = fk::round_trip(engine, geometry, 10_000, 31)
+        .unwrap_or_else(|e| panic!("{engine_name}: {e}"));
+    eprintln!(
+        "{engine_name}, {} round trip: {:.1e} m, {:.1e} rad, rates {}, steps {}",
+        geometry.name,
+        a.position,
+        a.angle,
+        a.worst_rate(),
+        a.iterations
+    );
+    assert!(a.position <= 1e-10 && a.angle <= 1e-10, "{a:?}");
+    assert!(a.worst_rate().relative() <= 1e-10, "{}", a.worst_rate());
+    a
+}
+
+/// Along `simulate`'s manoeuvre at 1 kHz from the previous sample's pose:
+/// at most 3 steps, the pose to 1e-10 m and rad.
+fn tracking(engine_name: &str, engine: &dyn Engine, geometry: &Geometry) -> fk::Agreement {
+    let a =
+        fk::tracking(engine, geometry, 4.0, 1e-3).unwrap_or_else(|e| panic!("{engine_name}: {e}"));
+    eprintln!(
+        "{engine_name}, {} tracking: {:.1e} m, {:.1e} rad, steps {}",
+        geometry.name, a.position, a.angle, a.iterations
+    );
+    assert_eq!(a.iterations.total(), 4001);
+    assert!(a.iterations.max() <= Some(3), "{}", a.iterations);
+    assert!(a.position <= 1e-10 && a.angle <= 1e-10, "{a:?}");
+    a
+}
+
 #[test]
 fn fk_from_home_gives_back_every_workspace_state() {
     for name in EXAMPLES {
         let geometry = example(name);
         for (engine_name, engine) in engines::fk(&geometry) {
-            let a = fk::round_trip(engine.as_ref(), &geometry, 10_000, 31)
-                .unwrap_or_else(|e| panic!("{engine_name}: {e}"));
-            eprintln!(
-                "{engine_name}, {name} round trip: {:.1e} m, {:.1e} rad, rates {}, steps {}",
-                a.position,
-                a.angle,
-                a.worst_rate(),
-                a.iterations
-            );
-            assert!(a.position <= 1e-10 && a.angle <= 1e-10, "{a:?}");
-            assert!(a.worst_rate().relative() <= 1e-10, "{}", a.worst_rate());
+            let a = round_trip(engine_name, engine.as_ref(), &geometry);
             assert!(a.iterations.max() <= Some(4), "{}", a.iterations);
         }
     }
@@ -47,18 +71,10 @@ fn fk_tracks_the_manoeuvre_at_1_khz_in_at_most_3_steps() {
     for name in EXAMPLES {
         let geometry = example(name);
         for (engine_name, engine) in engines::fk(&geometry) {
-            let a = fk::tracking(engine.as_ref(), &geometry, 4.0, 1e-3)
-                .unwrap_or_else(|e| panic!("{engine_name}: {e}"));
-            eprintln!(
-                "{engine_name}, {name} tracking: {:.1e} m, {:.1e} rad, steps {}",
-                a.position, a.angle, a.iterations
-            );
-            assert_eq!(a.iterations.total(), 4001);
-            assert!(a.iterations.max() <= Some(3), "{}", a.iterations);
+            let a = tracking(engine_name, engine.as_ref(), &geometry);
             // Every step's residual is within the FK's own tolerance: 1e-12 m
             // for the longest legs of these examples.
             assert!(a.residual <= 1e-12, "{}", a.residual);
-            assert!(a.position <= 1e-10 && a.angle <= 1e-10, "{a:?}");
         }
     }
 }
@@ -328,34 +344,9 @@ fn fk_f32_is_within_its_derived_bound() {
 fn fk_round_trips_and_tracks_on_the_other_leg_kinds() {
     for name in LEG_KIND_EXAMPLES {
         let geometry = example(name);
-        let engines = engines::fk(&geometry);
-        let names: Vec<&str> = engines.iter().map(|(name, _)| *name).collect();
-        assert!(
-            ["reference", "symbolic", "generated"]
-                .iter()
-                .all(|want| names.iter().any(|name| name.starts_with(want))),
-            "{name}: {names:?}"
-        );
-        for (engine_name, engine) in engines {
-            let a = fk::round_trip(engine.as_ref(), &geometry, 10_000, 31)
-                .unwrap_or_else(|e| panic!("{engine_name}: {e}"));
-            eprintln!(
-                "{engine_name}, {name} round trip: {:.1e} m, {:.1e} rad, rates {}, steps {}",
-                a.position,
-                a.angle,
-                a.worst_rate(),
-                a.iterations
-            );
-            assert!(a.position <= 1e-10 && a.angle <= 1e-10, "{a:?}");
-            assert!(a.worst_rate().relative() <= 1e-10, "{}", a.worst_rate());
-            let t = fk::tracking(engine.as_ref(), &geometry, 4.0, 1e-3)
-                .unwrap_or_else(|e| panic!("{engine_name}: {e}"));
-            eprintln!(
-                "{engine_name}, {name} tracking: {:.1e} m, {:.1e} rad, steps {}",
-                t.position, t.angle, t.iterations
-            );
-            assert!(t.iterations.max() <= Some(3), "{}", t.iterations);
-            assert!(t.position <= 1e-10 && t.angle <= 1e-10, "{t:?}");
+        for (engine_name, engine) in engines::fk(&geometry) {
+            round_trip(engine_name, engine.as_ref(), &geometry);
+            tracking(engine_name, engine.as_ref(), &geometry);
         }
     }
 }
