@@ -4,15 +4,23 @@ use std::path::Path;
 
 fn main() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    // The examples, with the joint-space IDM and run-time parameters (the
+    // payload variant, which only `simulate`'s tests use, without).
     hexgen::Builder::new()
         .geometry(root.join("geometries/sample.toml"))
         .geometry(root.join("geometries/asymmetric.toml"))
-        .geometry(root.join("geometries/sample-payload.toml"))
         .geometry(root.join("geometries/rotary.toml"))
         .geometry(root.join("geometries/hexaglide.toml"))
+        .joint_idm(true)
+        .parameters(true)
         .compile()
         .unwrap_or_else(|error| panic!("{error}"));
-    // What a controller reads: the IDM's forces, the DDM's platform acceleration.
+    hexgen::Builder::new()
+        .geometry(root.join("geometries/sample-payload.toml"))
+        .compile()
+        .unwrap_or_else(|error| panic!("{error}"));
+    // What a controller reads: the IDM's forces, the DDM's platform
+    // acceleration, and on actuator sensors the joint-space IDM's forces.
     let controller =
         Path::new(&std::env::var_os("OUT_DIR").expect("set by Cargo")).join("controller");
     std::fs::create_dir_all(&controller).unwrap_or_else(|error| panic!("{error}"));
@@ -20,6 +28,8 @@ fn main() {
         .geometry(root.join("geometries/sample.toml"))
         .outputs("idm", &["forces"])
         .outputs("ddm", &["acceleration", "angular_acceleration"])
+        .joint_idm(true)
+        .outputs("joint_idm", &["forces"])
         .out_dir(controller)
         .compile()
         .unwrap_or_else(|error| panic!("{error}"));

@@ -1,8 +1,9 @@
 //! Criterion benchmarks of the forward kinematics: the generated `fk` when
 //! tracking (from the previous sample's pose along `simulate`'s manoeuvre
 //! at 1 kHz), with its rate maps, and with the IDM after it (what a
-//! controller on actuator measurements calls each tick); from home; and
-//! the reference's FK beside it.
+//! controller on actuator measurements calls each tick), the latter also
+//! as `fk` then the joint-space IDM (`joint_idm`: rate maps and IDM in one
+//! graph); from home; and the reference's FK beside it.
 //!
 //! `cargo bench -p hexgen-bench --bench fk`; the results are in
 //! `target/criterion/GEOMETRY_fk/CASE/`.
@@ -25,6 +26,7 @@ struct Tick {
     truth: IdmInput,
     positions: [f64; 6],
     rates: [f64; 6],
+    accelerations: [f64; 6],
     previous: Pose,
 }
 
@@ -53,6 +55,7 @@ fn ticks(geometry: &Geometry) -> Vec<Tick> {
                 truth,
                 positions: actuated(&idm.joint_positions),
                 rates: actuated(&idm.joint_velocities),
+                accelerations: actuated(&idm.joint_accelerations),
                 previous: Pose {
                     position: before.position,
                     rotation: before.rotation,
@@ -123,6 +126,23 @@ macro_rules! generated {
                 .map(|out| out.forces)
             }))
         });
+        let joint: Vec<(m::FkInput<f64>, [f64; 6], [f64; 6])> = ticks
+            .iter()
+            .zip(&tracking)
+            .map(|(t, input)| (*input, t.rates, t.accelerations))
+            .collect();
+        group.bench_function("generated tracking + joint_idm", |b| {
+            b.iter(cycle(&joint, |(input, rates, accelerations)| {
+                let pose = m::fk(input)?;
+                m::joint_idm(&m::JointIdmInput {
+                    position: pose.position,
+                    rotation: pose.rotation,
+                    actuator_rates: *rates,
+                    actuator_accelerations: *accelerations,
+                })
+                .map(|out| out.forces)
+            }))
+        });
         group.bench_function("generated from home", |b| b.iter(cycle(&from_home, m::fk)));
         let reference = Reference::new(geometry.clone());
         let fk_input = |t: &Tick, guess: Option<Pose>| FkInput {
@@ -146,7 +166,61 @@ macro_rules! generated {
     }};
 }
 
+/// A controller's tick on actuator sensors with the module it would
+/// generate (`controller::sample`: forces only), without and with the
+/// joint-space IDM.
+fn controller(c: &mut Criterion) {
+    use hexgen_generated::controller::sample as m;
+    let geometry = example("sample").unwrap_or_else(|e| panic!("{e}"));
+    let ticks: Vec<(m::FkInput<f64>, [f64; 6], [f64; 6])> = ticks(&geometry)
+        .iter()
+        .map(|t| {
+            let input = m::FkInput {
+                actuator_positions: t.positions,
+                guess_position: t.previous.position,
+                guess_rotation: t.previous.rotation,
+            };
+            (input, t.rates, t.accelerations)
+        })
+        .collect();
+    let mut group = c.benchmark_group("sample_controller_tick");
+    group.bench_function("fk + fk_rates + idm (forces)", |b| {
+        b.iter(cycle(&ticks, |(input, rates, accelerations)| {
+            let pose = m::fk(input)?;
+            let motion = m::fk_rates(&m::FkRatesInput {
+                position: pose.position,
+                rotation: pose.rotation,
+                actuator_rates: *rates,
+                actuator_accelerations: *accelerations,
+            })?;
+            m::idm(&m::IdmInput {
+                position: pose.position,
+                rotation: pose.rotation,
+                velocity: motion.velocity,
+                angular_velocity: motion.angular_velocity,
+                acceleration: motion.acceleration,
+                angular_acceleration: motion.angular_acceleration,
+            })
+            .map(|out| out.forces)
+        }))
+    });
+    group.bench_function("fk + joint_idm (forces)", |b| {
+        b.iter(cycle(&ticks, |(input, rates, accelerations)| {
+            let pose = m::fk(input)?;
+            m::joint_idm(&m::JointIdmInput {
+                position: pose.position,
+                rotation: pose.rotation,
+                actuator_rates: *rates,
+                actuator_accelerations: *accelerations,
+            })
+            .map(|out| out.forces)
+        }))
+    });
+    group.finish();
+}
+
 fn fk(c: &mut Criterion) {
+    controller(c);
     generated!(c, "sample", sample);
     generated!(c, "asymmetric", asymmetric);
     generated!(c, "rotary", rotary);

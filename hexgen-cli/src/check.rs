@@ -15,7 +15,8 @@ use std::io::{self, Write};
 use std::path::Path;
 use std::process::ExitCode;
 
-use hexgen::geometry::{Body, Leg};
+use hexgen::geometry::{Body, Leg, LegKind};
+use hexgen::limits::Coordinate;
 use hexgen::reference::Reference;
 use hexgen::state::{IdmInput, IdmOutput, PlatformAcceleration, PlatformState, rpy_to_rotation};
 use hexgen::{Engine, Geometry};
@@ -37,7 +38,7 @@ pub fn run(path: &Path) -> ExitCode {
     let printed = crate::stdout::write(|out| {
         summary(out, reference.geometry())?;
         if let Ok(home) = &home {
-            home_forces(out, home)?;
+            home_forces(out, reference.geometry(), home)?;
         }
         margins(out, &scan)
     });
@@ -100,37 +101,121 @@ fn body(out: &mut dyn Write, name: &str, body: &Body, frame: &str) -> io::Result
 
 fn leg(out: &mut dyn Write, index: usize, leg: &Leg) -> io::Result<()> {
     let actuator = &leg.actuator;
-    writeln!(out, "leg {}", index + 1)?;
-    writeln!(
-        out,
-        "  A         {} m (F0, U-joint centre)",
-        vector(&leg.base)
-    )?;
-    writeln!(
-        out,
-        "  b         {} m (Fp, S-joint centre)",
-        vector(&leg.platform)
-    )?;
-    writeln!(
-        out,
-        "  s         {} (first U-joint axis, F0)",
-        vector(&leg.u_axis)
-    )?;
-    writeln!(
-        out,
-        "  u0        {} (leg direction at q1 = q2 = 0, F0)",
-        vector(&leg.zero_direction)
-    )?;
-    body(out, "cylinder", &leg.cylinder, "leg frame, origin A")?;
-    body(out, "rod", &leg.rod, "leg frame, origin B")?;
-    writeln!(
-        out,
-        "  actuator  stroke {} m, inertia {} kg, viscous {} N·s/m, coulomb {} N",
-        vector(&actuator.stroke),
-        actuator.inertia,
-        actuator.viscous,
-        actuator.coulomb
-    )?;
+    writeln!(out, "leg {} ({})", index + 1, leg.kind.name())?;
+    let line = |out: &mut dyn Write, key: &str, text: String| writeln!(out, "  {key:<9} {text}");
+    let branch = |sigma: f64| format!("{}", sigma as i32);
+    match &leg.kind {
+        LegKind::Ups => {
+            line(
+                out,
+                "A",
+                format!("{} m (F0, U-joint centre)", vector(&leg.base)),
+            )?;
+            line(
+                out,
+                "b",
+                format!("{} m (Fp, S-joint centre)", vector(&leg.platform)),
+            )?;
+            line(
+                out,
+                "s",
+                format!("{} (first U-joint axis, F0)", vector(&leg.u_axis)),
+            )?;
+            line(
+                out,
+                "u0",
+                format!(
+                    "{} (leg direction at q1 = q2 = 0, F0)",
+                    vector(&leg.zero_direction)
+                ),
+            )?;
+            body(out, "cylinder", &leg.cylinder, "leg frame, origin A")?;
+            body(out, "rod", &leg.rod, "leg frame, origin B")?;
+        }
+        LegKind::Rus(rus) => {
+            line(
+                out,
+                "A",
+                format!("{} m (F0, on the motor's axis)", vector(&leg.base)),
+            )?;
+            line(
+                out,
+                "b",
+                format!("{} m (Fp, S-joint centre)", vector(&leg.platform)),
+            )?;
+            line(
+                out,
+                "s",
+                format!("{} (motor axis, F0)", vector(&rus.crank_axis)),
+            )?;
+            line(
+                out,
+                "e1",
+                format!("{} (crank at q1 = 0, F0)", vector(&rus.crank_zero)),
+            )?;
+            line(
+                out,
+                "lengths",
+                format!(
+                    "crank {} m, rod {} m; branch {}",
+                    rus.crank_length,
+                    rus.rod_length,
+                    branch(rus.branch)
+                ),
+            )?;
+            body(out, "crank", &rus.crank, "crank frame, origin A")?;
+            body(out, "rod", &leg.rod, "rod frame, origin C")?;
+        }
+        LegKind::Pus(pus) => {
+            line(
+                out,
+                "A",
+                format!("{} m (F0, the rail's origin)", vector(&leg.base)),
+            )?;
+            line(
+                out,
+                "b",
+                format!("{} m (Fp, S-joint centre)", vector(&leg.platform)),
+            )?;
+            line(out, "rail", format!("{} (F0)", vector(&pus.slide_axis)))?;
+            line(
+                out,
+                "s_u",
+                format!("{} (first U-joint axis, F0)", vector(&leg.u_axis)),
+            )?;
+            line(
+                out,
+                "lengths",
+                format!("rod {} m; branch {}", pus.rod_length, branch(pus.branch)),
+            )?;
+            body(out, "slider", &pus.slider, "F0's axes, origin C")?;
+            body(out, "rod", &leg.rod, "rod frame, origin C")?;
+        }
+    }
+    match Coordinate::of(&leg.kind) {
+        Coordinate::Length => line(
+            out,
+            "actuator",
+            format!(
+                "stroke {} m, inertia {} kg, viscous {} N·s/m, coulomb {} N",
+                vector(&actuator.stroke),
+                actuator.inertia,
+                actuator.viscous,
+                actuator.coulomb
+            ),
+        )?,
+        Coordinate::Angle => line(
+            out,
+            "actuator",
+            format!(
+                "range {} deg, inertia {} kg·m², viscous {} N·m·s/rad, coulomb {} N·m",
+                vector(&actuator.stroke.map(f64::to_degrees)),
+                actuator.inertia,
+                actuator.viscous,
+                actuator.coulomb
+            ),
+        )?,
+    }
     writeln!(
         out,
         "  U joint   viscous {} N·m·s/rad",
@@ -161,19 +246,33 @@ fn summary(out: &mut dyn Write, geometry: &Geometry) -> io::Result<()> {
     )
 }
 
-/// The reference IDM at home, at rest: joint positions and actuator forces.
-fn home_forces(out: &mut dyn Write, home: &IdmOutput) -> io::Result<()> {
+/// The reference IDM at home, at rest: joint positions and actuator forces
+/// (a leg's actuated coordinate and force in its units: `legs.md`).
+fn home_forces(out: &mut dyn Write, geometry: &Geometry, home: &IdmOutput) -> io::Result<()> {
     writeln!(out, "home pose at rest (reference IDM):")?;
     writeln!(out, "  leg  {:<10} {:<10} {:<10} tau", "q1", "q2", "q3")?;
-    for (i, (q, tau)) in home.joint_positions.iter().zip(&home.forces).enumerate() {
+    let legs = geometry
+        .legs
+        .iter()
+        .zip(&home.joint_positions)
+        .zip(&home.forces);
+    for (i, ((leg, q), tau)) in legs.enumerate() {
+        let actuated = leg.kind.actuated();
+        let coordinate = Coordinate::of(&leg.kind);
+        let shown: Vec<String> = (0..3)
+            .map(|k| match (k == actuated, coordinate) {
+                (true, Coordinate::Length) => quantity(q[k], "m"),
+                _ => degrees(q[k].to_degrees()),
+            })
+            .collect();
         writeln!(
             out,
             "  {:<4} {:<10} {:<10} {:<10} {}",
             i + 1,
-            degrees(q[0].to_degrees()),
-            degrees(q[1].to_degrees()),
-            quantity(q[2], "m"),
-            quantity(*tau, "N")
+            shown[0],
+            shown[1],
+            shown[2],
+            quantity(*tau, coordinate.force_unit())
         )?;
     }
     Ok(())

@@ -37,7 +37,7 @@ pub fn run(model: Model, path: &Path, engine: EngineName, parameters: Option<&Pa
         }
     };
     let engine = match parameters {
-        None => engine.build(geometry),
+        None => engine.build(geometry.clone()),
         Some(file) => match with_parameters(model, &geometry, engine, file) {
             Ok(engine) => engine,
             Err(message) => {
@@ -49,7 +49,14 @@ pub fn run(model: Model, path: &Path, engine: EngineName, parameters: Option<&Pa
     let parameterised = parameters.is_some();
     let input = BufReader::new(io::stdin().lock());
     let output = BufWriter::new(io::stdout().lock());
-    match serve(model, engine.as_ref(), parameterised, input, output) {
+    match serve(
+        model,
+        &geometry,
+        engine.as_ref(),
+        parameterised,
+        input,
+        output,
+    ) {
         Ok(Answered::All) => ExitCode::SUCCESS,
         Ok(Answered::SomeErrors) => ExitCode::from(1),
         Err(error) if error.kind() == io::ErrorKind::BrokenPipe => ExitCode::from(1),
@@ -71,6 +78,7 @@ enum Answered {
 /// writing fails.
 fn serve<R: Read, W: Write>(
     model: Model,
+    geometry: &Geometry,
     engine: &dyn Engine,
     parameterised: bool,
     mut input: BufReader<R>,
@@ -87,10 +95,11 @@ fn serve<R: Read, W: Write>(
         let line = bytes.strip_suffix(b"\n").unwrap_or(&bytes);
         let line = line.strip_suffix(b"\r").unwrap_or(line);
         let written = match std::str::from_utf8(line) {
-            Ok(line) if parameterised && matches!(model, Model::Idm) => {
-                respond(&mut output, without_spherical_forces(engine, line))?
-            }
-            Ok(line) => answer(model, engine, line, &mut output)?,
+            Ok(line) if parameterised && matches!(model, Model::Idm) => respond(
+                &mut output,
+                without_spherical_forces(engine, geometry, line),
+            )?,
+            Ok(line) => answer(model, geometry, engine, line, &mut output)?,
             Err(_) => respond::<()>(&mut output, Err(LineError::NotUtf8))?,
         };
         if !written {
@@ -107,13 +116,14 @@ fn serve<R: Read, W: Write>(
 /// Writes the answer to one line; `Ok(false)` when the answer is an error.
 fn answer(
     model: Model,
+    geometry: &Geometry,
     engine: &dyn Engine,
     line: &str,
     output: &mut impl Write,
 ) -> io::Result<bool> {
     match model {
-        Model::Idm => respond(output, answer_with::<Idm>(engine, line)),
-        Model::Ddm => respond(output, answer_with::<Ddm>(engine, line)),
+        Model::Idm => respond(output, answer_with::<Idm>(engine, geometry, line)),
+        Model::Ddm => respond(output, answer_with::<Ddm>(engine, geometry, line)),
         Model::Fk => respond(
             output,
             input::fk(line).and_then(|x| engine.fk(&x).map_err(LineError::Model)),
@@ -124,13 +134,14 @@ fn answer(
 /// Model `M`'s answer to one line, or why there is none.
 fn answer_with<M: hexgen::model::Model>(
     engine: &dyn Engine,
+    geometry: &Geometry,
     line: &str,
 ) -> Result<M::Output<f64>, LineError>
 where
     M::Output<f64>: Serialize,
 {
     let input = input::parse::<M>(line)?;
-    M::on(engine, &input).map_err(LineError::Model)
+    M::on(engine, geometry, &input).map_err(LineError::Model)
 }
 
 /// `{"error": "…"}`.
@@ -162,7 +173,7 @@ fn write_json(output: &mut impl Write, value: &impl Serialize) -> io::Result<()>
     output.write_all(b"\n")
 }
 
-/// The reference's models with the base parameters of `file` (P.json).
+/// `engine`'s models with the base parameters of `file` (P.json).
 fn with_parameters(
     model: Model,
     geometry: &Geometry,
@@ -172,24 +183,7 @@ fn with_parameters(
     if matches!(model, Model::Fk) {
         return Err("--parameters: the forward kinematics has no dynamic parameters".into());
     }
-    if engine != EngineName::Reference {
-        return Err(
-            "--parameters runs on the reference engine so far (the symbolic model has no \
-             run-time parameters yet)"
-                .into(),
-        );
-    }
-    let text = std::fs::read_to_string(file).map_err(|e| format!("{}: {e}", file.display()))?;
-    let parameters: hexgen::parameters::ParametersFile =
-        serde_json::from_str(&text).map_err(|e| format!("{}: {e}", file.display()))?;
-    let base = hexgen::parameters::Base::of(geometry, crate::parameters::SEED)
-        .map_err(|e| e.to_string())?;
-    let values = parameters
-        .values_for(geometry, &base)
-        .map_err(|e| format!("{}: {e}", file.display()))?;
-    Ok(Box::new(hexgen::parameters::WithParameters::new(
-        geometry, base, &values,
-    )))
+    crate::parameters::with_parameters(geometry, engine, file)
 }
 
 /// The IDM's answer without its spherical joints' forces, in `eval.md`'s
@@ -204,9 +198,10 @@ struct WithoutSphericalForces {
 
 fn without_spherical_forces(
     engine: &dyn Engine,
+    geometry: &Geometry,
     line: &str,
 ) -> Result<WithoutSphericalForces, LineError> {
-    let output = answer_with::<Idm>(engine, line)?;
+    let output = answer_with::<Idm>(engine, geometry, line)?;
     Ok(WithoutSphericalForces {
         forces: output.forces,
         joint_positions: output.joint_positions,

@@ -20,18 +20,32 @@ use hexgen::symbolic::OpCounts;
 
 use crate::{MathName, PrecisionName};
 
+/// The functions a module holds only when asked: `--batch`,
+/// `--joint-idm`, `--run-time-parameters`.
+pub struct OptIns {
+    pub batch: bool,
+    pub joint_idm: bool,
+    pub parameters: bool,
+}
+
 pub fn run(
     path: &Path,
     output: Option<&Path>,
     math: MathName,
     precision: PrecisionName,
     outputs: &[String],
-    batch: bool,
+    opt_ins: OptIns,
 ) -> ExitCode {
+    let OptIns {
+        batch,
+        joint_idm,
+        parameters,
+    } = opt_ins;
     let started = Instant::now();
     let outputs = match outputs
         .iter()
         .try_fold(Outputs::all(), |chosen, text| chosen.keep_text(text))
+        .and_then(|chosen| chosen.emitted(joint_idm).map(|()| chosen))
     {
         Ok(outputs) => outputs,
         Err(error) => {
@@ -46,6 +60,12 @@ pub fn run(
             return ExitCode::from(2);
         }
     };
+    if parameters {
+        if let Err(error) = hexgen::parameters::Base::of(&geometry, hexgen::parameters::SEED) {
+            eprintln!("error: --run-time-parameters: {error}");
+            return ExitCode::from(2);
+        }
+    }
     let options = Options {
         math: match math {
             MathName::Libm => Math::Libm,
@@ -59,6 +79,8 @@ pub fn run(
         source: Some(path.display().to_string()),
         outputs,
         batch,
+        joint_idm,
+        parameters,
         ..Options::default()
     };
     let (code, cost) = emit::render_with_cost(&geometry, &options);

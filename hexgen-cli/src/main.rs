@@ -46,7 +46,7 @@ enum Command {
         #[arg(long, value_enum, default_value_t = EngineName::Reference)]
         engine: EngineName,
         /// Base parameters (P.json of `hexgen parameters` or `hexgen
-        /// identify`) in place of the file's (idm and ddm, the reference).
+        /// identify`) in place of the file's (idm and ddm, either engine).
         #[arg(long)]
         parameters: Option<PathBuf>,
     },
@@ -107,6 +107,18 @@ enum Command {
         /// U-P-S leg's length), with --feedback encoders.
         #[arg(long, allow_negative_numbers = true)]
         encoder_resolution: Option<f64>,
+        /// The controller's model with these base parameters (the P.json of
+        /// `hexgen identify`) instead of its file's.
+        #[arg(long)]
+        parameters: Option<PathBuf>,
+        /// Also write the run as `hexgen identify`'s samples (JSON Lines: the
+        /// plant's motion and the commanded forces).
+        #[arg(long)]
+        samples: Option<PathBuf>,
+        /// Noise on the samples' forces: its standard deviation (N, or N·m
+        /// for a crank), uniform, seeded.
+        #[arg(long, allow_negative_numbers = true)]
+        force_noise: Option<f64>,
     },
     /// Write the generated Rust module of a geometry's models.
     Generate {
@@ -129,8 +141,18 @@ enum Command {
         /// per call, side by side in SIMD lanes).
         #[arg(long)]
         batch: bool,
+        /// Also emit the joint-space IDM (`joint_idm`: forces from the
+        /// actuators' rates and accelerations at the pose `fk` found).
+        #[arg(long)]
+        joint_idm: bool,
+        /// Also emit the IDM's forces with base parameters given at run
+        /// time (`idm_with_parameters`, `Parameters`, the file's values as
+        /// `PARAMETERS`), in `hexgen parameters`' order.
+        #[arg(long)]
+        run_time_parameters: bool,
     },
-    /// Count the operations of both models: emitted, and the generic reference's.
+    /// Count the operations of the IDM and DDM (emitted, and the generic
+    /// reference's) and of the forward kinematics' calls.
     Ops {
         /// The geometry file (TOML).
         geometry: PathBuf,
@@ -143,11 +165,11 @@ enum Command {
 /// `hexgen::emit::Precision` on the command line.
 #[derive(Clone, Copy, ValueEnum)]
 pub enum PrecisionName {
-    /// `idm`, `ddm` over f64.
+    /// Every function over f64 (`idm`, `ddm`, `fk`, …).
     F64,
-    /// `idm_f32`, `ddm_f32` over f32.
+    /// Every function over f32 (`idm_f32`, `ddm_f32`, `fk_f32`, …).
     F32,
-    /// All four functions.
+    /// Both: each function and its `_f32` twin.
     Both,
 }
 
@@ -188,6 +210,14 @@ impl EngineName {
             EngineName::Symbolic => Box::new(Interpreted::new(geometry)),
         }
     }
+
+    /// The same engine, with its regressor (`--parameters`).
+    pub fn regressor(self, geometry: Geometry) -> Box<dyn hexgen::parameters::Regressor> {
+        match self {
+            EngineName::Reference => Box::new(Reference::new(geometry)),
+            EngineName::Symbolic => Box::new(Interpreted::new(geometry)),
+        }
+    }
 }
 
 fn main() -> ExitCode {
@@ -216,6 +246,9 @@ fn main() -> ExitCode {
             engine,
             feedback,
             encoder_resolution,
+            parameters,
+            samples,
+            force_noise,
         } => simulate::run(&simulate::Options {
             geometry,
             plant,
@@ -228,6 +261,9 @@ fn main() -> ExitCode {
             engine,
             feedback,
             encoder_resolution,
+            parameters,
+            samples,
+            force_noise,
         }),
         Command::Generate {
             geometry,
@@ -236,13 +272,19 @@ fn main() -> ExitCode {
             precision,
             outputs,
             batch,
+            joint_idm,
+            run_time_parameters,
         } => generate::run(
             &geometry,
             output.as_deref(),
             math,
             precision,
             &outputs,
-            batch,
+            generate::OptIns {
+                batch,
+                joint_idm,
+                parameters: run_time_parameters,
+            },
         ),
         Command::Ops { geometry, format } => ops::run(&geometry, format),
     }

@@ -8,17 +8,17 @@ use std::io::{self, BufRead};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use hexgen::Geometry;
+use hexgen::geometry::LegKind;
+use hexgen::limits::Coordinate;
 use hexgen::model::Idm;
 use hexgen::parameters::{self, Base, Measurement, ParametersFile};
+use hexgen::{Engine, Geometry};
 
+use crate::EngineName;
 use crate::eval::input;
 use crate::human::number;
 
-/// The seed of the workspace states that decide the base parameters: the
-/// same for every command, so that `identify` and `eval --parameters` find
-/// the same set as `parameters`.
-pub const SEED: u64 = 0x6261_7365;
+use hexgen::parameters::SEED;
 
 fn fail(code: u8, message: impl std::fmt::Display) -> ExitCode {
     eprintln!("error: {message}");
@@ -30,6 +30,28 @@ pub fn base_of(path: &Path) -> Result<(Geometry, Base), String> {
     let geometry = Geometry::from_path(path).map_err(|e| e.to_string())?;
     let base = Base::of(&geometry, SEED).map_err(|e| e.to_string())?;
     Ok((geometry, base))
+}
+
+/// The models of `geometry` with the base parameters of the file `file`
+/// (P.json), by `engine`'s regressor: `eval --parameters`, `simulate
+/// --parameters`. A file of another kinematics is refused, naming it.
+pub fn with_parameters(
+    geometry: &Geometry,
+    engine: EngineName,
+    file: &Path,
+) -> Result<Box<dyn Engine>, String> {
+    let text = std::fs::read_to_string(file).map_err(|e| format!("{}: {e}", file.display()))?;
+    let parameters: ParametersFile =
+        serde_json::from_str(&text).map_err(|e| format!("{}: {e}", file.display()))?;
+    let base = Base::of(geometry, SEED).map_err(|e| e.to_string())?;
+    let values = parameters
+        .values_for(geometry, &base)
+        .map_err(|e| format!("{}: {e}", file.display()))?;
+    Ok(Box::new(parameters::WithParameters::on(
+        engine.regressor(geometry.clone()),
+        base,
+        &values,
+    )))
 }
 
 /// Writes `file` as pretty JSON, creating its folder.
@@ -92,6 +114,43 @@ pub fn run_parameters(path: &Path, output: Option<&Path>) -> ExitCode {
     })
 }
 
+/// The unit of the actuators' forces (`legs.md`): N for prismatic ones,
+/// N·m for a RUS leg's motor, both named for a file that mixes them.
+fn force_unit(geometry: &Geometry) -> &'static str {
+    let revolute = |leg: &hexgen::geometry::Leg| matches!(leg.kind, LegKind::Rus(_));
+    if geometry.legs.iter().all(revolute) {
+        "N·m"
+    } else if geometry.legs.iter().any(revolute) {
+        "(N or N·m)"
+    } else {
+        "N"
+    }
+}
+
+/// The residual's RMS in the actuators' unit: `0.498 N`, or for a robot
+/// with legs of both `0.48 N (prismatic), 0.21 N·m (cranks)` (N and N·m
+/// are not averaged together).
+fn residual_rms(geometry: &Geometry, measured: &[[f64; 6]], predicted: &[[f64; 6]]) -> String {
+    let rms = |coordinate: Coordinate| {
+        let legs: Vec<usize> = (0..6)
+            .filter(|&i| Coordinate::of(&geometry.legs[i].kind) == coordinate)
+            .collect();
+        let squares: f64 = measured
+            .iter()
+            .zip(predicted)
+            .flat_map(|(m, p)| legs.iter().map(move |&i| (m[i] - p[i]).powi(2)))
+            .sum();
+        let count = legs.len() * measured.len();
+        (count > 0).then(|| (squares / count as f64).sqrt())
+    };
+    match (rms(Coordinate::Length), rms(Coordinate::Angle)) {
+        (Some(n), Some(nm)) => format!("{} N (prismatic), {} N·m (cranks)", number(n), number(nm)),
+        (Some(n), None) => format!("{} N", number(n)),
+        (None, Some(nm)) => format!("{} N·m", number(nm)),
+        (None, None) => unreachable!("six legs"),
+    }
+}
+
 /// One line of `identify`'s input: the `idm` keys and `"forces"`.
 fn measurement(line: &str) -> Result<Measurement, String> {
     let input = input::parse::<Idm>(line).map_err(|e| e.to_string())?;
@@ -151,20 +210,25 @@ pub fn run_identify(path: &Path, output: &Path) -> ExitCode {
     }
     let plot = plot_path(output);
     let measured: Vec<[f64; 6]> = samples.iter().map(|s| s.forces).collect();
-    if let Err(e) = crate::plot::measured_against_predicted(&measured, &estimate.predicted, &plot) {
+    if let Err(e) = crate::plot::measured_against_predicted(
+        &measured,
+        &estimate.predicted,
+        force_unit(&geometry),
+        &plot,
+    ) {
         return fail(1, format!("{}: {e}", plot.display()));
     }
     crate::stdout::report(|out| {
         writeln!(
             out,
             "identified {} base parameters of `{}` from {} samples ({} equations): condition number \
-             {}, residual RMS {} N",
+             {}, residual RMS {}",
             base.len(),
             geometry.name,
             samples.len(),
             6 * samples.len(),
             number(estimate.condition_number),
-            number(estimate.residual_rms)
+            residual_rms(&geometry, &measured, &estimate.predicted)
         )?;
         writeln!(
             out,
@@ -218,4 +282,26 @@ fn six(x: f64) -> String {
         return text;
     }
     format!("{x:.5e}")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// N and N·m are never averaged together: a robot of both kinds of
+    /// actuator gets one RMS per unit, each over its own legs.
+    #[test]
+    fn the_residual_rms_is_one_per_unit() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../geometries/rotary.toml");
+        let mut geometry = Geometry::from_path(path).expect("the rotary");
+        let measured = vec![[1.0; 6], [1.0; 6]];
+        // Residuals 4 on the first leg, 3 on the others: √(61/6) over all.
+        let predicted = vec![[-3.0, -2.0, -2.0, -2.0, -2.0, -2.0]; 2];
+        assert_eq!(residual_rms(&geometry, &measured, &predicted), "3.19 N·m");
+        geometry.legs[0].kind = LegKind::Ups;
+        assert_eq!(
+            residual_rms(&geometry, &measured, &predicted),
+            "4 N (prismatic), 3 N·m (cranks)"
+        );
+    }
 }

@@ -1,4 +1,4 @@
-//! The run as SVG plots (plotters): forces, tracking error, leg lengths, and on encoders the forward kinematics.
+//! The run as SVG plots (plotters): forces, tracking error, the actuators' positions, and on encoders the forward kinematics.
 //!
 //! Each series is drawn from at most [`MAX_POINTS`] samples (every k-th one
 //! and the last), which keeps a 1 kHz run's files small; the curves are
@@ -11,10 +11,10 @@ use std::path::Path;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use hexgen::simulate::{Run, Sample};
+use hexgen::limits::Coordinate;
 
-/// The files [`write_plots`] writes, in its order.
-pub const PLOTS: [&str; 3] = ["forces.svg", "tracking_error.svg", "leg_lengths.svg"];
+use crate::human::number;
+use hexgen::simulate::{Actuator, Run, Sample, Summary};
 
 /// The file [`write_plots`] adds for a run on encoders.
 pub const FK_PLOT: &str = "fk.svg";
@@ -34,17 +34,23 @@ const COLOURS: [RGBColor; 6] = [
     RGBColor(140, 86, 75),
 ];
 
-/// Writes the three plots of [`PLOTS`] into `dir` (which must exist), and
+/// Writes into `dir` (which must exist) `forces.svg`, `tracking_error.svg`,
+/// the actuators' positions against their strokes, a file per leg kind
+/// (`leg_lengths.svg`, `crank_angles.svg`, `slider_positions.svg`), and
 /// [`FK_PLOT`] for a run on encoders; gives the files' names.
-pub fn write_plots(run: &Run, dir: &Path) -> io::Result<Vec<&'static str>> {
+pub fn write_plots(run: &Run, dir: &Path) -> io::Result<Vec<String>> {
     let fail = |e: &dyn std::fmt::Display| io::Error::other(e.to_string());
-    forces(run, &dir.join(PLOTS[0])).map_err(|e| fail(&e))?;
-    tracking_error(run, &dir.join(PLOTS[1])).map_err(|e| fail(&e))?;
-    leg_lengths(run, &dir.join(PLOTS[2])).map_err(|e| fail(&e))?;
-    let mut written = PLOTS.to_vec();
+    let mut written = vec!["forces.svg".to_string(), "tracking_error.svg".to_string()];
+    forces(run, &dir.join(&written[0])).map_err(|e| fail(&e))?;
+    tracking_error(run, &dir.join(&written[1])).map_err(|e| fail(&e))?;
+    for group in Summary::of(run).actuators {
+        let file = format!("{}.svg", group.actuator.positions_name().replace(' ', "_"));
+        positions(run, &group.actuator, &group.legs, &dir.join(&file)).map_err(|e| fail(&e))?;
+        written.push(file);
+    }
     if run.samples.iter().any(|s| s.fk.is_some()) {
         fk(run, &dir.join(FK_PLOT)).map_err(|e| fail(&e))?;
-        written.push(FK_PLOT);
+        written.push(FK_PLOT.to_string());
     }
     Ok(written)
 }
@@ -187,14 +193,15 @@ fn forces(run: &Run, path: &Path) -> Result {
     let root = SVGBackend::new(path, SIZE).into_drawing_area();
     root.fill(&WHITE)?;
     let curves = per_leg(run, |s| s.forces);
-    chart(
-        &root,
-        &times(run),
-        "Actuator forces",
-        "force (N)",
-        &curves,
-        &[],
-    )?;
+    let (prismatic, revolute) = [Coordinate::Length, Coordinate::Angle]
+        .map(|c| run.actuators.iter().any(|a| a.coordinate == c))
+        .into();
+    let (title, label) = match (prismatic, revolute) {
+        (true, false) => ("Actuator forces", "force (N)"),
+        (false, true) => ("Actuator torques", "torque (N·m)"),
+        _ => ("Actuator forces and torques", "force (N), torque (N·m)"),
+    };
+    chart(&root, &times(run), title, label, &curves, &[])?;
     root.present()?;
     Ok(())
 }
@@ -238,25 +245,44 @@ fn tracking_error(run: &Run, path: &Path) -> Result {
     Ok(())
 }
 
-fn leg_lengths(run: &Run, path: &Path) -> Result {
+/// The positions of the legs `legs` (of one kind, `actuator`'s) against
+/// their strokes: metres, or a crank's degrees as in the file.
+fn positions(run: &Run, actuator: &Actuator, legs: &[usize], path: &Path) -> Result {
     let root = SVGBackend::new(path, SIZE).into_drawing_area();
     root.fill(&WHITE)?;
-    let curves = per_leg(run, |s| s.leg_lengths);
+    let (scale, unit) = match actuator.coordinate {
+        Coordinate::Length => (1.0, " m"),
+        Coordinate::Angle => (1f64.to_degrees(), "°"),
+    };
+    let curves: Vec<Curve> = per_leg(run, |s| s.actuators.map(|q| scale * q))
+        .into_iter()
+        .enumerate()
+        .filter(|(leg, _)| legs.contains(leg))
+        .map(|(_, curve)| curve)
+        .collect();
     // One dashed line per distinct stroke end (one pair when the legs agree).
+    let limits = actuator.limits_name();
     let mut ends: Vec<(String, f64)> = Vec::new();
-    for (which, k) in [("stroke min", 0), ("stroke max", 1)] {
-        let mut values: Vec<f64> = run.strokes.iter().map(|s| s[k]).collect();
+    for (which, k) in [("min", 0), ("max", 1)] {
+        let mut values: Vec<f64> = legs
+            .iter()
+            .map(|&leg| scale * run.actuators[leg].stroke[k])
+            .collect();
         values.sort_by(f64::total_cmp);
         values.dedup();
         for v in values {
-            ends.push((format!("{which} {v} m"), v));
+            ends.push((format!("{limits} {which} {}{unit}", number(v)), v));
         }
     }
+    let name = actuator.positions_name();
+    let mut title = format!("{name} against their {limits}s");
+    title[..1].make_ascii_uppercase();
+    let singular = name.trim_end_matches('s');
     chart(
         &root,
         &times(run),
-        "Leg lengths against their strokes",
-        "leg length (m)",
+        &title,
+        &format!("{singular} ({})", unit.trim_start()),
         &curves,
         &ends,
     )?;
@@ -323,16 +349,23 @@ fn fk(run: &Run, path: &Path) -> Result {
 }
 
 /// `hexgen identify`'s plot: each force the estimate predicts against the
-/// one measured, a colour per leg, and the line where they are equal.
+/// one measured, a colour per leg, and the line where they are equal;
+/// `unit` is the actuators' (`N`, `N·m` for cranks, `(N or N·m)`).
 pub fn measured_against_predicted(
     measured: &[[f64; 6]],
     predicted: &[[f64; 6]],
+    unit: &str,
     path: &Path,
 ) -> io::Result<()> {
-    scatter(measured, predicted, path).map_err(|e| io::Error::other(e.to_string()))
+    scatter(measured, predicted, unit, path).map_err(|e| io::Error::other(e.to_string()))
 }
 
-fn scatter(measured: &[[f64; 6]], predicted: &[[f64; 6]], path: &Path) -> Result {
+fn scatter(measured: &[[f64; 6]], predicted: &[[f64; 6]], unit: &str, path: &Path) -> Result {
+    let what = match unit {
+        "N" => "force",
+        "N·m" => "torque",
+        _ => "force or torque",
+    };
     let root = SVGBackend::new(path, (SIZE.0, SIZE.0)).into_drawing_area();
     root.fill(&WHITE)?;
     let all = measured
@@ -346,7 +379,7 @@ fn scatter(measured: &[[f64; 6]], predicted: &[[f64; 6]], path: &Path) -> Result
     let format = label_format(&range);
     let mut chart = ChartBuilder::on(&root)
         .caption(
-            "Identified model: predicted against measured forces",
+            format!("Identified model: predicted against measured {what}s"),
             ("sans-serif", 22),
         )
         .margin(14)
@@ -355,8 +388,14 @@ fn scatter(measured: &[[f64; 6]], predicted: &[[f64; 6]], path: &Path) -> Result
         .build_cartesian_2d(range.clone(), range.clone())?;
     chart
         .configure_mesh()
-        .x_desc("measured force (N)")
-        .y_desc("predicted force (N)")
+        .x_desc(format!(
+            "measured {what} ({})",
+            unit.trim_matches(['(', ')'])
+        ))
+        .y_desc(format!(
+            "predicted {what} ({})",
+            unit.trim_matches(['(', ')'])
+        ))
         .x_label_formatter(&format)
         .y_label_formatter(&format)
         .label_style(("sans-serif", 14))

@@ -26,10 +26,11 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::ValueEnum;
+use hexgen::limits::Coordinate;
 use hexgen::reference::{self, Reference};
 use hexgen::simulate::{
-    self, Config, Control, Feedback, Gains, Manoeuvre, Motion, Robot, Run, SimulationError,
-    Summary, Waypoints,
+    self, ActuatorSummary, Config, Control, Feedback, Gains, Manoeuvre, Motion, Robot, Run,
+    SimulationError, Summary, Waypoints,
 };
 use hexgen::state::{DdmInput, DdmOutput, FkInput, FkOutput, IdmInput, IdmOutput, Pose};
 use hexgen::{Engine, Geometry, ModelError};
@@ -37,6 +38,28 @@ use hexgen::{Engine, Geometry, ModelError};
 use crate::EngineName;
 use crate::human::{number, quantity};
 use crate::plot;
+
+mod samples;
+
+/// `--force-noise`, which goes with `--samples`: a standard deviation ≥ 0.
+fn samples_noise(options: &Options) -> Result<f64, String> {
+    match (&options.samples, options.force_noise) {
+        (None, None) => Ok(0.0),
+        (None, Some(_)) => {
+            Err("--force-noise is the noise on the samples' forces: it goes with --samples".into())
+        }
+        (Some(_), noise) => {
+            let noise = noise.unwrap_or(0.0);
+            if noise.is_finite() && noise >= 0.0 {
+                Ok(noise)
+            } else {
+                Err(format!(
+                    "--force-noise must be a standard deviation ≥ 0 (N, or N·m for a crank), not {noise}"
+                ))
+            }
+        }
+    }
+}
 
 /// `Gains::DEFAULT`'s natural frequency in Hz.
 pub const DEFAULT_FREQUENCY_HZ: f64 = 4.0;
@@ -56,6 +79,14 @@ pub struct Options {
     pub feedback: FeedbackName,
     /// With `--feedback encoders`.
     pub encoder_resolution: Option<f64>,
+    /// The controller's model with these identified base parameters
+    /// (P.json of `hexgen identify`; reference engine).
+    pub parameters: Option<PathBuf>,
+    /// Where to write the run as `hexgen identify`'s samples.
+    pub samples: Option<PathBuf>,
+    /// The standard deviation of the noise on the samples' forces (N, or
+    /// N·m for a crank), with `samples`.
+    pub force_noise: Option<f64>,
 }
 
 /// [`Feedback`] on the command line.
@@ -77,7 +108,7 @@ fn feedback(options: &Options) -> Result<Feedback, String> {
         ),
         (FeedbackName::Encoders, None) => Err(
             "--feedback encoders needs --encoder-resolution, the encoders' step (m for a \
-             U-P-S leg's length)"
+             leg's length or a slider's position, rad for a crank's angle)"
                 .to_string(),
         ),
         (FeedbackName::Encoders, Some(resolution)) => {
@@ -85,7 +116,8 @@ fn feedback(options: &Options) -> Result<Feedback, String> {
                 Ok(Feedback::Encoders { resolution })
             } else {
                 Err(format!(
-                    "--encoder-resolution must be a positive length, not {resolution}"
+                    "--encoder-resolution must be a positive number (m, or rad for a crank), \
+                     not {resolution}"
                 ))
             }
         }
@@ -210,7 +242,14 @@ fn simulate(options: &Options) -> Result<(), (u8, String)> {
             &built_in
         }
     };
-    let controller_engine = WithFk::new(options.engine.build(model.clone()), &model);
+    let noise = samples_noise(options).map_err(|e| (2, e))?;
+    let models = match &options.parameters {
+        Some(file) => {
+            crate::parameters::with_parameters(&model, options.engine, file).map_err(|e| (2, e))?
+        }
+        None => options.engine.build(model.clone()),
+    };
+    let controller_engine = WithFk::new(models, &model);
     let plant_engine = options.engine.build(plant.clone());
     // The output directory and file first: a run can take a while.
     let out = &options.out;
@@ -238,6 +277,10 @@ fn simulate(options: &Options) -> Result<(), (u8, String)> {
 
     simulate::write_csv(&run, BufWriter::new(file)).map_err(|e| failed(&csv, e))?;
     let mut files = vec![csv.display().to_string()];
+    if let Some(path) = &options.samples {
+        samples::write(&run, plant_engine.as_ref(), noise, path).map_err(|e| failed(path, e))?;
+        files.push(path.display().to_string());
+    }
     if !run.samples.is_empty() {
         let written = plot::write_plots(&run, out).map_err(|e| failed(out, e))?;
         files.extend(written.iter().map(|f| out.join(f).display().to_string()));
@@ -253,7 +296,7 @@ fn simulate(options: &Options) -> Result<(), (u8, String)> {
                 out,
                 "feedback: encoders of {} resolution, rates by difference, pose and twist by {} \
                  forward kinematics from the previous sample's",
-                quantity(resolution, "m"),
+                quantity(resolution, simulate::reading_unit(&run.actuators)),
                 controller_engine.fk_name(options.engine)
             )?;
         }
@@ -287,6 +330,27 @@ fn simulate(options: &Options) -> Result<(), (u8, String)> {
             ))
         }
     }
+}
+
+/// `leg lengths: 557 mm (leg 5) to 638 mm (leg 6); nearest stroke ends: …`,
+/// a crank's angles in degrees as in the file.
+fn travel(group: &ActuatorSummary) -> String {
+    let a = &group.actuator;
+    let value = |x: f64| match a.coordinate {
+        Coordinate::Length => quantity(x, "m"),
+        Coordinate::Angle => format!("{}°", number(x.to_degrees())),
+    };
+    format!(
+        "{}: {} (leg {}) to {} (leg {}); nearest {} ends: {} above min, {} below max",
+        a.positions_name(),
+        value(group.min.0),
+        group.min.1 + 1,
+        value(group.max.0),
+        group.max.1 + 1,
+        a.limits_name(),
+        value(group.stroke_margins[0]),
+        value(group.stroke_margins[1])
+    )
 }
 
 /// What a person reads of a run: its settings and [`Summary`]'s extremes,
@@ -339,13 +403,24 @@ impl fmt::Display for Report<'_> {
             angle(m[4]),
             angle(m[5])
         )?;
-        writeln!(
-            f,
-            "max |force|: {} (leg {}, t = {})",
-            quantity(s.max_force.0, "N"),
-            s.max_force.1 + 1,
-            time(s.max_force.2)
-        )?;
+        let several = s.actuators.len() > 1;
+        for group in &s.actuators {
+            let a = &group.actuator;
+            // A robot of one kind reads as before; several kinds say whose.
+            let whose = if several {
+                format!(" ({} legs)", a.kind.name())
+            } else {
+                String::new()
+            };
+            writeln!(
+                f,
+                "max |{}|{whose}: {} (leg {}, t = {})",
+                a.force_name(),
+                quantity(group.max_force.0, a.coordinate.force_unit()),
+                group.max_force.1 + 1,
+                time(group.max_force.2)
+            )?;
+        }
         if let Some(fk) = &s.fk {
             let (fewest, most, mean) = fk.iterations;
             writeln!(
@@ -353,21 +428,13 @@ impl fmt::Display for Report<'_> {
                 "forward kinematics: {fewest} to {most} iterations (mean {}), max residual {}, \
                  {} faults; max error of the pose it gave: {}, {}",
                 number(mean),
-                length(fk.max_residual),
+                quantity(fk.max_residual, simulate::reading_unit(&run.actuators)),
                 fk.faults,
                 length(fk.max_estimate_error[0]),
                 angle(fk.max_estimate_error[1])
             )?;
         }
-        write!(
-            f,
-            "leg lengths: {} (leg {}) to {} (leg {}); nearest stroke ends: {} above min, {} below max",
-            length(s.min_length.0),
-            s.min_length.1 + 1,
-            length(s.max_length.0),
-            s.max_length.1 + 1,
-            length(s.stroke_margins[0]),
-            length(s.stroke_margins[1])
-        )
+        let lines: Vec<String> = s.actuators.iter().map(travel).collect();
+        write!(f, "{}", lines.join("\n"))
     }
 }

@@ -142,10 +142,107 @@ fn a_box_past_the_strokes_is_refused() {
     assert_eq!(lines.len(), 6, "{stderr}");
     for (leg, line) in lines.iter().enumerate() {
         assert!(
-            line.trim_start()
-                .starts_with(&format!("leg {} stroke [500 mm, 900 mm]: length ", leg + 1)),
+            line.trim_start().starts_with(&format!(
+                "leg {} stroke [500 mm, 900 mm]: leg length ",
+                leg + 1
+            )),
             "{line}"
         );
         assert!(line.contains("past its max, at home + (x "), "{line}");
     }
+}
+
+/// A rotary and a hexaglide hexapod are shown in their own terms: the
+/// crank's or slider's keys and body, the actuator in its units (a crank's
+/// range in degrees, torques in N·m), and the margin of each leg's own
+/// singularity (the crank's or the rail's transmission) after its U joint.
+#[test]
+fn the_leg_kinds_are_shown_in_their_terms() {
+    for (name, shown, actuated, transmission) in [
+        (
+            "rotary",
+            [
+                "leg 1 (RUS)",
+                "(motor axis, F0)",
+                "lengths   crank 0.2 m, rod 0.55 m; branch ",
+                "(crank frame, origin A)",
+                "range [-75, 75] deg, inertia 0.04 kg·m²",
+            ],
+            "range [-75°, 75°]: crank angle ",
+            "crank: |n·(s × e_c)| down to ",
+        ),
+        (
+            "hexaglide",
+            [
+                "leg 1 (PUS)",
+                "rail      [0, -1, 0] (F0)",
+                "lengths   rod 0.65 m; branch ",
+                "(F0's axes, origin C)",
+                "stroke [0.02, 0.62] m, inertia 4 kg",
+            ],
+            "stroke [20 mm, 620 mm]: slider position ",
+            "rail: |n·s| down to ",
+        ),
+    ] {
+        let (code, text, stderr) = check(&geometry(name));
+        assert_eq!(code, 0, "{name}: {stderr}");
+        for text_shown in shown {
+            assert!(
+                text.contains(text_shown),
+                "{name}: no {text_shown:?} in\n{text}"
+            );
+        }
+        assert!(!text.contains("cylinder"), "{name}:\n{text}");
+        let home = text
+            .split("home pose at rest (reference IDM):\n")
+            .nth(1)
+            .expect("the home table");
+        let unit = if name == "rotary" { " N·m" } else { " N" };
+        for row in home.lines().skip(1).take(6) {
+            assert!(row.ends_with(unit), "{name}: {row}");
+        }
+        let scan = text
+            .split_once("worst of each limit:\n")
+            .expect("the scan")
+            .1;
+        let lines: Vec<&str> = scan.lines().collect();
+        // Reach, stroke (range), U joint, transmission per leg, then the
+        // platform and the mass matrix.
+        assert_eq!(lines.len(), 26, "{name}: {scan}");
+        for leg in 1..=6 {
+            let reach = format!("leg {leg} reach: the closure's radicand over ℓ² down to ");
+            assert!(lines[leg - 1].contains(&reach), "{}", lines[leg - 1]);
+            let stroke = format!("leg {leg} {actuated}");
+            assert!(lines[5 + leg].contains(&stroke), "{}", lines[5 + leg]);
+            let own = format!("leg {leg} {transmission}");
+            assert!(lines[17 + leg].contains(&own), "{}", lines[17 + leg]);
+        }
+    }
+}
+
+/// A box so wide that a crank's rod cannot reach: the reach is the limit
+/// left, and the leg's other measures are said to be undefined there
+/// rather than shown as NaN.
+#[test]
+fn a_box_past_a_rod_s_reach_is_refused_as_out_of_reach() {
+    let dir = std::env::temp_dir().join(format!("hexgen-check-reach-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let file = dir.join("wide-rotary.toml");
+    let rotary = std::fs::read_to_string(geometry("rotary")).expect("rotary");
+    let box_line = rotary
+        .lines()
+        .find(|l| l.starts_with("translation = "))
+        .expect("the box");
+    let wide = rotary.replace(box_line, "translation = [0.6, 0.6, 0.6]");
+    std::fs::write(&file, wide).expect("written");
+    let (code, stdout, stderr) = check(&file);
+    std::fs::remove_dir_all(&dir).expect("clean up");
+    assert_eq!(code, 3, "{stderr}");
+    assert!(!stdout.contains("NaN"), "{stdout}");
+    assert!(stdout.contains("LEAVES leg 1 reach: "), "{stdout}");
+    assert!(
+        stdout.contains("undefined (the rod cannot reach its S joint)"),
+        "{stdout}"
+    );
+    assert!(stderr.contains("leg 1 reach: "), "{stderr}");
 }

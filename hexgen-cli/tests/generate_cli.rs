@@ -211,3 +211,43 @@ fn outputs_on_demand_are_emit_s_and_a_bad_name_exits_2() {
         assert!(stderr.contains(says), "{bad}: {stderr}");
     }
 }
+
+/// `--joint-idm` is `Options::joint_idm`: emit's module with the
+/// joint-space IDM, only its forces with `--outputs joint_idm=forces`.
+#[test]
+fn joint_idm_is_opt_in() {
+    let path = geometry("sample");
+    let shown = path.display().to_string();
+    let geometry = Geometry::from_path(&path).expect("valid");
+    let (code, printed, stderr) = generate(&[&shown, "--joint-idm"]);
+    assert_eq!(code, 0, "{stderr}");
+    let options = Options {
+        source: Some(shown.clone()),
+        joint_idm: true,
+        ..Options::default()
+    };
+    assert!(
+        printed == emit::render(&geometry, &options),
+        "not emit::render's"
+    );
+    assert!(printed.contains("pub fn joint_idm("), "the joint-space IDM");
+    let (_, plain, _) = generate(&[&shown]);
+    assert!(!plain.contains("fn joint_idm"), "opt-in");
+    let (code, forces_only, stderr) =
+        generate(&[&shown, "--joint-idm", "--outputs", "joint_idm=forces"]);
+    assert_eq!(code, 0, "{stderr}");
+    let output = forces_only
+        .split("pub struct JointIdmOutput")
+        .nth(1)
+        .and_then(|rest| rest.split("pub struct").next())
+        .expect("the joint IDM's output struct");
+    assert!(
+        output.contains("pub forces") && !output.contains("pub velocity"),
+        "{output}"
+    );
+    // Its outputs without it would choose nothing: refused, not ignored.
+    let (code, printed, stderr) = generate(&[&shown, "--outputs", "joint_idm=forces"]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(printed.is_empty());
+    assert!(stderr.contains("model `joint_idm` is opt-in"), "{stderr}");
+}

@@ -61,8 +61,13 @@ fn hexgen(args: &[&str], stdin: &str) -> (i32, String, String) {
 /// (same kinematics) needs for them, as identify's input lines.
 fn samples(robot: &str, seed: u64, count: usize) -> String {
     let truth = hexgen::Geometry::from_path(geometry(robot)).expect("reads");
+    samples_of(&truth, seed, count)
+}
+
+/// [`samples`] of the robot `truth`.
+fn samples_of(truth: &hexgen::Geometry, seed: u64, count: usize) -> String {
     let reference = Reference::new(truth.clone());
-    let mut sampler = WorkspaceSampler::new(&truth, seed);
+    let mut sampler = WorkspaceSampler::new(truth, seed);
     let mut text = String::new();
     for _ in 0..count {
         let input = sampler.idm_input();
@@ -146,32 +151,129 @@ fn identify_then_eval_predicts_the_measured_robot() {
         );
     }
 
+    // Both engines: the reference's regressor and the symbolic graph's.
     let states = samples("sample-payload", 2, 20);
-    let (code, stdout, stderr) = hexgen(
-        &[
+    for engine in ["reference", "symbolic"] {
+        let path = out.to_str().expect("UTF-8");
+        let args = [
             "eval",
             "idm",
             &sample,
             "--parameters",
-            out.to_str().expect("UTF-8"),
-        ],
-        &states,
-    );
-    assert_eq!(code, 0, "{stderr}");
-    for (answer, line) in stdout.lines().zip(states.lines()) {
-        let answer: Value = serde_json::from_str(answer).expect("JSON");
-        let line: Value = serde_json::from_str(line).expect("JSON");
-        assert!(answer.get("f").is_none() && answer.get("spherical_forces").is_none());
-        for i in 0..6 {
-            let (ours, theirs) = (answer["forces"][i].as_f64(), line["forces"][i].as_f64());
-            let (ours, theirs) = (ours.expect("a force"), theirs.expect("a force"));
-            assert!(
-                (ours - theirs).abs() <= 1e-8 * theirs.abs().max(1.0),
-                "{ours} against {theirs}"
-            );
+            path,
+            "--engine",
+            engine,
+        ];
+        let (code, stdout, stderr) = hexgen(&args, &states);
+        assert_eq!(code, 0, "{engine}: {stderr}");
+        assert_eq!(stdout.lines().count(), 20, "{engine}");
+        for (answer, line) in stdout.lines().zip(states.lines()) {
+            let answer: Value = serde_json::from_str(answer).expect("JSON");
+            let line: Value = serde_json::from_str(line).expect("JSON");
+            assert!(answer.get("f").is_none() && answer.get("spherical_forces").is_none());
+            let force = |v: &Value, i: usize| v["forces"][i].as_f64().expect("a force");
+            let size = (0..6).map(|i| force(&line, i).abs()).fold(0.0, f64::max);
+            for i in 0..6 {
+                let (ours, theirs) = (force(&answer, i), force(&line, i));
+                assert!(
+                    (ours - theirs).abs() <= 1e-8 * size,
+                    "{engine}: {ours} against {theirs}"
+                );
+            }
         }
     }
     std::fs::remove_dir_all(&dir).expect("clean up");
+}
+
+/// The rotary and the hexaglide: `parameters` names their cranks and
+/// sliders; a robot of the same kinematics with a 25 % heavier, higher
+/// platform is identified exactly on the example's file (a robot can have
+/// its estimate), its residual in the actuators' unit, and `eval idm
+/// --parameters` predicts its forces.
+#[test]
+fn the_leg_kinds_have_their_parameters_identified() {
+    for (name, count, body, unit) in [
+        ("rotary", 100, "crank", "N·m"),
+        ("hexaglide", 88, "slider", "N"),
+    ] {
+        let dir = scratch(name);
+        let out = dir.join("P.json");
+        let out_text = out.to_str().expect("UTF-8");
+        let path = geometry(name).display().to_string();
+        let (code, stdout, stderr) = hexgen(&["parameters", &path, "-o", out_text], "");
+        assert_eq!(code, 0, "{stderr}");
+        let head = format!("{name}: {count} base parameters of 160 standard");
+        assert!(stdout.starts_with(&head), "{stdout}");
+        let none = format!("no effect on the forces: leg1.{body}.XX");
+        assert!(stdout.contains(&none), "{stdout}");
+        let file: ParametersFile =
+            serde_json::from_str(&std::fs::read_to_string(&out).expect("written")).expect("P.json");
+        let g = hexgen::Geometry::from_path(geometry(name)).expect("reads");
+        assert_eq!(file.kinematics, hexgen::parameters::fingerprint(&g));
+        assert_eq!(file.parameters.len(), count);
+
+        let mut truth = g.clone();
+        truth.platform.mass *= 1.25;
+        truth.platform.com[2] *= 1.3;
+        truth.platform.inertia[0][0] *= 1.1;
+        let (code, stdout, stderr) = hexgen(
+            &["identify", &path, "-o", out_text],
+            &samples_of(&truth, 1, 150),
+        );
+        assert_eq!(code, 0, "{stderr}");
+        // The first line ends with the residual in the actuators' unit.
+        let unit = format!(" {unit}");
+        let first = stdout.lines().next().unwrap_or("");
+        assert!(first.ends_with(&unit), "{stdout}");
+        assert!(
+            stdout
+                .lines()
+                .next()
+                .is_some_and(|l| l.ends_with(unit.trim_end())),
+            "{stdout}"
+        );
+        assert!(stdout.contains("\nphysically consistent: "), "{stdout}");
+        // The plot says torques of a crank, forces of a slider, in their unit.
+        let plot = std::fs::read_to_string(dir.join("P.svg")).expect("the plot");
+        let axis = match name {
+            "rotary" => "measured torque (N·m)",
+            _ => "measured force (N)",
+        };
+        assert!(plot.contains(axis), "{name}: the plot lacks {axis:?}");
+        let file: ParametersFile =
+            serde_json::from_str(&std::fs::read_to_string(&out).expect("written")).expect("P.json");
+        let base = Base::of(&g, 0x6261_7365).expect("base");
+        let expected = base.values(&Standard::of(&truth));
+        let scale = expected.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        for (entry, expected) in file.parameters.iter().zip(&expected) {
+            assert!(
+                (entry.value - expected).abs() <= 1e-8 * scale,
+                "{name}: {}: {} against {expected}",
+                entry.name,
+                entry.value
+            );
+        }
+        let states = samples_of(&truth, 2, 20);
+        let (code, stdout, stderr) =
+            hexgen(&["eval", "idm", &path, "--parameters", out_text], &states);
+        assert_eq!(code, 0, "{stderr}");
+        assert_eq!(stdout.lines().count(), 20, "{stdout}");
+        for (answer, line) in stdout.lines().zip(states.lines()) {
+            let answer: Value = serde_json::from_str(answer).expect("JSON");
+            let line: Value = serde_json::from_str(line).expect("JSON");
+            let forces = |v: &Value| -> Vec<f64> {
+                (0..6)
+                    .map(|i| v["forces"][i].as_f64().expect("a force"))
+                    .collect()
+            };
+            let (ours, theirs) = (forces(&answer), forces(&line));
+            let size = theirs.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            for (a, b) in ours.iter().zip(&theirs) {
+                assert!((a - b).abs() <= 1e-8 * size, "{name}: {a} against {b}");
+            }
+        }
+        std::fs::remove_dir_all(&dir).expect("clean up");
+    }
 }
 
 /// Each refusal: exit 2, the reason on stderr, no file written.
@@ -244,7 +346,7 @@ fn identify_and_eval_refuse_by_name() {
     );
     assert_eq!(code, 2);
     assert!(
-        stderr.contains("runs on the reference engine so far"),
+        stderr.contains("these parameters are of the kinematics of `asymmetric`"),
         "{stderr}"
     );
     std::fs::remove_dir_all(&dir).expect("clean up");

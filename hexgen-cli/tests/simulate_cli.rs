@@ -4,6 +4,10 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+use hexgen::Engine;
+use hexgen::reference::Reference;
+use hexgen::state::IdmInput;
+
 const BIN: &str = env!("CARGO_BIN_EXE_hexgen");
 
 fn geometry(name: &str) -> String {
@@ -69,6 +73,77 @@ fn a_run_writes_the_csv_and_three_plots() {
     }
     let lengths = std::fs::read_to_string(dir.join("leg_lengths.svg")).expect("plot");
     assert!(lengths.contains("stroke min 0.5 m") && lengths.contains("stroke max 0.9 m"));
+    std::fs::remove_dir_all(&dir).expect("clean up");
+}
+
+/// A rotary hexapod's run speaks of torques and crank angles, never of
+/// lengths: its report, CSV header and plot (angles in degrees as in the
+/// file, against its `range_deg`), and on encoders its resolution in rad.
+#[test]
+fn a_rotary_run_names_torques_and_crank_angles() {
+    let dir = scratch("simulate-rotary");
+    let out = dir.display().to_string();
+    let rotary = geometry("rotary");
+    let args = [
+        rotary.as_str(),
+        "--out",
+        &out,
+        "--duration",
+        "0.5",
+        "--dt",
+        "0.005",
+        "--engine",
+        "reference",
+        "--feedback",
+        "encoders",
+        "--encoder-resolution",
+        "1e-5",
+    ];
+    let (code, stdout, stderr) = simulate(&args);
+    assert_eq!(code, 0, "{stderr}");
+    for text in [
+        "encoders of 10 µrad resolution",
+        "max |torque|: ",
+        " N·m (leg ",
+        "crank angles: ",
+        "nearest range ends: ",
+        "° below max",
+        "crank_angles.svg",
+    ] {
+        assert!(stdout.contains(text), "{text:?} not in {stdout}");
+    }
+    let report = stdout.lines().filter(|l| !l.starts_with("wrote "));
+    for line in report {
+        for text in ["force", "length", "stroke"] {
+            assert!(!line.contains(text), "{text:?} in {line}");
+        }
+    }
+    let csv = std::fs::read_to_string(dir.join("simulation.csv")).expect("the CSV");
+    let header = csv.lines().next().expect("a header");
+    assert!(header.contains(",torque_1_Nm,") && header.contains(",crank_6_rad,"));
+    assert!(!header.contains("length") && !header.contains("force"));
+    // The crank angles the CSV holds are in the file's range, in rad.
+    let crank = header
+        .split(',')
+        .position(|c| c == "crank_1_rad")
+        .expect("column");
+    let range = [-75f64.to_radians(), 75f64.to_radians()];
+    for row in rows(&dir) {
+        assert!(
+            range[0] < row[crank] && row[crank] < range[1],
+            "{}",
+            row[crank]
+        );
+    }
+    let plot = std::fs::read_to_string(dir.join("crank_angles.svg")).expect("plot");
+    for text in [
+        "Crank angles against their ranges",
+        "crank angle (°)",
+        "range min -75°",
+    ] {
+        assert!(plot.contains(text), "the plot lacks {text:?}");
+    }
+    assert!(!dir.join("leg_lengths.svg").exists());
     std::fs::remove_dir_all(&dir).expect("clean up");
 }
 
@@ -173,11 +248,11 @@ fn bad_settings_are_refused_by_name() {
                 "--encoder-resolution",
                 "-0.000001",
             ],
-            "--encoder-resolution must be a positive length, not -0.000001",
+            "--encoder-resolution must be a positive number (m, or rad for a crank), not -0.000001",
         ),
         (
             &["--feedback", "encoders", "--encoder-resolution", "0.5"],
-            "an encoder resolution of 0.5 does not resolve leg 1's stroke [0.5, 0.9]",
+            "an encoder resolution of 0.5 m does not resolve leg 1's stroke [0.5, 0.9] m",
         ),
         (
             &["--duration", "-1"],
@@ -397,5 +472,130 @@ fn a_run_on_encoders_plots_the_forward_kinematics() {
         assert!(svg.contains(text), "fk.svg lacks {text:?}");
     }
     assert!(stdout.contains(&dir.join("fk.svg").display().to_string()));
+    std::fs::remove_dir_all(&dir).expect("clean up");
+}
+
+/// The README's worked example, shorter: the controller's model lacks the
+/// plant's 5 kg payload; the run's samples (forces with 0.5 N of noise)
+/// identify the plant's base parameters, and the controller with them
+/// tracks the payload robot without the sag: its worst position error
+/// falls by more than ten times, on either engine's regressor. With no
+/// noise the samples are exact: the plant's IDM gives their forces back.
+#[test]
+fn a_run_s_samples_identify_the_payload_and_the_identified_model_tracks_it() {
+    let dir = scratch("simulate-identify");
+    let (model, plant) = (geometry("sample"), geometry("sample-payload"));
+    let path = |name: &str| dir.join(name).display().to_string();
+    let common = ["--engine", "reference", "--duration", "1", "--dt", "0.002"];
+    let run = |extra: &[&str]| {
+        let args: Vec<&str> = [model.as_str(), "--plant", plant.as_str()]
+            .into_iter()
+            .chain(common)
+            .chain(extra.iter().copied())
+            .collect();
+        let (code, stdout, stderr) = simulate(&args);
+        assert_eq!(code, 0, "{extra:?}: {stderr}");
+        stdout
+    };
+    let worst = |stdout: &str| {
+        let line = stdout
+            .lines()
+            .find(|l| l.starts_with("max tracking error: "))
+            .expect("the summary");
+        let text = line["max tracking error: ".len()..]
+            .split(" (t")
+            .next()
+            .expect("a length");
+        let (number, unit) = text.split_once(' ').expect("number and unit");
+        let scale = match unit {
+            "mm" => 1e-3,
+            "µm" => 1e-6,
+            "nm" => 1e-9,
+            other => panic!("unit {other}"),
+        };
+        number.parse::<f64>().expect("a number") * scale
+    };
+    let (before_out, samples) = (path("before"), path("samples.jsonl"));
+    let before = run(&[
+        "--out",
+        &before_out,
+        "--samples",
+        &samples,
+        "--force-noise",
+        "0.5",
+    ]);
+    assert!(before.contains(&samples), "{before}");
+    let identify = Command::new(BIN)
+        .args(["identify", &model, "-o", &path("P.json")])
+        .stdin(std::fs::File::open(&samples).expect("the samples"))
+        .output()
+        .expect("identify runs");
+    assert!(
+        identify.status.success(),
+        "{}",
+        String::from_utf8_lossy(&identify.stderr)
+    );
+    let after = run(&["--out", &path("after"), "--parameters", &path("P.json")]);
+    let (was, is) = (worst(&before), worst(&after));
+    assert!(was > 1e-3, "the payload sags the platform: {was} m");
+    assert!(is < was / 10.0, "identified: {is} m against {was} m");
+
+    // Noise-free samples are the plant's own motion and forces.
+    let exact = path("exact.jsonl");
+    run(&["--out", &path("exact"), "--samples", &exact]);
+    let reference = Reference::new(hexgen::Geometry::from_path(&plant).expect("the plant"));
+    let text = std::fs::read_to_string(&exact).expect("written");
+    assert_eq!(text.lines().count(), 501, "one line per sample");
+    for line in text.lines().step_by(50) {
+        let value: serde_json::Value = serde_json::from_str(line).expect("JSON");
+        let input: IdmInput = serde_json::from_value(value.clone()).expect("the idm keys");
+        let forces: [f64; 6] = serde_json::from_value(value["forces"].clone()).expect("forces");
+        let idm = reference.idm(&input).expect("a state of the run").forces;
+        for (f, g) in forces.iter().zip(idm) {
+            assert!(
+                (f - g).abs() <= 1e-9 * g.abs().max(1.0),
+                "{forces:?} vs {idm:?}"
+            );
+        }
+    }
+    for (bad, says) in [
+        (vec!["--force-noise", "0.5"], "it goes with --samples"),
+        (
+            vec!["--samples", "x.jsonl", "--force-noise", "-1"],
+            "standard deviation ≥ 0",
+        ),
+    ] {
+        let bad_out = path("bad");
+        let args: Vec<&str> = [model.as_str(), "--out", &bad_out]
+            .into_iter()
+            .chain(bad.iter().copied())
+            .collect();
+        let (code, _, stderr) = simulate(&args);
+        assert_eq!(code, 2, "{bad:?}");
+        assert!(stderr.contains(says), "{bad:?}: {stderr}");
+    }
+    // The symbolic engine's regressor with the same parameters tracks the
+    // same (the summary's three digits; the engines differ by rounding).
+    let (code, stdout, stderr) = simulate(&[
+        &model,
+        "--plant",
+        &plant,
+        "--engine",
+        "symbolic",
+        "--duration",
+        "1",
+        "--dt",
+        "0.002",
+        "--out",
+        &path("symbolic"),
+        "--parameters",
+        &path("P.json"),
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    let symbolic = worst(&stdout);
+    assert!(
+        (symbolic - is).abs() <= 1e-2 * is,
+        "{symbolic} m against {is} m"
+    );
     std::fs::remove_dir_all(&dir).expect("clean up");
 }

@@ -33,6 +33,8 @@ pub struct Builder {
     /// `(model, output keys)` as given, checked by [`Builder::generate`].
     outputs: Vec<(String, Vec<String>)>,
     batch: bool,
+    joint_idm: bool,
+    parameters: bool,
 }
 
 /// Why [`Builder::compile`] failed.
@@ -51,6 +53,12 @@ pub enum BuildError {
     NoOutDir,
     /// An output choice names what no model has (or names nothing).
     Outputs(OutputsError),
+    /// Run-time parameters were asked for a geometry whose base parameters
+    /// could not be found.
+    Parameters {
+        path: PathBuf,
+        error: crate::parameters::BaseError,
+    },
     /// Writing a module failed.
     Write {
         path: PathBuf,
@@ -77,6 +85,13 @@ impl fmt::Display for BuildError {
                 "OUT_DIR is not set: call `.out_dir(…)` outside a build script"
             ),
             BuildError::Outputs(error) => write!(f, "{error}"),
+            BuildError::Parameters { path, error } => {
+                write!(
+                    f,
+                    "{}: no base parameters for run-time parameters: {error}",
+                    shown(path)
+                )
+            }
             BuildError::Write { path, error } => {
                 write!(f, "cannot write {}: {error}", path.display())
             }
@@ -143,6 +158,22 @@ impl Builder {
         self
     }
 
+    /// Also emit the joint-space IDM (`joint_idm`: the twist, acceleration
+    /// and IDM from the actuators' rates and accelerations at the pose `fk`
+    /// found). Off by default.
+    pub fn joint_idm(mut self, joint_idm: bool) -> Self {
+        self.joint_idm = joint_idm;
+        self
+    }
+
+    /// Also emit the IDM's forces with base parameters given at run time
+    /// (`idm_with_parameters`, `Parameters`, `PARAMETERS`: the file's
+    /// values). Off by default.
+    pub fn parameters(mut self, parameters: bool) -> Self {
+        self.parameters = parameters;
+        self
+    }
+
     /// The directory to write to, instead of `$OUT_DIR`.
     pub fn out_dir(mut self, dir: impl AsRef<Path>) -> Self {
         self.out_dir = Some(dir.as_ref().to_path_buf());
@@ -159,10 +190,21 @@ impl Builder {
             let kept: Vec<&str> = kept.iter().map(String::as_str).collect();
             outputs = outputs.keep(model, &kept).map_err(BuildError::Outputs)?;
         }
+        outputs
+            .emitted(self.joint_idm)
+            .map_err(BuildError::Outputs)?;
         let mut modules: Vec<(String, &PathBuf, Geometry)> = Vec::new();
         for path in &self.geometries {
             println!("cargo:rerun-if-changed={}", path.display());
             let geometry = Geometry::from_path(path)?;
+            if self.parameters {
+                crate::parameters::Base::of(&geometry, crate::parameters::SEED).map_err(
+                    |error| BuildError::Parameters {
+                        path: path.clone(),
+                        error,
+                    },
+                )?;
+            }
             let module = emit::module_name(&geometry.name);
             if let Some((_, first, _)) = modules.iter().find(|(m, _, _)| *m == module) {
                 return Err(BuildError::SameModule {
@@ -184,6 +226,8 @@ impl Builder {
                     track: None,
                     outputs: outputs.clone(),
                     batch: self.batch,
+                    joint_idm: self.joint_idm,
+                    parameters: self.parameters,
                 };
                 let code = emit::render(&geometry, &options);
                 (module, code)

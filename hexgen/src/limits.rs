@@ -14,7 +14,7 @@
 
 use std::fmt;
 
-use crate::geometry::Geometry;
+use crate::geometry::{Geometry, LegKind};
 
 /// A U joint is singular when `|s × u|` (the sine of the angle between the
 /// first U-joint axis and the leg) falls below this. The passive joint rates
@@ -80,11 +80,11 @@ pub const PLATFORM_MIN_RCOND: f64 = 1e-9;
 /// `docs/guarantees.md`): 1e-9 keeps it under 1e-6.
 pub const DDM_MIN_PIVOT: f64 = 1e-9;
 
-/// The same three thresholds for the generated `f32` functions: f32 cannot
+/// The same thresholds for the generated `f32` functions: f32 cannot
 /// resolve the f64 ones (its measures round to noise long before them), and
 /// its answers stay within 1e-3 relative only above these (measured along
-/// the same walks; `docs/guarantees.md`). The same measures, so invariant
-/// for the same reasons.
+/// the same walks, the legs' by moving the platform; `docs/guarantees.md`).
+/// The same measures, so invariant for the same reasons.
 pub mod f32 {
     /// [`super::U_JOINT_MIN_SINE`] for f32.
     pub const U_JOINT_MIN_SINE: f64 = 1e-3;
@@ -92,12 +92,20 @@ pub mod f32 {
     pub const PLATFORM_MIN_RCOND: f64 = 1e-4;
     /// [`super::DDM_MIN_PIVOT`] for f32.
     pub const DDM_MIN_PIVOT: f64 = 1e-3;
-    /// [`super::RAIL_MIN_COSINE`] for f32. Not measured: no f32 code
-    /// computes these legs yet; the f64 threshold scaled by the `1/c²`
-    /// growth at rest and f32's larger rounding (√(2²⁹) ≈ 2e4) would be
-    /// past 1, so this keeps the f64 one's transmission bound times ten.
+    /// [`super::RAIL_MIN_COSINE`] for f32. Measured by moving the platform
+    /// of a hexaglide (its stroke opened) until leg 1's rod is square to
+    /// its rail, at 0.37 m/s and 2.3 rad/s, the f32 functions' checks off
+    /// (`tests/tests/leg_singularities/pose_walk.rs`): against the f64
+    /// model, the IDM's and the DDM's errors grow as `K u / |n·s|²`
+    /// (`u = 2⁻²⁴`, K up to 12): 2e-5 at 0.13, 8e-5 at 5e-2, 3e-4 at 2e-2,
+    /// 3e-3 at 8e-3. This threshold keeps them under 1e-4 (the worst
+    /// answered, 5e-5, on the rotary below), as the other f32 thresholds
+    /// do, and under 1e-3 for a robot whose K is up to 170: a rod within
+    /// 5.7° of square to its rail refused (a transmission of 1:10).
     pub const RAIL_MIN_COSINE: f64 = 1e-1;
-    /// [`super::CRANK_MIN_COSINE`] for f32 (as [`RAIL_MIN_COSINE`]).
+    /// [`super::CRANK_MIN_COSINE`] for f32. The same growth on the rotary
+    /// (K up to 36, the same walk): 5e-5 at 0.13, 1.3e-4 at 7.9e-2, 8e-4
+    /// at 2e-2, 4e-3 at 8e-3, so the same threshold.
     pub const CRANK_MIN_COSINE: f64 = 1e-1;
     /// [`super::ROTATION_TOLERANCE`] for f32: a rotation computed in f32
     /// (from roll, pitch and yaw, say) is orthonormal to about 1e-7.
@@ -207,6 +215,41 @@ pub enum Coordinate {
     Angle,
 }
 
+impl Coordinate {
+    /// The actuated coordinate of a leg of `kind` (`legs.md`): a U-P-S
+    /// leg's length, a slider's position, a crank's angle.
+    pub const fn of(kind: &LegKind) -> Coordinate {
+        match kind {
+            LegKind::Ups | LegKind::Pus(_) => Coordinate::Length,
+            LegKind::Rus(_) => Coordinate::Angle,
+        }
+    }
+
+    /// Its SI unit.
+    pub const fn unit(self) -> &'static str {
+        match self {
+            Coordinate::Length => "m",
+            Coordinate::Angle => "rad",
+        }
+    }
+
+    /// The actuator's generalized force on it: a `"force"` or a `"torque"`.
+    pub const fn force_name(self) -> &'static str {
+        match self {
+            Coordinate::Length => "force",
+            Coordinate::Angle => "torque",
+        }
+    }
+
+    /// The unit of the actuator's generalized force on it.
+    pub const fn force_unit(self) -> &'static str {
+        match self {
+            Coordinate::Length => "N",
+            Coordinate::Angle => "N·m",
+        }
+    }
+}
+
 /// One check a model makes before it answers: what is measured, the limit
 /// it must respect, the error its failure is. The models list their checks
 /// with the measured values; [`verdict`] (every engine) and the emitter
@@ -272,7 +315,7 @@ impl Check {
     }
 
     /// The error of a failed check (not a stroke: see [`verdict`]).
-    fn error(&self, value: f64) -> ModelError {
+    pub(crate) fn error(&self, value: f64) -> ModelError {
         match *self {
             Check::Stroke {
                 leg,

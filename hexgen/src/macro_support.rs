@@ -3,7 +3,9 @@
 //!
 //! `hexapod!("path/to/geometry.toml")`, with optional `math = libm | std`,
 //! `precision = f64 | f32 | both` (a firmware crate asks for `f32`
-//! only) and, per model, the outputs it computes (`idm = [forces]`;
+//! only), `joint_idm = true` (also the joint-space IDM), `parameters =
+//! true` (also the forces with run-time base parameters) and, per model,
+//! the outputs it computes (`idm = [forces]`;
 //! [`emit::Outputs`]): the path is relative to the calling crate's `CARGO_MANIFEST_DIR`. The
 //! expansion is the module of [`emit::models`] (named after the geometry),
 //! with `const _: &[u8] = include_bytes!("<absolute path>");` inside so that
@@ -26,6 +28,8 @@ struct Arguments {
     math: Math,
     precision: Precision,
     outputs: Outputs,
+    joint_idm: bool,
+    parameters: bool,
 }
 
 fn arguments(input: ParseStream<'_>) -> syn::Result<Arguments> {
@@ -33,6 +37,8 @@ fn arguments(input: ParseStream<'_>) -> syn::Result<Arguments> {
     let mut math = Math::default();
     let mut precision = Precision::default();
     let mut outputs = Outputs::all();
+    let mut joint_idm = false;
+    let mut parameters = false;
     while !input.is_empty() {
         input.parse::<Token![,]>()?;
         if input.is_empty() {
@@ -52,6 +58,14 @@ fn arguments(input: ParseStream<'_>) -> syn::Result<Arguments> {
                 .map_err(|e| syn::Error::new(bracket.span.join(), e.to_string()))?;
             continue;
         }
+        if key == "joint_idm" {
+            joint_idm = input.parse::<syn::LitBool>()?.value;
+            continue;
+        }
+        if key == "parameters" {
+            parameters = input.parse::<syn::LitBool>()?.value;
+            continue;
+        }
         let value: Ident = input.parse()?;
         let unexpected = |what: &str| Err(syn::Error::new(value.span(), what));
         match (key.to_string().as_str(), value.to_string().as_str()) {
@@ -65,17 +79,23 @@ fn arguments(input: ParseStream<'_>) -> syn::Result<Arguments> {
             _ => {
                 return Err(syn::Error::new(
                     key.span(),
-                    "expected `math = libm | std`, `precision = f64 | f32 | both` \
-                     or `MODEL = [OUTPUT, …]`",
+                    "expected `math = libm | std`, `precision = f64 | f32 | both`, \
+                     `joint_idm = true | false`, `parameters = true | false` or \
+                     `MODEL = [OUTPUT, …]`",
                 ));
             }
         }
+    }
+    if let Err(e) = outputs.emitted(joint_idm) {
+        return Err(syn::Error::new(path.span(), e.to_string()));
     }
     Ok(Arguments {
         path,
         math,
         precision,
         outputs,
+        joint_idm,
+        parameters,
     })
 }
 
@@ -94,6 +114,8 @@ fn expand(input: TokenStream, manifest_dir: Option<&Path>) -> syn::Result<TokenS
         math,
         precision,
         outputs,
+        joint_idm,
+        parameters,
     } = arguments.parse2(input)?;
     let Some(manifest_dir) = manifest_dir else {
         return Err(syn::Error::new(
@@ -113,6 +135,8 @@ fn expand(input: TokenStream, manifest_dir: Option<&Path>) -> syn::Result<TokenS
         source: Some(written),
         track: Some(file),
         outputs,
+        joint_idm,
+        parameters,
         ..Options::default()
     };
     Ok(emit::models(&geometry, &options))
@@ -166,6 +190,34 @@ mod tests {
         );
         let both = hexapod(quote!("geometries/sample.toml"), Some(&root())).to_string();
         assert!(both.contains("fn idm (") && both.contains("fn idm_f32"));
+    }
+
+    #[test]
+    fn parameters_true_adds_the_run_time_parameters() {
+        let plain = hexapod(quote!("geometries/sample.toml"), Some(&root())).to_string();
+        assert!(!plain.contains("fn idm_with_parameters"), "opt-in");
+        let with = hexapod(
+            quote!("geometries/sample.toml", parameters = true, precision = f32),
+            Some(&root()),
+        )
+        .to_string();
+        assert!(
+            with.contains("fn idm_with_parameters_f32 (") && with.contains("struct Parameters")
+        );
+        assert!(with.contains("PARAMETERS_F32") && !with.contains("fn idm_with_parameters ("));
+    }
+
+    #[test]
+    fn joint_idm_true_adds_the_joint_space_idm() {
+        let plain = hexapod(quote!("geometries/sample.toml"), Some(&root())).to_string();
+        assert!(!plain.contains("fn joint_idm"), "opt-in");
+        let joint = hexapod(
+            quote!("geometries/sample.toml", joint_idm = true),
+            Some(&root()),
+        )
+        .to_string();
+        assert!(joint.contains("fn joint_idm (") && joint.contains("fn joint_idm_f32 ("));
+        assert!(joint.contains("pub struct JointIdmInput"));
     }
 
     #[test]
@@ -229,6 +281,7 @@ mod tests {
             quote!("g.toml", math = fast),
             quote!("g.toml", speed = std),
             quote!("g.toml", precision = f16),
+            quote!("g.toml", joint_idm = yes),
         ] {
             let code = hexapod(input.clone(), Some(&root())).to_string();
             assert!(code.contains("compile_error"), "{input}: {code}");

@@ -144,6 +144,48 @@ numbers! {
     }
 }
 
+numbers! {
+    /// What the joint-space IDM takes: the pose the forward kinematics
+    /// found for the actuators' positions, and the actuators' rates and
+    /// (for a controller in joint space, commanded) accelerations.
+    pub struct JointIdmInput {
+        /// `p`, m (`fk`'s answer).
+        pub position: [T; 3] as "p",
+        /// `R`, row by row (`fk`'s answer).
+        pub rotation: [[T; 3]; 3] as "r",
+        /// Each leg's actuated coordinate's rate, in leg order (m/s, or
+        /// rad/s for a crank).
+        pub actuator_rates: [T; 6] as "qd",
+        /// Each leg's actuated coordinate's acceleration (m/s², or rad/s²).
+        pub actuator_accelerations: [T; 6] as "qdd",
+    }
+}
+
+numbers! {
+    /// What the joint-space IDM gives: the platform's motion that the
+    /// actuators' motion is, and the IDM's answer there.
+    pub struct JointIdmOutput {
+        /// `v`, in F0 (m/s).
+        pub velocity: [T; 3] as "v",
+        /// `ω`, in F0 (rad/s).
+        pub angular_velocity: [T; 3] as "omega",
+        #[serde(flatten)]
+        pub accel: PlatformAcceleration<T>,
+        /// The six actuator forces `τ`, in leg order (N for a prismatic
+        /// actuator, N·m for a revolute one).
+        pub forces: [T; 6] as "tau",
+        /// Per leg, `[q1, q2, q3]` (as the IDM's).
+        pub joint_positions: [[T; 3]; 6] as "q",
+        /// Per leg, `[q1d, q2d, q3d]`.
+        pub joint_velocities: [[T; 3]; 6] as "qd",
+        /// Per leg, `[q1dd, q2dd, q3dd]`.
+        pub joint_accelerations: [[T; 3]; 6] as "qdd",
+        /// Per leg, the force it applies to the platform at its S joint,
+        /// in F0 (N).
+        pub spherical_forces: [[T; 3]; 6] as "f",
+    }
+}
+
 /// Where the platform is: `p` (m) and `R` (row by row).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Pose {

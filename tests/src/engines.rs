@@ -1,7 +1,6 @@
 //! Every engine available to the physics checks, built for one geometry.
 
 use hexgen::expand::Interpreted;
-use hexgen::geometry::LegKind;
 use hexgen::reference::Reference;
 use hexgen::{Engine, Geometry};
 
@@ -18,9 +17,9 @@ use crate::{EXAMPLES, LEG_KIND_EXAMPLES, example};
 /// must be one: that is asserted, so that no check on the examples silently runs
 /// without the generated code.
 ///
-/// A geometry with a leg of another kind than U-P-S (`legs.md`) gets the
-/// engines that compute it: the reference, the symbolic interpreter, and
-/// the generated code (the second formulation knows U-P-S legs only).
+/// Every engine computes every leg kind of `legs.md` (U-P-S, R-U-S, P-U-S,
+/// mixed in one file): the second formulation, the reference, the symbolic
+/// interpreter, and the generated code.
 pub fn all(geometry: &Geometry) -> Vec<(&'static str, Box<dyn Engine>)> {
     let generated = crate::generated::engines(geometry);
     if let Some(example) = example_of(geometry) {
@@ -29,17 +28,10 @@ pub fn all(geometry: &Geometry) -> Vec<(&'static str, Box<dyn Engine>)> {
             "{example} has no generated engine: its module is not compiled into the tests"
         );
     }
-    let ups = geometry
-        .legs
-        .iter()
-        .all(|leg| matches!(leg.kind, LegKind::Ups));
-    let mut engines: Vec<(&'static str, Box<dyn Engine>)> = Vec::new();
-    if ups {
-        engines.push((
-            "second formulation",
-            Box::new(SecondFormulation::new(geometry.clone())),
-        ));
-    }
+    let mut engines: Vec<(&'static str, Box<dyn Engine>)> = vec![(
+        "second formulation",
+        Box::new(SecondFormulation::new(geometry.clone())),
+    )];
     engines.push(("reference", Box::new(Reference::new(geometry.clone()))));
     engines.push(("symbolic", Box::new(Interpreted::new(geometry.clone()))));
     engines.extend(generated);

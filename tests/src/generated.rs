@@ -234,18 +234,24 @@ pub fn narrow(x: f64) -> f32 {
 }
 
 /// Declares `$name`, a [`Generated`] over the generated module `$module`:
-/// one line per model it has (`idm`, `ddm`, `fk`, `fk_rates`), in f64 and f32.
+/// one line per model it has (`idm`, `ddm`, `fk`, `fk_rates`, and with
+/// `joint` the opt-in `joint_idm`), in f64 and f32.
 #[macro_export]
 macro_rules! adapter {
-    ($name:ident, $($module:ident)::+) => {
-        $crate::adapter!(@ $name, [$($module)::+], []);
-    };
     // A module of a robot with RUS or PUS legs (`legs.md`): its `Error` has
     // their refusals too.
-    ($name:ident, $($module:ident)::+, leg_kinds) => {
-        $crate::adapter!(@ $name, [$($module)::+], [Unreachable, RailSingular, CrankSingular]);
+    ($name:ident, $($module:ident)::+, leg_kinds $(, $joint:ident)?) => {
+        $crate::adapter!(
+            @ $name,
+            [$($module)::+],
+            [Unreachable, RailSingular, CrankSingular],
+            [$($joint)?]
+        );
     };
-    (@ $name:ident, [$($module:ident)::+], [$($extra:ident),*]) => {
+    ($name:ident, $($module:ident)::+ $(, $joint:ident)?) => {
+        $crate::adapter!(@ $name, [$($module)::+], [], [$($joint)?]);
+    };
+    (@ $name:ident, [$($module:ident)::+], [$($extra:ident),*], [$($joint:ident)?]) => {
         #[doc = concat!("`", stringify!($($module)::+), "` as a [`Generated`]($crate::generated::Generated).")]
         pub struct $name(pub hexgen::Geometry);
 
@@ -348,6 +354,15 @@ macro_rules! adapter {
                     ("fk_rates", Precision::F32) => {
                         call!(m::fk_rates_f32, FkRatesInput, f32, narrow, f64::from)
                     }
+                    $(
+                        ("joint_idm", Precision::F64) => {
+                            let _ = stringify!($joint);
+                            call!(m::joint_idm, JointIdmInput, f64, |x| x, |x| x)
+                        }
+                        ("joint_idm", Precision::F32) => {
+                            call!(m::joint_idm_f32, JointIdmInput, f32, narrow, f64::from)
+                        }
+                    )?
                     _ => return None,
                 })
             }
@@ -363,11 +378,16 @@ hexgen_macros::hexapod!("geometries/asymmetric-massless.toml");
 hexgen_macros::hexapod!("geometries/sample-micro.toml");
 hexgen_macros::hexapod!("geometries/sample-large.toml");
 
-adapter!(GeneratedSample, hexgen_generated::sample);
-adapter!(GeneratedAsymmetric, hexgen_generated::asymmetric);
+adapter!(GeneratedSample, hexgen_generated::sample, joint);
+adapter!(GeneratedAsymmetric, hexgen_generated::asymmetric, joint);
 adapter!(GeneratedSamplePayload, hexgen_generated::sample_payload);
-adapter!(GeneratedRotary, hexgen_generated::rotary, leg_kinds);
-adapter!(GeneratedHexaglide, hexgen_generated::hexaglide, leg_kinds);
+adapter!(GeneratedRotary, hexgen_generated::rotary, leg_kinds, joint);
+adapter!(
+    GeneratedHexaglide,
+    hexgen_generated::hexaglide,
+    leg_kinds,
+    joint
+);
 adapter!(
     GeneratedSampleController,
     hexgen_generated::controller::sample

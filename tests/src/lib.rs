@@ -21,8 +21,9 @@ use serde::de::DeserializeOwned;
 pub const EXAMPLES: [&str; 2] = ["sample", "asymmetric"];
 
 /// The example geometries of the other leg kinds (`legs.md`): six RUS legs,
-/// six PUS legs. Not (yet) among [`EXAMPLES`]: only the reference computes
-/// them so far ([`engines::all`] gives the engines that do).
+/// six PUS legs. Apart from [`EXAMPLES`] (U-P-S legs), for the checks that
+/// only U-P-S legs have (geometry.md's joint angles, the cylinder) or that
+/// are written for them; every engine of [`engines::all`] computes them.
 pub const LEG_KIND_EXAMPLES: [&str; 2] = ["rotary", "hexaglide"];
 
 /// The workspace root (the parent of this crate's manifest directory).
@@ -40,6 +41,42 @@ pub fn geometry_path(name: &str) -> PathBuf {
 /// The bundled geometry `name`, which must be valid.
 pub fn example(name: &str) -> Geometry {
     Geometry::from_path(geometry_path(name)).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// The hexaglide and the rotary, each with its first leg made a U-P-S leg
+/// (a file may mix kinds, `legs.md`): "NAME with a U-P-S leg".
+pub fn mixed_examples() -> Vec<Geometry> {
+    let ups = "kind = \"UPS\"\n\
+               [legs.cylinder]\nmass = 2.0\ncom = [0.0, 0.0, 0.15]\n\
+               inertia = { xx = 0.02, yy = 0.02, zz = 0.001 }\n";
+    [
+        (
+            "hexaglide",
+            "slide_axis = [0.0, -1.0, 0.0]\nrod_length = 0.65\n",
+            "[0.6, 1.2]",
+        ),
+        (
+            "rotary",
+            "crank_axis = [-0.984807753012208, 0.17364817766693041, 0.0]\n\
+             crank_zero = [-0.17364817766693041, -0.984807753012208, 0.0]\n",
+            "[0.4, 0.8]",
+        ),
+    ]
+    .into_iter()
+    .map(|(name, first, stroke)| {
+        let text = std::fs::read_to_string(geometry_path(name)).expect("example");
+        let mixed = text.replacen(
+            first,
+            &format!("{ups}[legs.actuator]\nstroke = {stroke}\n"),
+            1,
+        );
+        assert_ne!(mixed, text, "{name}: its first leg's keys");
+        let mut geometry =
+            Geometry::from_toml_str(&mixed, "mixed").unwrap_or_else(|e| panic!("{e}"));
+        geometry.name = format!("{name} with a U-P-S leg");
+        geometry
+    })
+    .collect()
 }
 
 /// `tests/golden/NAME.MODEL.{in,out}.jsonl`, parsed line by line.
@@ -68,6 +105,21 @@ pub fn golden<In: DeserializeOwned, Out: DeserializeOwned>(
         .collect();
     assert_eq!(pairs.len(), 200, "{name}.{model}: 200 golden states");
     pairs
+}
+
+/// The longest chain of operations from an input to an output of `dag`:
+/// the `d` of the f32 bound `d·u·κ` (`generated_vs_reference.rs`).
+pub fn depth(dag: &hexgen::symbolic::Dag) -> usize {
+    use hexgen::symbolic::Node;
+    let mut depth = vec![0usize; dag.nodes().len()];
+    for (i, node) in dag.nodes().iter().enumerate() {
+        depth[i] = match node {
+            Node::Const(_) | Node::Input(_) => 0,
+            _ => 1 + node.operands().map(|a| depth[a.index()]).max().unwrap_or(0),
+        };
+    }
+    let outputs = dag.outputs().iter().map(|&(_, id)| depth[id.index()]);
+    outputs.max().unwrap_or(0)
 }
 
 /// `max |actual − expected| / max |expected|` over two arrays of one
@@ -122,6 +174,64 @@ pub fn minimum(a: f64, b: f64) -> f64 {
 /// Flattens `[[f64; 3]; 6]` and the like.
 pub fn flat<const N: usize, const M: usize>(rows: &[[f64; M]; N]) -> Vec<f64> {
     rows.iter().flatten().copied().collect()
+}
+
+/// `geometry` with other inertial parameters and friction than its file:
+/// the same kinematics, a heavier, off-centre platform with products of
+/// inertia, other legs (each body heavier, its centre of mass moved), and
+/// more friction everywhere. The inertial changes are relative to the
+/// file's values or to the robot's size; the frictions also get fixed
+/// amounts in the file's units (1 N·s/m, 0.5 N, …), so that a robot whose
+/// file has none gets some: a change that means more in other units, which
+/// the parameters tests, relative to the forces, do not depend on.
+pub fn other_robot(geometry: &Geometry) -> Geometry {
+    let mut robot = geometry.clone();
+    // The robot's size: its platform's radius.
+    let size = geometry
+        .legs
+        .iter()
+        .map(|l| l.platform.iter().map(|x| x * x).sum::<f64>().sqrt())
+        .fold(0.0, f64::max);
+    let p = &mut robot.platform;
+    p.mass *= 1.13;
+    p.com = [
+        p.com[0] + 0.05 * size,
+        p.com[1] - 0.03 * size,
+        p.com[2] + 0.1 * size,
+    ];
+    let trace = p.inertia[0][0] + p.inertia[1][1] + p.inertia[2][2];
+    for (i, j, x) in [(0, 1, 0.006), (0, 2, -0.002), (1, 2, 0.003)] {
+        p.inertia[i][j] += x * trace;
+        p.inertia[j][i] += x * trace;
+    }
+    p.inertia[0][0] *= 1.1;
+    // A massless body gets some: a share of the platform's.
+    let share = 0.02 * p.mass;
+    for (i, leg) in robot.legs.iter_mut().enumerate() {
+        let k = i as f64;
+        let first = leg.first_body_mut();
+        first.mass = first.mass * (1.1 + 0.05 * k) + share;
+        first.com = [
+            first.com[0] + 0.01 * size,
+            first.com[1] - 0.007 * size,
+            first.com[2] + 0.02 * size,
+        ];
+        leg.rod.mass = leg.rod.mass * (1.05 + 0.03 * k) + share;
+        leg.rod.com = [
+            leg.rod.com[0] - 0.004 * size,
+            leg.rod.com[1] + 0.007 * size,
+            leg.rod.com[2] * 1.1,
+        ];
+        leg.rod.inertia[0][0] *= 1.3;
+        leg.actuator.inertia *= 1.2 + 0.02 * k;
+        leg.actuator.viscous = leg.actuator.viscous * (1.3 + 0.1 * k) + 1.0;
+        leg.actuator.coulomb = leg.actuator.coulomb * (1.2 + 0.05 * k) + 0.5;
+        leg.u_joint_viscous = [
+            leg.u_joint_viscous[0] * 1.4 + 0.05,
+            leg.u_joint_viscous[1] * (1.2 + 0.05 * k) + 0.04,
+        ];
+    }
+    robot
 }
 
 #[cfg(test)]

@@ -10,7 +10,8 @@ use hexgen::{Builder, Geometry};
 use hexgen_tests::{EXAMPLES, example, geometry_path};
 
 /// Every combination of options, rendered for every example; the batch
-/// functions and chosen outputs with both maths.
+/// functions and chosen outputs, and the run-time parameters, with both
+/// maths.
 fn renders() -> Vec<(String, String)> {
     let mut out = Vec::new();
     for name in EXAMPLES {
@@ -35,6 +36,13 @@ fn renders() -> Vec<(String, String)> {
                 ..Options::default()
             };
             let what = format!("{name} {math:?} batch, forces only");
+            out.push((what, emit::render(&geometry, &options)));
+            let options = Options {
+                math,
+                parameters: true,
+                ..Options::default()
+            };
+            let what = format!("{name} {math:?} run-time parameters");
             out.push((what, emit::render(&geometry, &options)));
         }
     }

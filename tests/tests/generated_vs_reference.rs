@@ -25,12 +25,12 @@
 
 use hexgen::reference::Reference;
 use hexgen::state::{DdmInput, DdmOutput, IdmInput, IdmOutput, WorkspaceSampler};
-use hexgen::symbolic::{Dag, Node, Rules};
+use hexgen::symbolic::Rules;
 use hexgen::{Engine, Geometry, expand, limits, model};
 use hexgen_tests::generated::{self, Generated, Refusal};
 use hexgen_tests::physics::agreement;
 use hexgen_tests::{
-    EXAMPLES, LEG_KIND_EXAMPLES, assert_close, example, flat, maximum, relative_deviation,
+    EXAMPLES, LEG_KIND_EXAMPLES, assert_close, depth, example, flat, maximum, relative_deviation,
 };
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -149,19 +149,6 @@ fn f64_functions_agree_with_the_reference_on_every_output() {
         idm_worst.report(&format!("{name} f64 idm ({STATES} states)"), &IDM_ARRAYS);
         ddm_worst.report(&format!("{name} f64 ddm ({STATES} states)"), &DDM_ARRAYS);
     }
-}
-
-/// The longest chain of operations from an input to an output.
-fn depth(dag: &Dag) -> usize {
-    let mut depth = vec![0usize; dag.nodes().len()];
-    for (i, node) in dag.nodes().iter().enumerate() {
-        depth[i] = match node {
-            Node::Const(_) | Node::Input(_) => 0,
-            _ => 1 + node.operands().map(|a| depth[a.index()]).max().unwrap_or(0),
-        };
-    }
-    let outputs = dag.outputs().iter().map(|&(_, id)| depth[id.index()]);
-    outputs.max().unwrap_or(0)
 }
 
 /// Every input number times `1 + δ`, `|δ| ≤ U` random.

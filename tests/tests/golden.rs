@@ -1,7 +1,7 @@
 //! Every engine against the golden files (Pinocchio's answers): the
 //! reference, the symbolic interpreter, the generated code (f64, through
 //! its `Engine` adapter; [`engines::all`] asserts it is there for the
-//! examples) and the second formulation (U-P-S legs only), 1e-9 relative
+//! examples) and the second formulation, 1e-9 relative
 //! on every line and every output array, both models, every example
 //! geometry (the two of U-P-S legs, the rotary and the hexaglide); and
 //! every engine that computes it (all but the second formulation) on the

@@ -8,40 +8,12 @@ use hexgen::Geometry;
 use hexgen_tests::physics::round_trip::{ddm_then_idm, idm_then_ddm};
 use hexgen_tests::physics::{power, statics, virtual_work};
 use hexgen_tests::trajectory::Trajectory;
-use hexgen_tests::{LEG_KIND_EXAMPLES, engines, example, geometry_path};
+use hexgen_tests::{LEG_KIND_EXAMPLES, engines, example, mixed_examples};
 
-/// The two examples, and each with its first leg made a U-P-S leg (the
-/// files `geometry_legs.rs` reads).
+/// The two examples, and each with its first leg made a U-P-S leg.
 fn geometries() -> Vec<Geometry> {
     let mut all: Vec<Geometry> = LEG_KIND_EXAMPLES.iter().map(|n| example(n)).collect();
-    let ups = "kind = \"UPS\"\n\
-               [legs.cylinder]\nmass = 2.0\ncom = [0.0, 0.0, 0.15]\n\
-               inertia = { xx = 0.02, yy = 0.02, zz = 0.001 }\n";
-    for (name, first, stroke) in [
-        (
-            "hexaglide",
-            "slide_axis = [0.0, -1.0, 0.0]\nrod_length = 0.65\n",
-            "[0.6, 1.2]",
-        ),
-        (
-            "rotary",
-            "crank_axis = [-0.984807753012208, 0.17364817766693041, 0.0]\n\
-             crank_zero = [-0.17364817766693041, -0.984807753012208, 0.0]\n",
-            "[0.4, 0.8]",
-        ),
-    ] {
-        let text = std::fs::read_to_string(geometry_path(name)).expect("example");
-        let mixed = text.replacen(
-            first,
-            &format!("{ups}[legs.actuator]\nstroke = {stroke}\n"),
-            1,
-        );
-        assert_ne!(mixed, text);
-        let mut geometry =
-            Geometry::from_toml_str(&mixed, "mixed").unwrap_or_else(|e| panic!("{e}"));
-        geometry.name = format!("{name} with a U-P-S leg");
-        all.push(geometry);
-    }
+    all.extend(mixed_examples());
     all
 }
 

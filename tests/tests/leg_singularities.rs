@@ -11,106 +11,25 @@
 //! its measure is 0.3 down to `3·10⁻¹²`, then to the singularity and past
 //! it; the other legs stay regular. The IDM-then-DDM residuals it prints
 //! (`--nocapture`) are the numbers of `limits::RAIL_MIN_COSINE`.
+//!
+//! The generated f32 functions exist only for compiled geometries, so their
+//! walk (`pose_walk`) moves the platform instead, and measures them against
+//! the f64 model: the numbers of `limits::f32::RAIL_MIN_COSINE`.
+
+#[path = "leg_singularities/measures.rs"]
+mod measures;
+#[path = "leg_singularities/pose_walk.rs"]
+mod pose_walk;
 
 use hexgen::Geometry;
 use hexgen::geometry::LegKind;
-use hexgen::limits::{CRANK_MIN_COSINE, RAIL_MIN_COSINE, U_JOINT_MIN_SINE};
-use hexgen::state::{DdmInput, IdmInput, PlatformAcceleration, PlatformState, rpy_to_rotation};
+use hexgen::state::{DdmInput, IdmInput};
 use hexgen_tests::generated::Refusal;
-use hexgen_tests::physics::chain::actuated;
 use hexgen_tests::{engines, example, flat, relative_deviation, scaling};
-use nalgebra::{Matrix3, Vector3};
+use measures::{expected, reach, state, tip};
 
 /// Six digits (docs/guarantees.md's "good").
 const GOOD: f64 = 1e-6;
-
-/// The robot at home, moving (so that every term of the models is there),
-/// at 0.37 m/s and 2.3 rad/s.
-fn state(geometry: &Geometry) -> IdmInput {
-    IdmInput {
-        state: PlatformState {
-            position: geometry.home.position,
-            rotation: rpy_to_rotation(geometry.home.rpy_deg.map(f64::to_radians)),
-            velocity: [0.2, -0.3, 0.1],
-            angular_velocity: [1.0, 0.5, -2.0],
-        },
-        accel: PlatformAcceleration {
-            acceleration: [0.3, -0.2, 0.5],
-            angular_acceleration: [0.4, 0.3, -0.6],
-        },
-    }
-}
-
-/// Leg `i`'s S joint at `input`'s pose.
-fn tip(geometry: &Geometry, input: &IdmInput, i: usize) -> Vector3<f64> {
-    let rotation = Matrix3::from_fn(|r, c| input.state.rotation[r][c]);
-    Vector3::from(input.state.position) + rotation * Vector3::from(geometry.legs[i].platform)
-}
-
-/// Leg `i`'s closure radicand over `ℓ²` at `tip` (negative: out of reach).
-fn reach(geometry: &Geometry, i: usize, tip: &Vector3<f64>) -> f64 {
-    let leg = &geometry.legs[i];
-    let d = tip - Vector3::from(leg.base);
-    match leg.kind {
-        LegKind::Pus(pus) => {
-            let along = d.dot(&Vector3::from(pus.slide_axis));
-            let l = pus.rod_length;
-            (along * along - d.norm_squared() + l * l) / (l * l)
-        }
-        LegKind::Rus(rus) => {
-            let s = Vector3::from(rus.crank_axis);
-            let across = d - s * d.dot(&s);
-            let (r, l) = (rus.crank_length, rus.rod_length);
-            let k = (d.norm_squared() + r * r - l * l) / (2.0 * r);
-            (across.norm_squared() - k * k) / (l * l)
-        }
-        LegKind::Ups => panic!("a U-P-S leg"),
-    }
-}
-
-/// The status the legs' measures call for at `input`, in the models' order.
-fn expected(geometry: &Geometry, input: &IdmInput) -> Option<Refusal> {
-    let tips: Vec<Vector3<f64>> = (0..6).map(|i| tip(geometry, input, i)).collect();
-    if let Some(i) = (0..6).find(|&i| reach(geometry, i, &tips[i]) < 0.0) {
-        return Some(Refusal::Unreachable(i));
-    }
-    let mut out = [false; 6];
-    let mut singular = None;
-    for (i, leg) in geometry.legs.iter().enumerate() {
-        let (q1, c) = actuated(leg, &tips[i]);
-        let [min, max] = leg.actuator.stroke;
-        out[i] = !(min..=max).contains(&q1);
-        let n = (tips[i] - c).normalize();
-        let sine = Vector3::from(leg.u_axis).cross(&n).norm();
-        let (cosine, limit, refusal) = match leg.kind {
-            LegKind::Pus(pus) => (
-                n.dot(&Vector3::from(pus.slide_axis)).abs(),
-                RAIL_MIN_COSINE,
-                Refusal::RailSingular(i),
-            ),
-            LegKind::Rus(rus) => {
-                let s = Vector3::from(rus.crank_axis);
-                let e_c = (c - Vector3::from(leg.base)) / rus.crank_length;
-                (
-                    n.dot(&s.cross(&e_c)).abs(),
-                    CRANK_MIN_COSINE,
-                    Refusal::CrankSingular(i),
-                )
-            }
-            LegKind::Ups => panic!("a U-P-S leg"),
-        };
-        if singular.is_none() && sine < U_JOINT_MIN_SINE {
-            singular = Some(Refusal::UJointSingular(i));
-        }
-        if singular.is_none() && cosine < limit {
-            singular = Some(refusal);
-        }
-    }
-    if out.iter().any(|&o| o) {
-        return Some(Refusal::OutOfStroke(out));
-    }
-    singular
-}
 
 /// `geometry` with leg 1's rod length `l`, and a stroke (range) that holds
 /// every `q1` of the walk.
@@ -195,7 +114,7 @@ fn walk(name: &str, scale: f64) -> Vec<Option<Refusal>> {
         input.state.position = base_input.state.position.map(|x| x * scale);
         input.state.velocity = base_input.state.velocity.map(|x| x * scale);
         input.accel.acceleration = base_input.accel.acceleration.map(|x| x * scale);
-        let want = expected(&geometry, &input);
+        let want = expected(&geometry, &input, measures::F64);
         for (engine_name, engine) in engines::all(&geometry) {
             let what = format!("{name} x{scale:e}, {engine_name}, {label}");
             let idm = engine.idm(&input);

@@ -1,15 +1,22 @@
-//! The second formulation's kinematics against geometry.md's definitions of
-//! the joint angles (its golden-file agreement is in `golden.rs`).
+//! The second formulation's kinematics against geometry.md's and legs.md's
+//! definitions of the joint angles, on every example and leg kind, and
+//! every engine against it (its golden-file agreement is in `golden.rs`).
 
 use hexgen::Engine;
+use hexgen::geometry::{Leg, LegKind};
 use hexgen::state::WorkspaceSampler;
 use hexgen_tests::dual::Dual;
 use hexgen_tests::physics::{Worst, agreement};
 use hexgen_tests::second_formulation::{
     Pose, SecondFormulation, Twist, along_curve, partials, placement, velocities,
 };
-use hexgen_tests::vector::cross;
-use hexgen_tests::{EXAMPLES, engines, example, flat};
+use hexgen_tests::vector::{add, cross, dot, scale, sub};
+use hexgen_tests::{EXAMPLES, LEG_KIND_EXAMPLES, engines, example, flat, mixed_examples};
+
+/// Every example: U-P-S legs, the rotary's RUS, the hexaglide's PUS.
+fn every_example() -> impl Iterator<Item = &'static str> {
+    EXAMPLES.into_iter().chain(LEG_KIND_EXAMPLES)
+}
 
 /// The name of the second formulation in [`engines::all`].
 const ORACLE: &str = "second formulation";
@@ -27,15 +34,17 @@ fn pose_twist(state: &hexgen::state::PlatformState) -> (Pose<f64>, Twist<f64>) {
     )
 }
 
-/// The rates from the U joint's constraint are the time derivatives of
-/// geometry.md's `q1 = atan2(u·w0, u·u0)`, `q2 = −asin(u·s)`, `q3 = |L|`
-/// (differentiated by duals), and the IDM's joint accelerations are their
+/// The rates from the U joint's constraint (and a RUS or PUS leg's closure)
+/// are the time derivatives of geometry.md's `q1 = atan2(u·w0, u·u0)`,
+/// `q2 = −asin(u·s)`, `q3 = |L|`, and of legs.md's root of the closure for
+/// `q1` and its `q2 = atan2(..)`, `q3 = −asin(n·a)` (differentiated by
+/// duals), and the IDM's joint accelerations are their
 /// second derivatives (nested duals along the second-order curve
 /// `p̈ = a`, `R̈ = (α̂ + ω̂²) R`).
 #[test]
 fn joint_rates_and_accelerations_are_derivatives_of_the_joint_angles() {
-    for name in EXAMPLES {
-        let geometry = example(name);
+    for geometry in every_geometry() {
+        let name = &geometry.name;
         let engine = SecondFormulation::new(geometry.clone());
         let mut sampler = WorkspaceSampler::new(&geometry, 7);
         let mut worst = Worst::default();
@@ -107,12 +116,15 @@ fn joint_rates_and_accelerations_are_derivatives_of_the_joint_angles() {
 }
 
 /// The leg's forward kinematics from its joint angles puts `B` at
-/// `p + R b` with geometry.md's leg frame, and its partial angular
-/// velocities are the U joint's axes `s`, `w` (and none for the slide).
+/// `p + R b` with the bodies' axes of the velocity map, and its partial
+/// angular velocities are the joints' axes: the U joint's `s`, `w` for the
+/// cylinder and the rod (none for the slide); the motor's `s` for the
+/// crank, `s`, `s`, `w` for the rod; none for the slider, the U joint's
+/// `s_u`, `w` for the rod. A RUS or PUS leg's `q1` is on its branch.
 #[test]
 fn leg_chain_inverts_the_joint_angles() {
-    for name in EXAMPLES {
-        let geometry = example(name);
+    for geometry in every_geometry() {
+        let name = &geometry.name;
         let mut sampler = WorkspaceSampler::new(&geometry, 11);
         let mut worst = Worst::default();
         for k in 0..200 {
@@ -131,17 +143,40 @@ fn leg_chain_inverts_the_joint_angles() {
                     &flat(&placed.frame),
                     &flat(&lv.frame),
                 );
+                worst.compare(
+                    || format!("{name} #{k} leg {i} base body's frame"),
+                    &flat(&placed.base_frame),
+                    &flat(&lv.base_frame),
+                );
                 let p = partials(leg, lv.positions);
-                let w = [lv.frame[0][0], lv.frame[1][0], lv.frame[2][0]];
-                let axes = [leg.u_axis, w, [0.0; 3]];
+                let (s, w, none) = (
+                    leg.u_axis,
+                    [lv.frame[0][0], lv.frame[1][0], lv.frame[2][0]],
+                    [0.0; 3],
+                );
+                let (base_axes, rod_axes) = match leg.kind {
+                    LegKind::Ups => ([s, w, none], [s, w, none]),
+                    LegKind::Rus(_) => ([s, none, none], [s, s, w]),
+                    LegKind::Pus(_) => ([none; 3], [none, s, w]),
+                };
                 let got: Vec<f64> = p
-                    .cylinder
+                    .base_body
                     .iter()
                     .chain(&p.rod)
                     .flat_map(|b| b.angular)
                     .collect();
-                let want: Vec<f64> = axes.iter().chain(&axes).flatten().copied().collect();
+                let want: Vec<f64> = base_axes
+                    .iter()
+                    .chain(&rod_axes)
+                    .flatten()
+                    .copied()
+                    .collect();
                 worst.compare(|| format!("{name} #{k} leg {i} axes"), &got, &want);
+                let q1 = lv.positions[0];
+                assert!(
+                    on_its_branch(leg, q1, tip),
+                    "{name} #{k} leg {i}: q1 = {q1} off its branch or its range's turn"
+                );
             }
         }
         eprintln!("second formulation, {name} leg chain vs joint angles: worst {worst}");
@@ -149,12 +184,38 @@ fn leg_chain_inverts_the_joint_angles() {
     }
 }
 
+/// Whether a RUS or PUS leg's `q1` is on the leg's branch by legs.md's
+/// definition of `σ` (`sign(s · (e_c × D))`, `sign((B − C)·s)`), and a RUS
+/// leg's in the turn of its range, `[min, min + 2π)`.
+fn on_its_branch(leg: &Leg, q1: f64, tip: [f64; 3]) -> bool {
+    let d = sub(tip, leg.base);
+    match leg.kind {
+        LegKind::Ups => true,
+        LegKind::Rus(rus) => {
+            let e2 = cross(rus.crank_axis, rus.crank_zero);
+            let e_c = add(scale(q1.cos(), rus.crank_zero), scale(q1.sin(), e2));
+            let min = leg.actuator.stroke[0];
+            dot(rus.crank_axis, cross(e_c, d)).signum() == rus.branch
+                && (min..min + std::f64::consts::TAU).contains(&q1)
+        }
+        LegKind::Pus(pus) => {
+            let rod = sub(d, scale(q1, pus.slide_axis));
+            dot(rod, pus.slide_axis).signum() == pus.branch
+        }
+    }
+}
+
+/// Every example, and the two that mix kinds.
+fn every_geometry() -> impl Iterator<Item = hexgen::Geometry> {
+    every_example().map(example).chain(mixed_examples())
+}
+
 /// Every other engine agrees with the second formulation on random states
 /// beyond the golden files' 200.
 #[test]
 fn every_engine_agrees_with_the_second_formulation() {
-    for name in EXAMPLES {
-        let geometry = example(name);
+    for geometry in every_geometry() {
+        let name = &geometry.name;
         let oracle = SecondFormulation::new(geometry.clone());
         for (engine_name, engine) in engines::all(&geometry) {
             if engine_name == ORACLE {
@@ -170,8 +231,8 @@ fn every_engine_agrees_with_the_second_formulation() {
 /// the same error, on states from a workspace box three times too large.
 #[test]
 fn every_engine_refuses_what_the_second_formulation_refuses() {
-    for name in EXAMPLES {
-        let geometry = example(name);
+    for geometry in every_geometry() {
+        let name = &geometry.name;
         let oracle = SecondFormulation::new(geometry.clone());
         for (engine_name, engine) in engines::all(&geometry) {
             if engine_name == ORACLE {

@@ -8,12 +8,12 @@ use std::cell::Cell;
 
 use hexgen::reference::Reference;
 use hexgen::simulate::{
-    self, CSV_HEADER, Config, Control, Feedback, Gains, Manoeuvre, Part, Robot, Run, Sample,
-    SimulationError, Summary,
+    self, Config, Control, Feedback, Gains, Manoeuvre, Part, Robot, Run, Sample, SimulationError,
+    Summary,
 };
 use hexgen::state::{DdmInput, DdmOutput, IdmInput, IdmOutput, PlatformAcceleration};
 use hexgen::{Engine, ModelError};
-use hexgen_tests::{example, maximum};
+use hexgen_tests::{LEG_KIND_EXAMPLES, example, maximum};
 
 fn config(duration: f64, dt: f64, control: Control) -> Config {
     Config {
@@ -128,35 +128,64 @@ fn max_force_rate_response(engine: &dyn Engine, manoeuvre: &Manoeuvre) -> [f64; 
 /// (Neglected: `O(ωn dt)` = 20 % corrections to the averaging at 8 ms, well
 /// inside the slack that the filter's attenuation of the manoeuvre's fast
 /// turbulence leaves in B: measured, 0.44 B and 0.59 B; ratios 1.98, 1.96.)
+/// The same holds for the rotary and hexaglide hexapods (on the
+/// reference, their Coulomb friction taken out: `sign(q̇)` makes the forces
+/// jump where an actuator turns back, and the bound is for smooth forces).
 #[test]
 fn perfect_model_sampled_error_is_the_hold_bounded_and_first_order() {
+    sampled_error_is_the_hold_bounded_and_first_order("sample", |config| {
+        run("sample", "sample", config)
+    });
+    for name in LEG_KIND_EXAMPLES {
+        let mut geometry = example(name);
+        for leg in &mut geometry.legs {
+            leg.actuator.coulomb = 0.0;
+        }
+        let engine = Reference::new(geometry.clone());
+        let robot = Robot {
+            engine: &engine,
+            geometry: &geometry,
+        };
+        sampled_error_is_the_hold_bounded_and_first_order(name, |config| {
+            simulate::simulate(robot, robot, config).unwrap_or_else(|e| panic!("{e}"))
+        });
+    }
+}
+
+/// The check above, on `name`'s example as `run` simulates it (its
+/// Coulomb friction zero).
+fn sampled_error_is_the_hold_bounded_and_first_order(name: &str, run: impl Fn(&Config) -> Run) {
     let (duration, dt) = (1.0, 8e-3);
-    let geometry = example("sample");
+    let mut geometry = example(name);
+    for leg in &mut geometry.legs {
+        leg.actuator.coulomb = 0.0;
+    }
     let engine = Reference::new(geometry.clone());
     let response = max_force_rate_response(&engine, &Manoeuvre::new(&geometry, duration));
     let kp = Config::DEFAULT.gains.kp();
     let bound = response.map(|r| r * dt / (2.0 * kp));
-    let coarse = max_errors(&run(
-        "sample",
-        "sample",
-        &config(duration, dt, Control::ZeroOrderHold),
-    ));
-    let fine = max_errors(&run(
-        "sample",
-        "sample",
-        &config(duration, dt / 2.0, Control::ZeroOrderHold),
-    ));
+    let coarse = max_errors(&run(&config(duration, dt, Control::ZeroOrderHold)));
+    let fine = max_errors(&run(&config(duration, dt / 2.0, Control::ZeroOrderHold)));
+    eprintln!(
+        "{name}: max error {:.3e} m = {:.2} B, {:.3e} rad = {:.2} B; halving dt: /{:.2}, /{:.2}",
+        coarse[0],
+        coarse[0] / bound[0],
+        coarse[1],
+        coarse[1] / bound[1],
+        coarse[0] / fine[0],
+        coarse[1] / fine[1]
+    );
     for (k, what) in ["position (m)", "orientation (rad)"].iter().enumerate() {
         assert!(
             coarse[k] <= bound[k],
-            "{what}: max error {:e} above the hold's bound {:e}",
+            "{name}, {what}: max error {:e} above the hold's bound {:e}",
             coarse[k],
             bound[k]
         );
         let ratio = coarse[k] / fine[k];
         assert!(
             (1.8..=2.2).contains(&ratio),
-            "{what}: halving dt divides the error by {ratio} (first order: 2); {:e} -> {:e}",
+            "{name}, {what}: halving dt divides the error by {ratio} (first order: 2); {:e} -> {:e}",
             coarse[k],
             fine[k]
         );
@@ -334,9 +363,14 @@ fn a_run_writes_its_csv() {
 
     let csv = std::fs::read_to_string(&csv_path).expect("read back");
     let mut lines = csv.lines();
-    assert_eq!(lines.next(), Some(CSV_HEADER));
-    let columns = CSV_HEADER.split(',').count();
-    assert_eq!(columns, 25, "time, pose, error, forces, lengths");
+    // The columns of a U-P-S robot, as README and scripts read them.
+    let header = "time_s,x_m,y_m,z_m,roll_rad,pitch_rad,yaw_rad,\
+                  error_x_m,error_y_m,error_z_m,error_rx_rad,error_ry_rad,error_rz_rad,\
+                  force_1_N,force_2_N,force_3_N,force_4_N,force_5_N,force_6_N,\
+                  length_1_m,length_2_m,length_3_m,length_4_m,length_5_m,length_6_m";
+    assert_eq!(lines.next(), Some(header));
+    assert_eq!(simulate::csv_header(&result.actuators), header);
+    let columns = header.split(',').count();
     let rows: Vec<Vec<f64>> = lines
         .map(|line| {
             line.split(',')

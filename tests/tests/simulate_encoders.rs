@@ -331,7 +331,7 @@ fn a_refused_fk_is_a_fault_held_until_the_controller_trips() {
     }
 }
 
-/// A resolution that is not a positive length, or that cannot tell a
+/// A resolution that is not a positive number, or that cannot tell a
 /// leg's stroke ends apart, and encoders under continuous control, are
 /// configuration errors that name the problem.
 #[test]

@@ -1,7 +1,7 @@
 //! A link-time proof that the generated models cannot panic.
 //!
 //! Each wrapper below calls one generated function, `idm`, `ddm`, `fk`,
-//! `fk_rates` and their `_f32` twins of the example geometries
+//! `fk_rates`, `joint_idm`, `idm_with_parameters` and their `_f32` twins of the example geometries
 //! (`hexgen-generated`: the sample, the asymmetric, the rotary and the
 //! hexaglide) and of the sample with only a controller's outputs
 //! (`controller::sample`), those and the batch functions of
@@ -150,6 +150,56 @@ macro_rules! wrappers {
     };
 }
 
+/// Wrappers of a module's joint-space IDM, f64 and f32.
+macro_rules! joint_wrappers {
+    ($name:ident, $($module:ident)::+) => {
+        pub mod $name {
+            use generated::{Error, JointIdmInput, JointIdmOutput};
+            use hexgen_generated::$($module)::+ as generated;
+
+            #[cfg_attr(feature = "prove", no_panic::no_panic)]
+            #[inline(never)]
+            pub fn joint_idm(input: &JointIdmInput<f64>) -> Result<JointIdmOutput<f64>, Error> {
+                generated::joint_idm(input)
+            }
+
+            #[cfg_attr(feature = "prove", no_panic::no_panic)]
+            #[inline(never)]
+            pub fn joint_idm_f32(input: &JointIdmInput<f32>) -> Result<JointIdmOutput<f32>, Error> {
+                generated::joint_idm_f32(input)
+            }
+        }
+    };
+}
+
+/// Wrappers of a module's forces with run-time parameters, f64 and f32.
+macro_rules! parameters_wrappers {
+    ($name:ident, $($module:ident)::+) => {
+        pub mod $name {
+            use generated::{Error, IdmInput, Parameters};
+            use hexgen_generated::$($module)::+ as generated;
+
+            #[cfg_attr(feature = "prove", no_panic::no_panic)]
+            #[inline(never)]
+            pub fn idm_with_parameters(
+                input: &IdmInput<f64>,
+                parameters: &Parameters<f64>,
+            ) -> Result<[f64; 6], Error> {
+                generated::idm_with_parameters(input, parameters)
+            }
+
+            #[cfg_attr(feature = "prove", no_panic::no_panic)]
+            #[inline(never)]
+            pub fn idm_with_parameters_f32(
+                input: &IdmInput<f32>,
+                parameters: &Parameters<f32>,
+            ) -> Result<[f32; 6], Error> {
+                generated::idm_with_parameters_f32(input, parameters)
+            }
+        }
+    };
+}
+
 mod wrapped {
     use hexgen_firmware::Controller;
 
@@ -159,6 +209,24 @@ mod wrapped {
     wrappers!(hexaglide, hexaglide);
     wrappers!(controller, controller::sample);
     wrappers!(batch, batch::sample, batch);
+
+    /// The joint-space IDM, in the modules generated with it.
+    pub mod joint {
+        joint_wrappers!(sample, sample);
+        joint_wrappers!(asymmetric, asymmetric);
+        joint_wrappers!(rotary, rotary);
+        joint_wrappers!(hexaglide, hexaglide);
+        joint_wrappers!(controller, controller::sample);
+    }
+
+    /// The forces with run-time parameters, in the modules generated with
+    /// them.
+    pub mod parameters {
+        parameters_wrappers!(sample, sample);
+        parameters_wrappers!(asymmetric, asymmetric);
+        parameters_wrappers!(rotary, rotary);
+        parameters_wrappers!(hexaglide, hexaglide);
+    }
 
     /// The firmware's whole step: table look-up, simulated sensors, FK from
     /// the previous pose, IDM, fault policy.
@@ -177,11 +245,16 @@ fn main() {
 /// shows the answers, so that no wrapper is dead code.
 fn exercise(sample_height: f64, asymmetric_height: f64) -> String {
     let mut line = String::new();
-    // The FK's measured lengths: those the module's own IDM gives (`own`),
-    // or given (the controller's IDM computes no joint positions).
+    // The FK's measured positions: those the module's own IDM gives (`own`:
+    // a U-P-S leg's q3; `own_q1`: a crank's or slider's q1, legs.md), or
+    // given (the controller's IDM computes no joint positions).
     macro_rules! lengths {
         (own, $idm:ident) => {
             $idm.map(|out| out.joint_positions.map(|q| q[2]))
+                .unwrap_or_default()
+        };
+        (own_q1, $idm:ident) => {
+            $idm.map(|out| out.joint_positions.map(|q| q[0]))
                 .unwrap_or_default()
         };
         ($given:expr, $idm:ident) => {
@@ -265,8 +338,8 @@ fn exercise(sample_height: f64, asymmetric_height: f64) -> String {
     }
     let sample_lengths = run!(sample, sample, sample_height, own);
     run!(asymmetric, asymmetric, asymmetric_height, own);
-    run!(rotary, rotary, black_box(0.625), own);
-    run!(hexaglide, hexaglide, black_box(0.418), own);
+    run!(rotary, rotary, black_box(0.625), own_q1);
+    run!(hexaglide, hexaglide, black_box(0.418), own_q1);
     run!(
         controller,
         controller::sample,
@@ -274,6 +347,75 @@ fn exercise(sample_height: f64, asymmetric_height: f64) -> String {
         sample_lengths
     );
     run!(batch, batch::sample, sample_height, own);
+    // The joint-space IDM of each module generated with it, at its height.
+    macro_rules! joint {
+        ($name:ident, $($module:ident)::+, $height:expr) => {{
+            use hexgen_generated::$($module)::+::JointIdmInput;
+            let rotation = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+            let input = black_box(JointIdmInput {
+                position: [0.0, 0.0, $height],
+                rotation,
+                actuator_rates: [0.01; 6],
+                actuator_accelerations: [0.1; 6],
+            });
+            let f64_answer = wrapped::joint::$name::joint_idm(&input);
+            #[allow(clippy::cast_possible_truncation)]
+            let f32_answer = wrapped::joint::$name::joint_idm_f32(&black_box(JointIdmInput {
+                position: [0.0, 0.0, $height as f32],
+                rotation: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+                actuator_rates: [0.01; 6],
+                actuator_accelerations: [0.1; 6],
+            }));
+            line.push_str(&format!(
+                "{}: joint_idm {:?}, joint_idm_f32 {:?}; ",
+                stringify!($name),
+                f64_answer.map(|out| out.forces),
+                f32_answer.map(|out| out.forces),
+            ));
+        }};
+    }
+    joint!(sample, sample, sample_height);
+    joint!(asymmetric, asymmetric, asymmetric_height);
+    joint!(rotary, rotary, black_box(0.625));
+    joint!(hexaglide, hexaglide, black_box(0.418));
+    joint!(controller, controller::sample, sample_height);
+    // The forces with run-time parameters (the file's, through black_box).
+    macro_rules! with_parameters {
+        ($name:ident, $height:expr) => {{
+            use hexgen_generated::$name::{IdmInput, PARAMETERS, PARAMETERS_F32};
+            let rotation = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+            let input = black_box(IdmInput {
+                position: [0.0, 0.0, $height],
+                rotation,
+                velocity: [0.01; 3],
+                angular_velocity: [0.0; 3],
+                acceleration: [0.1; 3],
+                angular_acceleration: [0.0; 3],
+            });
+            let f64_answer =
+                wrapped::parameters::$name::idm_with_parameters(&input, &black_box(PARAMETERS));
+            #[allow(clippy::cast_possible_truncation)]
+            let f32_answer = wrapped::parameters::$name::idm_with_parameters_f32(
+                &black_box(IdmInput {
+                    position: [0.0, 0.0, $height as f32],
+                    rotation: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+                    velocity: [0.01; 3],
+                    angular_velocity: [0.0; 3],
+                    acceleration: [0.1; 3],
+                    angular_acceleration: [0.0; 3],
+                }),
+                &black_box(PARAMETERS_F32),
+            );
+            line.push_str(&format!(
+                "{}: idm_with_parameters {f64_answer:?}, idm_with_parameters_f32 {f32_answer:?}; ",
+                stringify!($name),
+            ));
+        }};
+    }
+    with_parameters!(sample, sample_height);
+    with_parameters!(asymmetric, asymmetric_height);
+    with_parameters!(rotary, black_box(0.625));
+    with_parameters!(hexaglide, black_box(0.418));
     {
         use hexgen_generated::batch::sample::{DdmInput, FkRatesInput, IdmInput};
         let heights = black_box([0.58, 0.6, 0.62, 2.0]);

@@ -10,7 +10,8 @@
 use std::fmt;
 
 use hexgen::Geometry;
-use hexgen::limits;
+use hexgen::geometry::LegKind;
+use hexgen::limits::{self, Coordinate};
 use hexgen::reference::{Measures, Reference};
 use hexgen::state::rpy_to_rotation;
 
@@ -22,10 +23,16 @@ pub const LEVELS: usize = 5;
 /// The limits the models check at a pose, in their order.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Limit {
-    /// A leg's length against its stroke.
+    /// A RUS or PUS leg's reach (its closure's radicand over `ℓ²`) against
+    /// 0: where the rod cannot reach its S joint, the leg has no coordinate.
+    Reach { leg: usize },
+    /// A leg's actuated coordinate against its stroke (a crank's range).
     Stroke { leg: usize },
     /// A leg's `|s × u|` against [`limits::U_JOINT_MIN_SINE`].
     UJoint { leg: usize },
+    /// A RUS or PUS leg's transmission against [`limits::CRANK_MIN_COSINE`]
+    /// or [`limits::RAIL_MIN_COSINE`].
+    Transmission { leg: usize },
     /// The platform's conditioning against [`limits::PLATFORM_MIN_RCOND`].
     Platform,
     /// The DDM mass matrix's pivot against [`limits::DDM_MIN_PIVOT`].
@@ -57,8 +64,8 @@ impl fmt::Display for Offset {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Worst {
     pub limit: Limit,
-    /// The measure there: the leg length (m), `|s × u|`, the rcond, or the
-    /// pivot ratio.
+    /// The measure there: the actuated coordinate (m, or rad), `|s × u|`,
+    /// the transmission's cosine, the rcond, or the pivot ratio.
     pub value: f64,
     /// How far inside the limit (same unit as `value`: for a stroke the
     /// distance to its nearer end); negative or NaN when outside.
@@ -78,6 +85,7 @@ pub struct Scan {
     pub poses: usize,
     pub worst: Vec<Worst>,
     strokes: [[f64; 2]; 6],
+    kinds: [LegKind; 6],
 }
 
 /// `margin` ranks below `than`: smaller, or NaN (which nothing beats).
@@ -94,6 +102,7 @@ fn level(index: usize) -> f64 {
 pub fn scan(geometry: &Geometry) -> Scan {
     let reference = Reference::new(geometry.clone());
     let strokes: [[f64; 2]; 6] = std::array::from_fn(|i| geometry.legs[i].actuator.stroke);
+    let kinds: [LegKind; 6] = std::array::from_fn(|i| geometry.legs[i].kind);
     let half = {
         let (t, r) = (
             geometry.workspace.translation,
@@ -101,9 +110,12 @@ pub fn scan(geometry: &Geometry) -> Scan {
         );
         [t[0], t[1], t[2], r[0], r[1], r[2]]
     };
-    let mut worst: Vec<Worst> = (0..6)
-        .map(|leg| Limit::Stroke { leg })
+    let chains = || (0..6).filter(|&leg| transmission(&kinds[leg]).is_some());
+    let mut worst: Vec<Worst> = chains()
+        .map(|leg| Limit::Reach { leg })
+        .chain((0..6).map(|leg| Limit::Stroke { leg }))
         .chain((0..6).map(|leg| Limit::UJoint { leg }))
+        .chain(chains().map(|leg| Limit::Transmission { leg }))
         .chain([Limit::Platform, Limit::MassMatrix])
         .map(|limit| Worst {
             limit,
@@ -122,7 +134,7 @@ pub fn scan(geometry: &Geometry) -> Scan {
         let rpy = std::array::from_fn(|k| (geometry.home.rpy_deg[k] + offset[3 + k]).to_radians());
         let measures = reference.measures(position, &rpy_to_rotation(rpy));
         for entry in &mut worst {
-            let (value, margin) = margin(entry.limit, &measures, &strokes);
+            let (value, margin) = margin(entry.limit, &measures, &strokes, &kinds);
             if worse(margin, entry.margin) {
                 *entry = Worst {
                     limit: entry.limit,
@@ -137,17 +149,36 @@ pub fn scan(geometry: &Geometry) -> Scan {
         poses,
         worst,
         strokes,
+        kinds,
+    }
+}
+
+/// A leg kind's transmission, if it has one: what it is, and its limit.
+fn transmission(kind: &LegKind) -> Option<(&'static str, f64)> {
+    match kind {
+        LegKind::Ups => None,
+        LegKind::Rus(_) => Some(("crank: |n·(s × e_c)|", limits::CRANK_MIN_COSINE)),
+        LegKind::Pus(_) => Some(("rail: |n·s|", limits::RAIL_MIN_COSINE)),
     }
 }
 
 /// The measure of `limit` and its margin.
-fn margin(limit: Limit, m: &Measures, strokes: &[[f64; 2]; 6]) -> (f64, f64) {
+fn margin(limit: Limit, m: &Measures, strokes: &[[f64; 2]; 6], kinds: &[LegKind; 6]) -> (f64, f64) {
     match limit {
+        Limit::Reach { leg } => {
+            let reach = m.reaches[leg].unwrap_or(f64::NAN);
+            (reach, reach)
+        }
         Limit::Stroke { leg } => {
             let (length, [low, high]) = (m.lengths[leg], strokes[leg]);
             (length, (length - low).min(high - length))
         }
         Limit::UJoint { leg } => (m.sines[leg], m.sines[leg] - limits::U_JOINT_MIN_SINE),
+        Limit::Transmission { leg } => {
+            let limit = transmission(&kinds[leg]).map_or(f64::NAN, |(_, limit)| limit);
+            let cosine = m.transmissions[leg].unwrap_or(f64::NAN);
+            (cosine, cosine - limit)
+        }
         Limit::Platform => (m.rcond, m.rcond - limits::PLATFORM_MIN_RCOND),
         Limit::MassMatrix => (m.mass_pivot, m.mass_pivot - limits::DDM_MIN_PIVOT),
     }
@@ -162,7 +193,31 @@ impl Scan {
     /// One line saying where `worst` falls and how it compares.
     pub fn describe(&self, worst: &Worst) -> String {
         let (value, at) = (worst.value, worst.at);
+        // Where a rod cannot reach, its leg's other measures do not exist.
+        let unreachable = || format!("undefined (the rod cannot reach its S joint) at {at}");
         match worst.limit {
+            Limit::Reach { leg } => format!(
+                "leg {} reach: the closure's radicand over ℓ² down to {} (limit 0) at {at}",
+                leg + 1,
+                number(value)
+            ),
+            Limit::Stroke { leg } if value.is_nan() => {
+                let kind = &self.kinds[leg];
+                format!(
+                    "leg {} {}: {} {}",
+                    leg + 1,
+                    kind.travel_name(),
+                    kind.actuated_name(),
+                    unreachable()
+                )
+            }
+            Limit::UJoint { leg } | Limit::Transmission { leg } if value.is_nan() => {
+                let what = match worst.limit {
+                    Limit::UJoint { .. } => "U joint",
+                    _ => transmission(&self.kinds[leg]).map_or("?", |(what, _)| what),
+                };
+                format!("leg {} {what}: {}", leg + 1, unreachable())
+            }
             Limit::Stroke { leg } => {
                 let [low, high] = self.strokes[leg];
                 let end = if value - low < high - value {
@@ -170,17 +225,32 @@ impl Scan {
                 } else {
                     "max"
                 };
+                let kind = &self.kinds[leg];
+                let (limits, coordinate) = (kind.travel_name(), kind.actuated_name());
+                let show = |x: f64| match Coordinate::of(kind) {
+                    Coordinate::Length => quantity(x, "m"),
+                    Coordinate::Angle => degrees(x.to_degrees()),
+                };
                 let spare = if worst.leaves() {
-                    format!("{} past its {end}", quantity(-worst.margin, "m"))
+                    format!("{} past its {end}", show(-worst.margin))
                 } else {
-                    format!("{} from its {end}", quantity(worst.margin, "m"))
+                    format!("{} from its {end}", show(worst.margin))
                 };
                 format!(
-                    "leg {} stroke [{}, {}]: length {}, {spare}, at {at}",
+                    "leg {} {limits} [{}, {}]: {coordinate} {}, {spare}, at {at}",
                     leg + 1,
-                    quantity(low, "m"),
-                    quantity(high, "m"),
-                    quantity(value, "m")
+                    show(low),
+                    show(high),
+                    show(value)
+                )
+            }
+            Limit::Transmission { leg } => {
+                let (what, limit) = transmission(&self.kinds[leg]).unwrap_or(("?", f64::NAN));
+                format!(
+                    "leg {} {what} down to {} (limit {}) at {at}",
+                    leg + 1,
+                    number(value),
+                    number(limit)
                 )
             }
             Limit::UJoint { leg } => format!(

@@ -171,6 +171,15 @@ pub(super) fn function(
         Float::F64 => ("FK_TOLERANCE", "PLATFORM_MIN_RCOND"),
         Float::F32 => ("FK_TOLERANCE_F32", "PLATFORM_MIN_RCOND_F32"),
     };
+    let chain_legs = geometry
+        .legs
+        .iter()
+        .any(|leg| !matches!(leg.kind, crate::geometry::LegKind::Ups));
+    let leg_singular = if chain_legs {
+        ", [`Error::RailSingular`] or\n [`Error::CrankSingular`] when a RUS or PUS leg is at its own\n singularity, and"
+    } else {
+        " and"
+    };
     let precision = match float {
         Float::F64 => "",
         Float::F32 => {
@@ -191,7 +200,7 @@ pub(super) fn function(
          In this order: [`Error::NonFiniteInput`]; [`Error::OutOfStroke`] for\n \
          measured positions outside their strokes; then at each pose of the\n \
          search, the guess first, [`Error::FkNotConverged`] after the last step\n \
-         (or on a non-finite error) and [`Error::PlatformSingular`] when the\n \
+         (or on a non-finite error){leg_singular} [`Error::PlatformSingular`] when the\n \
          Jacobian's conditioning, the IDM's own measure, is below\n \
          [`{limit}`] (the IDM would refuse that pose too).",
         geometry = geometry.name,

@@ -37,6 +37,7 @@ mod lower;
 mod model;
 mod name;
 mod outputs;
+mod parameters;
 mod pose;
 
 pub use name::module_name;
@@ -49,7 +50,7 @@ use quote::{format_ident, quote};
 
 use crate::expand::{self, Expanded};
 use crate::geometry::Geometry;
-use crate::model::{Ddm, FkRates, FkStep, Idm, Model};
+use crate::model::{Ddm, FkRates, FkStep, Idm, JointIdm, Model};
 use crate::numbers::{Block, Numbers};
 use crate::symbolic::{Dag, Node, OpCounts, Rules};
 use float::Float;
@@ -73,11 +74,11 @@ pub enum Math {
 /// Which float types the functions are emitted for.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Precision {
-    /// `idm`, `ddm` over `f64`.
+    /// Every function over `f64` (`idm`, `ddm`, `fk`, …).
     F64,
-    /// `idm_f32`, `ddm_f32` over `f32`.
+    /// Every function over `f32` (`idm_f32`, `ddm_f32`, `fk_f32`, …).
     F32,
-    /// All four.
+    /// Both: each function and its `_f32` twin.
     #[default]
     Both,
 }
@@ -111,11 +112,19 @@ pub struct Options {
     /// Also emit `idm_batch`, … (`idm_batch_f32`, …): each model on four
     /// states per call, the states side by side in SIMD lanes. Off by default.
     pub batch: bool,
+    /// Also emit `joint_idm` (and `joint_idm_f32`): the joint-space IDM at
+    /// the pose `fk` found, the rate maps and the IDM in one graph. Off by
+    /// default.
+    pub joint_idm: bool,
+    /// Also emit `idm_with_parameters` (and `_f32`): the IDM's forces with
+    /// the base parameters given at run time, the `Parameters` struct, its
+    /// names and the file's values. Off by default.
+    pub parameters: bool,
 }
 
 /// The module of `geometry`'s models, as tokens: `pub mod NAME { … }`.
 pub fn models(geometry: &Geometry, options: &Options) -> TokenStream {
-    Module::expand(geometry).tokens(options)
+    Module::expand_for(geometry, options).tokens(options)
 }
 
 /// What writes one of a model's functions (scalar or batch) from its graph.
@@ -173,7 +182,7 @@ fn output_blocks() -> Vec<(&'static str, Vec<Block>)> {
     fn of<M: Model>() -> (&'static str, Vec<Block>) {
         (M::NAME, M::Output::<f64>::block_list())
     }
-    vec![of::<Idm>(), of::<Ddm>(), of::<FkRates>()]
+    vec![of::<Idm>(), of::<Ddm>(), of::<FkRates>(), of::<JointIdm>()]
 }
 
 /// The pipeline behind every way in (the Builder, `hexapod!`, `hexgen
@@ -182,6 +191,9 @@ fn output_blocks() -> Vec<(&'static str, Vec<Block>)> {
 pub struct Module<'g> {
     geometry: &'g Geometry,
     models: Vec<Emitted>,
+    /// With [`Options::parameters`]: the base parameters and their graph,
+    /// or why the kinematics have none.
+    run_time: Option<Result<parameters::RunTime, crate::parameters::BaseError>>,
 }
 
 /// What a rendered module costs, per call of each model.
@@ -202,7 +214,7 @@ impl Cost {
 }
 
 impl<'g> Module<'g> {
-    /// Expands every model of `geometry` with every rule.
+    /// Expands every model a module holds by default with every rule.
     pub fn expand(geometry: &'g Geometry) -> Self {
         Module {
             geometry,
@@ -212,7 +224,20 @@ impl<'g> Module<'g> {
                 Emitted::fk(geometry),
                 Emitted::new::<FkRates>(geometry),
             ],
+            run_time: None,
         }
+    }
+
+    /// [`Module::expand`], with the models `options` opts into.
+    pub fn expand_for(geometry: &'g Geometry, options: &Options) -> Self {
+        let mut module = Module::expand(geometry);
+        if options.joint_idm {
+            module.models.push(Emitted::new::<JointIdm>(geometry));
+        }
+        if options.parameters {
+            module.run_time = Some(parameters::RunTime::new(geometry));
+        }
+        module
     }
 
     /// What each model costs per call.
@@ -227,6 +252,12 @@ impl<'g> Module<'g> {
                 .models
                 .iter()
                 .map(|m| (m.name, m.selected(outputs).dag.op_counts()))
+                .chain(
+                    self.run_time
+                        .iter()
+                        .flatten()
+                        .map(|run_time| ("idm_with_parameters", run_time.expanded.dag.op_counts())),
+                )
                 .collect(),
         }
     }
@@ -263,11 +294,34 @@ impl<'g> Module<'g> {
             .collect();
         let structs = selected.iter().map(|(m, e)| (m.structs)(&e.blocks));
         let error = items::error(other_kinds);
-        let uses_sign = selected.iter().any(|(_, e)| uses_sign(&e.dag));
+        let run_time = match &self.run_time {
+            Some(Ok(run_time)) => Some(run_time),
+            _ => None,
+        };
+        let run_time_items = match &self.run_time {
+            None => TokenStream::new(),
+            Some(Ok(run_time)) => run_time.items(options.precision.floats()),
+            // The callers refuse such a geometry first; this names it in
+            // the build if one does not.
+            Some(Err(error)) => {
+                let message = format!("{}: no base parameters: {error}", geometry.name);
+                quote!(compile_error!(#message);)
+            }
+        };
+        let dags = || {
+            selected
+                .iter()
+                .map(|(_, e)| &e.dag)
+                .chain(run_time.map(|r| &r.expanded.dag))
+        };
+        let uses_sign = dags().any(uses_sign);
         let mut functions = TokenStream::new();
         for &float in options.precision.floats() {
             for (m, expanded) in &selected {
                 functions.extend((m.function)(geometry, expanded, float, options.math));
+            }
+            if let Some(run_time) = run_time {
+                functions.extend(run_time.function(geometry, float, options.math));
             }
             if options.batch {
                 for (m, expanded) in &selected {
@@ -281,7 +335,7 @@ impl<'g> Module<'g> {
             if uses_sign {
                 functions.extend(items::sign(float));
             }
-            if options.math == Math::Libm && selected.iter().any(|(_, e)| uses_sqrt(&e.dag)) {
+            if options.math == Math::Libm && dags().any(uses_sqrt) {
                 functions.extend(items::sqrt(float));
             }
         }
@@ -292,6 +346,7 @@ impl<'g> Module<'g> {
                 #thresholds
                 #home
                 #(#structs)*
+                #run_time_items
                 #error
                 #functions
             }
@@ -317,12 +372,12 @@ impl<'g> Module<'g> {
 
 /// [`models`] as formatted source ([`Module::render`]).
 pub fn render(geometry: &Geometry, options: &Options) -> String {
-    Module::expand(geometry).render(options)
+    Module::expand_for(geometry, options).render(options)
 }
 
 /// [`render`], and the op counts of the models it emitted.
 pub fn render_with_cost(geometry: &Geometry, options: &Options) -> (String, Cost) {
-    let module = Module::expand(geometry);
+    let module = Module::expand_for(geometry, options);
     (module.render(options), module.cost_of(&options.outputs))
 }
 
@@ -447,7 +502,11 @@ mod tests {
             "sample.toml",
         )
         .expect("the sample");
-        let module = Module::expand(&geometry);
+        let options = Options {
+            joint_idm: true,
+            ..Options::default()
+        };
+        let module = Module::expand_for(&geometry, &options);
         // Every model but the forward kinematics' step, whose search reads
         // all of it.
         let emitted: Vec<(&str, Vec<Block>)> = module

@@ -26,21 +26,7 @@ pub(super) fn function<M: Model>(
     math: Math,
 ) -> TokenStream {
     let ty = float.ty();
-    let inputs = M::Input::<f64>::block_list();
-    let names: Vec<Vec<Ident>> = inputs
-        .iter()
-        .map(|block| variables(block).iter().map(|v| ident(v)).collect())
-        .collect();
-    let pattern: Vec<TokenStream> = inputs
-        .iter()
-        .zip(&names)
-        .map(|(block, names)| {
-            let key = ident(block.key);
-            let pattern = nested(&block.shape, &mut names.iter().map(|v| quote!(#v)));
-            quote!(let #pattern = input.#key;)
-        })
-        .collect();
-    let variables: Vec<Ident> = names.into_iter().flatten().collect();
+    let (pattern, variables) = destructured(&M::Input::<f64>::block_list());
     let builder = Builder {
         float,
         math,
@@ -97,6 +83,25 @@ pub(super) fn function<M: Model>(
             Ok(#result)
         }
     }
+}
+
+/// `let [[r00, r01, r02], …] = input.rotation;` for each of `blocks`, and
+/// the variables it binds, in field order: one per graph input.
+pub(super) fn destructured(blocks: &[Block]) -> (Vec<TokenStream>, Vec<Ident>) {
+    let names: Vec<Vec<Ident>> = blocks
+        .iter()
+        .map(|block| variables(block).iter().map(|v| ident(v)).collect())
+        .collect();
+    let pattern = blocks
+        .iter()
+        .zip(&names)
+        .map(|(block, names)| {
+            let key = ident(block.key);
+            let pattern = nested(&block.shape, &mut names.iter().map(|v| quote!(#v)));
+            quote!(let #pattern = input.#key;)
+        })
+        .collect();
+    (pattern, names.into_iter().flatten().collect())
 }
 
 /// `Ident` of a Rust name we made.

@@ -9,6 +9,8 @@
 
 use std::fmt;
 
+use crate::model::{JointIdm, Model};
+
 /// The output blocks each model keeps; by default ([`Outputs::all`]) every
 /// model computes all of them.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
@@ -37,6 +39,8 @@ pub enum OutputsError {
     Twice { model: &'static str },
     /// Not `MODEL=OUTPUT[,OUTPUT…]`.
     Syntax { text: String },
+    /// Outputs of an opt-in model that is not emitted.
+    NotEmitted { model: &'static str },
 }
 
 impl fmt::Display for OutputsError {
@@ -63,6 +67,11 @@ impl fmt::Display for OutputsError {
             OutputsError::Syntax { text } => write!(
                 f,
                 "`{text}` is not MODEL=OUTPUT[,OUTPUT…] (e.g. `idm=forces`)"
+            ),
+            OutputsError::NotEmitted { model } => write!(
+                f,
+                "model `{model}` is opt-in and not asked for (`--joint-idm`, \
+                 `Builder::joint_idm(true)`, `joint_idm = true`): its outputs would choose nothing"
             ),
         }
     }
@@ -134,6 +143,19 @@ impl Outputs {
             return Err(syntax());
         }
         self.keep(model.trim(), &outputs)
+    }
+
+    /// Whether every model whose outputs were chosen is emitted: the
+    /// opt-in `joint_idm` only when `joint_idm` says so.
+    ///
+    /// # Errors
+    ///
+    /// [`OutputsError::NotEmitted`] naming the model.
+    pub fn emitted(&self, joint_idm: bool) -> Result<(), OutputsError> {
+        match self.kept.iter().find(|(model, _)| *model == JointIdm::NAME) {
+            Some(&(model, _)) if !joint_idm => Err(OutputsError::NotEmitted { model }),
+            _ => Ok(()),
+        }
     }
 
     /// The outputs `model` keeps, if they were chosen (all of them if not).

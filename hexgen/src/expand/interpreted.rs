@@ -3,7 +3,9 @@
 //! It evaluates the very [`Dag`](crate::symbolic::Dag) the emitter turns
 //! into code, so the symbolic path is checked without compiling anything.
 
-use std::cell::RefCell;
+use std::cell::{OnceCell, RefCell};
+
+use nalgebra::DMatrix;
 
 use super::{Expanded, expand};
 use crate::engine::{Engine, check_input};
@@ -12,6 +14,7 @@ use crate::limits::{self, Check, ModelError};
 use crate::model::fk::{self, FkRates, FkStep};
 use crate::model::{Answer, Ddm, Idm, Model};
 use crate::numbers::Numbers;
+use crate::parameters::COUNT;
 use crate::state::{self, DdmInput, DdmOutput, FkInput, FkOutput, IdmInput, IdmOutput};
 use crate::symbolic::{Program, Rules};
 
@@ -40,6 +43,22 @@ impl Compiled {
         Ok(output)
     }
 
+    /// The graph at `inputs`, unchecked: its outputs and the measures of
+    /// its checks.
+    fn run_numbers(&self, inputs: &[f64]) -> (Vec<f64>, Vec<(Check, f64)>) {
+        let mut program = self.program.borrow_mut();
+        let mut values = vec![0.0; program.output_count()];
+        program.run(inputs, &mut values);
+        let checks = self
+            .checks
+            .iter()
+            .copied()
+            .zip(values[self.outputs..].iter().copied())
+            .collect();
+        values.truncate(self.outputs);
+        (values, checks)
+    }
+
     /// The graph of model `M` at `input`, unchecked: its output and the
     /// measures of its checks.
     fn run<M: Model>(&self, input: &M::Input<f64>) -> Answer<M::Output<f64>, f64> {
@@ -66,6 +85,8 @@ pub struct Interpreted {
     ddm: Compiled,
     fk_step: Compiled,
     fk_rates: Compiled,
+    /// Built on first use: 160 columns cost the expansion of as many IDMs.
+    regressor: OnceCell<Compiled>,
     geometry: Geometry,
 }
 
@@ -77,8 +98,25 @@ impl Interpreted {
             ddm: Compiled::new(expand::<Ddm>(&geometry, Rules::all())),
             fk_step: Compiled::new(expand::<FkStep>(&geometry, Rules::all())),
             fk_rates: Compiled::new(expand::<FkRates>(&geometry, Rules::all())),
+            regressor: OnceCell::new(),
             geometry,
         }
+    }
+
+    /// The regressor `W` at `input` (6 x [`COUNT`]), from the graph of
+    /// [`regressor`](super::regressor), after the IDM's checks.
+    pub fn regressor(&self, input: &IdmInput) -> Result<DMatrix<f64>, ModelError> {
+        check_input::<Idm>(input)?;
+        let compiled = self
+            .regressor
+            .get_or_init(|| Compiled::new(super::regressor(&self.geometry, Rules::all())));
+        let (columns, checks) = compiled.run_numbers(&input.to_numbers());
+        limits::verdict(&checks)?;
+        if !columns.iter().all(|x| x.is_finite()) {
+            return Err(ModelError::NonFiniteResult);
+        }
+        // `columns[j][i]` is W's entry (i, j): column-major already.
+        Ok(DMatrix::from_column_slice(6, COUNT, &columns))
     }
 }
 

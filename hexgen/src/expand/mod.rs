@@ -9,8 +9,10 @@
 //! trailing output measures.
 
 mod interpreted;
+mod parameters;
 
 pub use interpreted::Interpreted;
+pub use parameters::{idm_with_parameters, regressor};
 
 use crate::geometry::Geometry;
 use crate::limits::Check;
@@ -64,15 +66,21 @@ impl Expanded {
     }
 }
 
-/// Expands model `M` of `geometry`, simplified by `rules`.
-pub fn expand<M: Model>(geometry: &Geometry, rules: Rules) -> Expanded {
-    let graph = Graph::with_rules(rules);
-    let paths = M::Input::<Expr<'_>>::block_list()
+/// The struct `I` with each of its numbers a graph input, named by its
+/// path, in field order.
+fn inputs<'g, I: Numbers<Expr<'g>>>(graph: &'g Graph) -> I {
+    let paths = I::block_list()
         .iter()
         .flat_map(Block::paths)
         .collect::<Vec<_>>();
-    let input = M::Input::<Expr<'_>>::from_numbers(paths.iter().map(|path| graph.input(path)))
-        .unwrap_or_else(|| unreachable!("one input per number of the struct"));
+    I::from_numbers(paths.iter().map(|path| graph.input(path)))
+        .unwrap_or_else(|| unreachable!("one input per number of the struct"))
+}
+
+/// Expands model `M` of `geometry`, simplified by `rules`.
+pub fn expand<M: Model>(geometry: &Geometry, rules: Rules) -> Expanded {
+    let graph = Graph::with_rules(rules);
+    let input: M::Input<Expr<'_>> = inputs(&graph);
     let answer = M::equations(geometry, &input);
     let blocks = M::Output::<Expr<'_>>::block_list();
     let names = blocks.iter().flat_map(Block::paths).collect::<Vec<_>>();

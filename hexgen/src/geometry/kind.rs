@@ -36,6 +36,35 @@ impl LegKind {
             LegKind::Rus(_) | LegKind::Pus(_) => 0,
         }
     }
+
+    /// The name of the leg's body next to the base, as the file's table
+    /// and every message name it: `"cylinder"` (UPS), `"crank"` (RUS),
+    /// `"slider"` (PUS). Its other body is always the `"rod"`.
+    pub const fn body(&self) -> &'static str {
+        match self {
+            LegKind::Ups => "cylinder",
+            LegKind::Rus(_) => "crank",
+            LegKind::Pus(_) => "slider",
+        }
+    }
+
+    /// What its actuator sets, as reports name it: `"leg length"` (UPS),
+    /// `"crank angle"` (RUS), `"slider position"` (PUS).
+    pub const fn actuated_name(&self) -> &'static str {
+        match self {
+            LegKind::Ups => "leg length",
+            LegKind::Rus(_) => "crank angle",
+            LegKind::Pus(_) => "slider position",
+        }
+    }
+
+    /// What bounds it: a `"stroke"`, or a crank's `"range"`.
+    pub const fn travel_name(&self) -> &'static str {
+        match self {
+            LegKind::Ups | LegKind::Pus(_) => "stroke",
+            LegKind::Rus(_) => "range",
+        }
+    }
 }
 
 /// The keys of a RUS leg (`legs.md`).

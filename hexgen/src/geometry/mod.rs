@@ -70,7 +70,8 @@ pub struct Leg {
     /// `e1` at `q1 = 0`.
     pub zero_direction: [f64; 3],
     /// Cylinder: leg frame with origin `A` (UPS; massless for the other
-    /// kinds, whose first body is in [`Leg::kind`]).
+    /// kinds, whose first body is in [`Leg::kind`]: read a leg's first
+    /// body of any kind with [`Leg::first_body`]).
     pub cylinder: Body,
     /// Rod: leg frame with origin `B` (UPS), or the rod frame with origin
     /// `C` (RUS, PUS: `legs.md`).
@@ -112,6 +113,28 @@ pub struct Workspace {
     pub translation: [f64; 3],
     /// ± roll, pitch, yaw around home (degrees).
     pub rotation_deg: [f64; 3],
+}
+
+impl Leg {
+    /// The body next to the base, [`LegKind::body`]: the cylinder (frame
+    /// origin `A`), the crank (origin `A`) or the slider (origin `C`, F0's
+    /// axes).
+    pub fn first_body(&self) -> &Body {
+        match &self.kind {
+            LegKind::Ups => &self.cylinder,
+            LegKind::Rus(rus) => &rus.crank,
+            LegKind::Pus(pus) => &pus.slider,
+        }
+    }
+
+    /// [`Leg::first_body`], to change it.
+    pub fn first_body_mut(&mut self) -> &mut Body {
+        match &mut self.kind {
+            LegKind::Ups => &mut self.cylinder,
+            LegKind::Rus(rus) => &mut rus.crank,
+            LegKind::Pus(pus) => &mut pus.slider,
+        }
+    }
 }
 
 impl Geometry {

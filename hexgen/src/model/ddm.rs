@@ -21,7 +21,7 @@ impl Model for Ddm {
     type Input<T: Number> = DdmInput<T>;
     type Output<T: Number> = DdmOutput<T>;
 
-    fn on(engine: &dyn Engine, input: &DdmInput) -> Result<DdmOutput, ModelError> {
+    fn on(engine: &dyn Engine, _: &Geometry, input: &DdmInput) -> Result<DdmOutput, ModelError> {
         engine.ddm(input)
     }
 

@@ -2,16 +2,19 @@
 //! that gives the measured actuator positions, the rate and acceleration
 //! maps at a pose, and the bounded search that repeats the step.
 //!
-//! Each leg gives, through the [`Leg`] trait, its actuated coordinate `q_i`
-//! and that coordinate's gradient `g_i = ∂q_i/∂B` in its tip's position, so
-//! its row of the actuator Jacobian is `J_i = [g_iᵀ, (r_i × g_i)ᵀ]` (`r_i =
-//! R b_i`; for a U-P-S leg `g_i = u_i`). `J` is the transpose of the IDM's
-//! matrix `M` of columns `[g_i; (r_i / ρ) × g_i]` but for the moment rows'
-//! `1/ρ`: `J [δp; δθ] = Mᵀ [δp; ρ δθ]`. So every solve here is one with
-//! `Mᵀ`, by the Householder QR of `M` itself, whose `min |R_kk| / max
-//! |R_kk|` is the IDM's own singularity measure (`limits::
-//! PLATFORM_MIN_RCOND`): where the search stops as singular the IDM would
-//! refuse too.
+//! Each leg gives, through the [`Leg`] trait, its actuated coordinate `q_i`,
+//! its line `l_i` and its actuator's gain `γ_i` (1 for a U-P-S leg, the
+//! transmission `j1·n` for a RUS or PUS leg): the coordinate's gradient in
+//! the tip's position is `l_i / γ_i`, so the leg's row of the actuator
+//! Jacobian is `J_i = [l_iᵀ, (r_i × l_i)ᵀ] / γ_i` (`r_i = R b_i`). Up to
+//! those gains and the moment rows' `1/ρ`, `J` is the transpose of the
+//! IDM's matrix `M` of columns `[l_i; (r_i / ρ) × l_i]`: `J x = q` is `Mᵀ
+//! [x_p; ρ x_θ] = γ ⊙ q`. So every solve here is one with `Mᵀ`, by the
+//! Householder QR of `M` itself, whose `min |R_kk| / max |R_kk|` is the
+//! IDM's own singularity measure (`limits::PLATFORM_MIN_RCOND`), and each
+//! RUS or PUS leg is checked for its own singularity (`γ_i` near 0) as the
+//! IDM checks it: where the search stops as singular the IDM would refuse
+//! too.
 
 use super::leg::{Leg, on_leg};
 use super::robot::Robot;
@@ -40,7 +43,7 @@ impl Model for FkStep {
     type Input<T: Number> = FkSearchInput<T>;
     type Output<T: Number> = FkStepOutput<T>;
 
-    fn on(_: &dyn Engine, _: &FkSearchInput) -> Result<FkStepOutput, ModelError> {
+    fn on(_: &dyn Engine, _: &Geometry, _: &FkSearchInput) -> Result<FkStepOutput, ModelError> {
         Err(ModelError::NotSupported {
             model: "one step of the forward kinematics",
         })
@@ -66,8 +69,13 @@ impl Model for FkRates {
     type Output<T: Number> = FkRatesOutput<T>;
 
     /// The engine's forward kinematics from the pose itself, for the
-    /// actuator positions its IDM gives there.
-    fn on(engine: &dyn Engine, input: &FkRatesInput) -> Result<FkRatesOutput, ModelError> {
+    /// actuator positions its IDM gives there (each leg's actuated joint,
+    /// `LegKind::actuated`).
+    fn on(
+        engine: &dyn Engine,
+        geometry: &Geometry,
+        input: &FkRatesInput,
+    ) -> Result<FkRatesOutput, ModelError> {
         let pose = Pose {
             position: input.position,
             rotation: input.rotation,
@@ -85,7 +93,9 @@ impl Model for FkRates {
             },
         })?;
         let out = engine.fk(&FkInput {
-            actuator_positions: std::array::from_fn(|i| idm.joint_positions[i][2]),
+            actuator_positions: std::array::from_fn(|i| {
+                idm.joint_positions[i][geometry.legs[i].kind.actuated()]
+            }),
             actuator_rates: Some(input.actuator_rates),
             actuator_accelerations: Some(input.actuator_accelerations),
             guess: Some(pose),
@@ -114,10 +124,16 @@ struct LegFk<'a, S> {
     r: Vec3<S>,
     /// `q`, its actuated coordinate.
     coordinate: S,
-    /// Its column of the IDM's `M`: `[g; (r / ρ) × g]`.
+    /// Its column of the IDM's `M`: `[line; (r / ρ) × line]`.
     column: [S; 6],
+    /// The actuator's gain `γ` (`Leg::actuated_gain`): the Jacobian's row
+    /// is the column over it. `None`: 1.
+    gain: Option<S>,
     /// Its stroke checks (the measure is the measured position).
     strokes: Vec<Check>,
+    /// A RUS or PUS leg's own singularity check (rail or crank) with its
+    /// measure at the pose: it cannot drive the search there.
+    singular: Vec<(Check, S)>,
     /// `q̈` when its tip moves at `v_B` and accelerates at `a_B`.
     acceleration: Box<dyn Fn(Vec3<S>, Vec3<S>) -> S + 'a>,
 }
@@ -130,19 +146,25 @@ fn leg_fk<'a, L: Leg, S: Scalar + 'a>(
     arm: Vec3<S>,
 ) -> LegFk<'a, S> {
     let pose = leg.pose(position, r);
-    let g = leg.actuated_gradient(&pose);
-    let [mx, my, mz] = cross(arm, g);
-    let strokes = leg
-        .checks(index, &pose)
-        .into_iter()
-        .map(|(check, _)| check)
+    let line = leg.line(&pose);
+    let [mx, my, mz] = cross(arm, line);
+    let checks = leg.checks(index, &pose);
+    let strokes = checks
+        .iter()
+        .map(|&(check, _)| check)
         .filter(|check| matches!(check, Check::Stroke { .. }))
+        .collect();
+    let singular = checks
+        .into_iter()
+        .filter(|(check, _)| matches!(check, Check::Rail { .. } | Check::Crank { .. }))
         .collect();
     LegFk {
         r,
         coordinate: leg.joint_positions(&pose)[L::ACTUATED],
-        column: [g[0], g[1], g[2], mx, my, mz],
+        column: [line[0], line[1], line[2], mx, my, mz],
+        gain: leg.actuated_gain(&pose),
         strokes,
+        singular,
         acceleration: Box::new(move |v_b, a_b| leg.actuated_acceleration(&pose, v_b, a_b)),
     }
 }
@@ -230,11 +252,20 @@ fn orthonormalised<S: Scalar>(r: &[[S; 3]; 3]) -> [[S; 3]; 3] {
     product(r, &h)
 }
 
+/// `γ_i x_i`: a right-hand side in the actuators' coordinates for `Mᵀ`.
+fn geared<S: Scalar>(legs: &[LegFk<'_, S>; 6], x: [S; 6]) -> [S; 6] {
+    std::array::from_fn(|i| match legs[i].gain {
+        Some(gain) => gain * x[i],
+        None => x[i],
+    })
+}
+
 /// One Newton step on `q(X) − q_measured = 0` from `X = (p, R)`: the
-/// errors at `X`, then `Mᵀ y = q(X) − q_measured` solved, `p ← p − y_p`,
+/// errors at `X`, then `Mᵀ y = γ (q(X) − q_measured)` solved (each leg's
+/// row of `J` is its column of `M` over its gain `γ`), `p ← p − y_p`,
 /// `R ← exp([δθ]×) R` with `δθ = −y_θ / ρ`, made orthonormal again.
-/// Checked: each measured position within its leg's stroke, then `M`'s
-/// conditioning.
+/// Checked: each measured position within its leg's stroke, then each RUS
+/// or PUS leg's own singularity, then `M`'s conditioning (the IDM's).
 pub fn fk_step<S: Scalar>(
     geometry: &Geometry,
     input: &FkSearchInput<S>,
@@ -244,7 +275,7 @@ pub fn fk_step<S: Scalar>(
     let legs = legs(&robot, geometry, position, rotation);
     let errors: [S; 6] = std::array::from_fn(|i| legs[i].coordinate - input.actuator_positions[i]);
     let qr = TransposedQr::new(legs.each_ref().map(|leg| leg.column));
-    let y = qr.solve(errors);
+    let y = qr.solve(geared(&legs, errors));
     let per_radius = 1.0 / limits::platform_radius(geometry);
     let turn = exp_so3(std::array::from_fn(|k| scaled(-per_radius, y[3 + k])));
     let mut checks: Vec<(Check, S)> = legs
@@ -252,6 +283,7 @@ pub fn fk_step<S: Scalar>(
         .zip(input.actuator_positions)
         .flat_map(|(leg, q)| leg.strokes.iter().map(move |&check| (check, q)))
         .collect();
+    checks.extend(legs.iter().flat_map(|leg| leg.singular.iter().copied()));
     checks.push((Check::Platform, qr.conditioning()));
     Answer {
         output: FkStepOutput {
@@ -265,7 +297,8 @@ pub fn fk_step<S: Scalar>(
 
 /// The twist solves `J [v; ω] = q̇`; the acceleration `J [a; α] = q̈ −
 /// drift`, each leg's drift being its `q̈` at the twist with `a = α = 0`
-/// (its tip accelerating at `ω × (ω × r)`). Checked: `M`'s conditioning.
+/// (its tip accelerating at `ω × (ω × r)`). Checked: each RUS or PUS leg's
+/// own singularity, then `M`'s conditioning.
 pub fn fk_rates<S: Scalar>(
     geometry: &Geometry,
     input: &FkRatesInput<S>,
@@ -279,13 +312,13 @@ pub fn fk_rates<S: Scalar>(
         let angular = std::array::from_fn(|k| scaled(per_radius, y[3 + k]));
         (linear, angular)
     };
-    let (velocity, omega) = halves(qr.solve(input.actuator_rates));
+    let (velocity, omega) = halves(qr.solve(geared(&legs, input.actuator_rates)));
     let rhs = std::array::from_fn(|i| {
         let omega_r = cross(omega, legs[i].r);
         let drift = (legs[i].acceleration)(add(velocity, omega_r), cross(omega, omega_r));
         input.actuator_accelerations[i] - drift
     });
-    let (acceleration, angular_acceleration) = halves(qr.solve(rhs));
+    let (acceleration, angular_acceleration) = halves(qr.solve(geared(&legs, rhs)));
     Answer {
         output: FkRatesOutput {
             velocity,
@@ -295,7 +328,11 @@ pub fn fk_rates<S: Scalar>(
                 angular_acceleration,
             },
         },
-        checks: vec![(Check::Platform, qr.conditioning())],
+        checks: legs
+            .iter()
+            .flat_map(|leg| leg.singular.iter().copied())
+            .chain([(Check::Platform, qr.conditioning())])
+            .collect(),
     }
 }
 
@@ -353,8 +390,9 @@ impl Search {
 /// the same order. Each measured position within its stroke (the step's
 /// stroke checks), then at each pose `X_k` from the guess (`k = 0`): not
 /// converged at the bound (or a non-finite error) is
-/// [`ModelError::FkNotConverged`]; `M` singular is
-/// [`ModelError::FkSingular`]; every leg within [`limits::fk_tolerance`] of
+/// [`ModelError::FkNotConverged`]; a RUS or PUS leg at its own singularity
+/// is its [`ModelError::RailSingular`] or [`ModelError::CrankSingular`];
+/// `M` singular is [`ModelError::FkSingular`]; every leg within [`limits::fk_tolerance`] of
 /// its stroke is the answer; else the step to `X_{k+1}`.
 ///
 /// # Errors
@@ -393,11 +431,15 @@ pub fn search(
                 residual,
             });
         }
-        for &&(check, rcond) in &others {
-            if !check.passes(rcond) {
-                return Err(ModelError::FkSingular {
-                    iteration: iterations,
-                    rcond,
+        for &&(check, value) in &others {
+            if !check.passes(value) {
+                return Err(match check {
+                    Check::Platform => ModelError::FkSingular {
+                        iteration: iterations,
+                        rcond: value,
+                    },
+                    // A RUS or PUS leg's own singularity, as the reference's.
+                    _ => check.error(value),
                 });
             }
         }

@@ -3,6 +3,7 @@
 use super::leg::{Actuation, Leg, on_leg};
 use super::robot::Robot;
 use super::solve::qr_solve;
+use super::standard::{self, LegStandard, StandardParameters};
 use super::vector::{Vec3, add, cross, rotate_k, scaled};
 use super::{Answer, Model, Scalar};
 use crate::engine::Engine;
@@ -21,7 +22,7 @@ impl Model for Idm {
     type Input<T: Number> = IdmInput<T>;
     type Output<T: Number> = IdmOutput<T>;
 
-    fn on(engine: &dyn Engine, input: &IdmInput) -> Result<IdmOutput, ModelError> {
+    fn on(engine: &dyn Engine, _: &Geometry, input: &IdmInput) -> Result<IdmOutput, ModelError> {
         engine.idm(input)
     }
 
@@ -45,6 +46,20 @@ struct LegIdm<S> {
     actuation: Actuation<S>,
 }
 
+/// The platform's `[F; M_p]` with its ten about `p` in Fp's axes (the
+/// columns of `R`).
+fn standard_platform_wrench<S: Scalar>(
+    p: &[S; 10],
+    state: &PlatformState<S>,
+    (a, alpha): (Vec3<S>, Vec3<S>),
+    gravity: [f64; 3],
+) -> [S; 6] {
+    let r = &state.rotation;
+    let axes = std::array::from_fn(|k| [r[0][k], r[1][k], r[2][k]]);
+    let (f, m) = standard::wrench(p, axes, a, state.angular_velocity, alpha, gravity);
+    [f[0], f[1], f[2], m[0], m[1], m[2]]
+}
+
 /// Kinematics and dynamics of one leg at the platform's motion.
 fn leg_idm<L: Leg, S: Scalar>(
     leg: &L,
@@ -53,6 +68,7 @@ fn leg_idm<L: Leg, S: Scalar>(
     r: Vec3<S>,
     (a, alpha): (Vec3<S>, Vec3<S>),
     gravity: [f64; 3],
+    parameters: Option<&LegStandard<S>>,
 ) -> LegIdm<S> {
     let pose = leg.pose(state.position, r);
     let omega = state.angular_velocity;
@@ -61,7 +77,10 @@ fn leg_idm<L: Leg, S: Scalar>(
     let centripetal = cross(omega, omega_r);
     let a_b = add(add(a, cross(alpha, r)), centripetal);
     let accel = leg.accel(&pose, &rates, a_b);
-    let load = leg.load(&pose, &rates, &accel, gravity);
+    let load = match parameters {
+        None => leg.load(&pose, &rates, &accel, gravity),
+        Some(p) => leg.load_with(&pose, &rates, &accel, p, gravity),
+    };
     LegIdm {
         line: leg.line(&pose),
         joint_positions: leg.joint_positions(&pose),
@@ -80,13 +99,26 @@ fn leg_idm<L: Leg, S: Scalar>(
 /// joints fix. The six forces along the lines then balance the platform
 /// (moments about `p`), and each actuator's force follows from its leg's.
 pub fn idm<S: Scalar>(geometry: &Geometry, input: &IdmInput<S>) -> Answer<IdmOutput<S>, S> {
+    idm_with(geometry, input, None)
+}
+
+/// [`idm`] with the standard parameters `parameters` in place of the
+/// file's (`model::standard`): the file's kinematics, these dynamics.
+pub fn idm_with<S: Scalar>(
+    geometry: &Geometry,
+    input: &IdmInput<S>,
+    parameters: Option<&StandardParameters<S>>,
+) -> Answer<IdmOutput<S>, S> {
     let robot = Robot::new(geometry);
     let state = &input.state;
     let accel = (input.accel.acceleration, input.accel.angular_acceleration);
 
     let legs: [LegIdm<S>; 6] = std::array::from_fn(|i| {
         let r = rotate_k(&state.rotation, geometry.legs[i].platform);
-        on_leg!(&robot.legs[i], leg => leg_idm(leg, i, state, r, accel, robot.gravity))
+        on_leg!(&robot.legs[i], leg => {
+            let own = parameters.map(|p| &p.legs[i]);
+            leg_idm(leg, i, state, r, accel, robot.gravity, own)
+        })
     });
 
     // Platform balance about p: Σ f_line [line; r×line] = wrench − Σ [f⊥; r×f⊥],
@@ -99,8 +131,13 @@ pub fn idm<S: Scalar>(geometry: &Geometry, input: &IdmInput<S>) -> Answer<IdmOut
         let b = geometry.legs[i].platform.map(|x| x * per_radius);
         rotate_k(&state.rotation, b)
     });
-    let moment = robot.platform.moment(state);
-    let wrench = robot.platform.wrench(state, moment, Some(accel));
+    let wrench = match parameters {
+        None => {
+            let moment = robot.platform.moment(state);
+            robot.platform.wrench(state, moment, Some(accel))
+        }
+        Some(p) => standard_platform_wrench(&p.platform, state, accel, robot.gravity),
+    };
     let mut rhs: [S; 6] = std::array::from_fn(|k| {
         if k < 3 {
             wrench[k]

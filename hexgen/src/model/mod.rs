@@ -10,6 +10,9 @@
 //! `fk`'s bounded search repeats, and its rate maps ([`FkRates`]), over the
 //! same legs and the IDM's QR.
 //!
+//! [`joint_idm`] is the joint-space IDM: the rate maps at a pose, then the
+//! IDM, in one graph.
+//!
 //! [`idm`] and [`ddm`] are built from `leg` (each leg behind the [`Leg`]
 //! trait, its kind chosen from the geometry: kinematics, Newton-Euler,
 //! inertia at the S joint, checks), `platform` (its wrench and mass matrix
@@ -19,15 +22,18 @@
 mod ddm;
 pub mod fk;
 mod idm;
+mod joint_idm;
 pub mod leg;
 mod platform;
 mod robot;
 mod solve;
+pub mod standard;
 pub mod vector;
 
 pub use ddm::{Ddm, ddm};
 pub use fk::{FkRates, FkStep};
-pub use idm::{Idm, idm};
+pub use idm::{Idm, idm, idm_with};
+pub use joint_idm::{JointIdm, joint_idm};
 pub use leg::Leg;
 pub use robot::Robot;
 
@@ -63,8 +69,13 @@ pub trait Model: 'static {
     /// What it gives.
     type Output<T: Number>: Numbers<T> + Copy;
 
-    /// What `engine` answers for this model at `input`.
-    fn on(engine: &dyn Engine, input: &Self::Input<f64>) -> Result<Self::Output<f64>, ModelError>;
+    /// What `engine`, built for `geometry`, answers for this model at
+    /// `input`.
+    fn on(
+        engine: &dyn Engine,
+        geometry: &Geometry,
+        input: &Self::Input<f64>,
+    ) -> Result<Self::Output<f64>, ModelError>;
 
     /// The equations of `geometry` at `input`.
     fn equations<S: Scalar + Number>(

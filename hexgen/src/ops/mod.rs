@@ -22,7 +22,7 @@ use serde::Serialize;
 use crate::expand;
 use crate::geometry::Geometry;
 use crate::limits::ModelError;
-use crate::model::{FkRates, FkStep};
+use crate::model::{FkRates, FkStep, JointIdm};
 use crate::reference::Reference;
 use crate::state::{
     DdmInput, FkSearchInput, IdmInput, PlatformAcceleration, PlatformState, Pose, WorkspaceSampler,
@@ -133,6 +133,11 @@ pub struct FkOps {
     pub tracking: Counts,
     /// The same, then the IDM: a controller's tick on actuator measurements.
     pub tracking_with_idm: Counts,
+    /// `joint_idm` (opt-in): the rate maps and the IDM in one graph.
+    pub joint_idm: Counts,
+    /// `fk` with the tracking steps, then `joint_idm`: the same tick, the
+    /// legs' kinematics shared.
+    pub tracking_joint_idm: Counts,
     /// Steps from home: the most over sampled workspace states.
     pub home_steps: usize,
     /// `fk` from home with those steps.
@@ -304,12 +309,19 @@ fn fk_ops(geometry: &Geometry, reference: &Reference, idm: Counts) -> Result<FkO
             .op_counts(),
     );
     let tracking = step.times_plus(tracking_steps + 1, rates);
+    let joint_idm = Counts::from(
+        expand::expand::<JointIdm>(geometry, Rules::all())
+            .dag
+            .op_counts(),
+    );
     Ok(FkOps {
         step,
         rates,
         tracking_steps,
         tracking,
         tracking_with_idm: idm.times_plus(1, tracking),
+        joint_idm,
+        tracking_joint_idm: step.times_plus(tracking_steps + 1, joint_idm),
         home_steps,
         from_home: step.times_plus(home_steps + 1, Counts::default()),
     })

@@ -107,12 +107,15 @@ impl OpsReport {
         let _ = writeln!(out, "|---|---:|---:|---:|---:|---:|---:|---:|");
         let tracking = format!("tracking ({} steps) + fk_rates", fk.tracking_steps);
         let with_idm = format!("tracking ({} steps) + fk_rates + IDM", fk.tracking_steps);
+        let joint = format!("tracking ({} steps) + joint_idm", fk.tracking_steps);
         let home = format!("from home ({} steps)", fk.home_steps);
         for (call, c) in [
             ("one Newton step", &fk.step),
             ("fk_rates", &fk.rates),
             (tracking.as_str(), &fk.tracking),
             (with_idm.as_str(), &fk.tracking_with_idm),
+            ("joint_idm (rate maps and IDM, one graph)", &fk.joint_idm),
+            (joint.as_str(), &fk.tracking_joint_idm),
             (home.as_str(), &fk.from_home),
         ] {
             let _ = writeln!(

@@ -57,11 +57,16 @@ fn the_table_has_a_row_per_model_and_engine_and_the_json_every_count() {
     let report = measure(&example("asymmetric"), "asymmetric").expect("regular");
     let table = report.render(Format::Table);
     let rows: Vec<&str> = table.lines().filter(|l| l.starts_with("| ")).collect();
-    // Both models' table, then the forward kinematics' (header and five calls).
-    assert_eq!(rows.len(), 11, "{table}");
+    // Both models' table, then the forward kinematics' (header and seven calls).
+    assert_eq!(rows.len(), 13, "{table}");
     assert!(rows[6].starts_with("| one Newton step |"), "{table}");
+    let joint = format!(
+        "| tracking ({} steps) + joint_idm |",
+        report.fk.tracking_steps
+    );
+    assert!(rows[11].starts_with(&joint), "{table}");
     let home = format!("| from home ({} steps) |", report.fk.home_steps);
-    assert!(rows[10].starts_with(&home), "{table}");
+    assert!(rows[12].starts_with(&home), "{table}");
     assert!(rows[0].contains("mul") && rows[0].contains("gen/ref"));
     let idm_generated = format!(" {} |", report.idm.generated.total);
     assert!(
@@ -124,5 +129,17 @@ fn the_fk_calls_are_their_steps_and_the_rate_maps() {
             fk.tracking.total + report.idm.generated.total
         );
         assert_eq!(fk.from_home.total, (fk.home_steps + 1) * step.operations());
+        // One graph computes once what the rate maps and the IDM share.
+        assert_eq!(
+            fk.tracking_joint_idm.total,
+            passes * step.operations() + fk.joint_idm.total
+        );
+        assert!(
+            fk.joint_idm.total < rates.operations() + report.idm.generated.total,
+            "{name}: {} against {} + {}",
+            fk.joint_idm.total,
+            rates.operations(),
+            report.idm.generated.total
+        );
     }
 }

@@ -7,7 +7,7 @@
 //! the stack is read off QR with column pivoting: the number of `|R_kk|`
 //! above [`RANK_TOLERANCE`] times `|R_00|`. Which `b` columns stand for the
 //! rest is decided in the standard order (platform, then each leg's
-//! cylinder, rod, actuator, U joint), keeping a column when it is not a
+//! cylinder, crank or slider, its rod, actuator, U joint), keeping a column when it is not a
 //! combination of the ones kept before it: that is the same set from any
 //! generic states, and it groups a leg's rod into its cylinder and the
 //! legs into the platform, as Khalil's rules do. The dropped columns are
@@ -120,6 +120,12 @@ pub fn stacked_regressor(
     }
     Ok(w)
 }
+
+/// The seed of the workspace states that decide the base parameters: the
+/// same for every command and for generated code, so that `identify`,
+/// `eval --parameters` and a generated `Parameters` find the same set, in
+/// the same order, as `parameters`.
+pub const SEED: u64 = 0x6261_7365;
 
 impl Base {
     /// The base parameters of `geometry`'s kinematics, from [`STATES`]
@@ -249,9 +255,10 @@ impl Base {
     }
 
     /// The base parameters as a person reads them: `platform.MZ +
-    /// 0.6·leg1.rod.M`, …
-    pub fn names(&self) -> Vec<String> {
-        let standard = names();
+    /// 0.6·leg1.rod.M`, …, in the terms of `geometry`, whose base
+    /// parameters these are (its legs' kinds name their bodies).
+    pub fn names(&self, geometry: &Geometry) -> Vec<String> {
+        let standard = names(geometry);
         self.combinations
             .iter()
             .map(|c| combination_name(c, &standard))

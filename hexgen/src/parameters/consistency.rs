@@ -7,17 +7,25 @@
 //! coefficients and the actuator's inertia are ≥ 0.
 //!
 //! Base parameters are combinations: one value has many standard sets. The
-//! answer is one of three. *Inconsistent* when a base parameter that is one
+//! answer is one of four. *Inconsistent* when a base parameter that is one
 //! standard parameter alone breaks its bound (no standard set can help).
 //! *Consistent* when a witness is possible: the file's standard set with
 //! each base parameter's own standard parameter moved so that the base
-//! values are the given ones. *Undecided* otherwise (a cleverer witness may
-//! exist; this does not search for one).
+//! values are the given ones, or, when that one is not, a possible
+//! standard set with those base values found by [`search`] (alternating
+//! projections between the base values' affine set and the bodies' cones,
+//! Douglas-Rachford's). *Within 3σ* when the search finds one only with
+//! each base value free within 3σ of the given one ([`search_within`]).
+//! *Undecided* when none is found (the searches are bounded; a witness may
+//! still exist).
 
 use nalgebra::{Matrix3, Matrix4};
 
 use super::{BODY_PARAMETERS, Base, Inertial, Standard, names};
 use crate::geometry::Geometry;
+
+mod search;
+pub use search::{Found, MAX_ITERATIONS, search, search_within};
 
 /// Rounding allowance of the semidefiniteness test, relative to the
 /// pseudo-inertia's own diagonal (so a body in mm is the same problem).
@@ -31,9 +39,13 @@ pub enum Consistency {
     /// None has: `parameter` (its name and value), a base parameter that is
     /// one standard parameter alone, is below zero, which it never is.
     Inconsistent { parameter: String },
+    /// No possible standard set with exactly these base parameters was
+    /// found (the simple witness fails at `part`), but one whose base
+    /// parameters are each within [`SIGMAS`] σ of these was.
+    WithinSigmas { part: String },
     /// The witness from the file's values is not possible at `part` (a
-    /// body or a leg's friction), and no base parameter alone is out of
-    /// bounds.
+    /// body or a leg's friction), the searches found no other, and no base
+    /// parameter alone is out of bounds.
     Undecided { part: String },
 }
 
@@ -41,17 +53,24 @@ impl std::fmt::Display for Consistency {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             Consistency::Consistent => f.write_str(
-                "physically consistent: the file's standard parameters, moved to these base \
-                 values (within 3σ of a bound taken as at it), are masses, inertias and \
-                 friction a robot can have",
+                "physically consistent: standard parameters with these base values (within 3σ \
+                 of a bound taken as at it), the file's moved to them or searched for from \
+                 there, are masses, inertias and friction a robot can have",
             ),
             Consistency::Inconsistent { parameter } => {
                 write!(f, "physically inconsistent: {parameter} must be ≥ 0")
             }
+            Consistency::WithinSigmas { part } => write!(
+                f,
+                "physically consistent within 3σ: the file's standard parameters, moved to \
+                 these base values, give {part} values no robot has, and no robot with exactly \
+                 these was found, but one whose base parameters are each within 3σ of these was"
+            ),
             Consistency::Undecided { part } => write!(
                 f,
                 "physical consistency not shown: the file's standard parameters, moved to \
-                 these base values, give {part} values no robot has"
+                 these base values, give {part} values no robot has, and the search for \
+                 others found none"
             ),
         }
     }
@@ -61,7 +80,7 @@ impl std::fmt::Display for Consistency {
 /// known to `sigma` (their standard deviations; zeros for exact values): a
 /// value less than [`SIGMAS`] σ below its bound is taken as at its bound.
 pub fn consistency(geometry: &Geometry, base: &Base, values: &[f64], sigma: &[f64]) -> Consistency {
-    let standard = names();
+    let standard = names(geometry);
     let mut moved = values.to_vec();
     for (k, combination) in base.combinations.iter().enumerate() {
         let alone = match combination.as_slice() {
@@ -84,9 +103,20 @@ pub fn consistency(geometry: &Geometry, base: &Base, values: &[f64], sigma: &[f6
         };
     }
     let witness = witness(geometry, base, &moved);
-    match impossible_part(&witness) {
-        Some(part) => Consistency::Undecided { part },
+    match impossible_part(geometry, &witness) {
         None => Consistency::Consistent,
+        Some(_) if search(geometry, base, &moved).is_some() => Consistency::Consistent,
+        Some(part) => {
+            let allowance: Vec<f64> = (0..values.len())
+                .map(|k| SIGMAS * sigma.get(k).copied().filter(|s| *s > 0.0).unwrap_or(0.0))
+                .collect();
+            let some = allowance.iter().any(|&a| a > 0.0);
+            if some && search_within(geometry, base, values, &allowance).is_some() {
+                Consistency::WithinSigmas { part }
+            } else {
+                Consistency::Undecided { part }
+            }
+        }
     }
 }
 
@@ -117,22 +147,25 @@ pub fn witness(geometry: &Geometry, base: &Base, values: &[f64]) -> Standard {
 fn nonnegative(index: usize) -> bool {
     let unit = Standard::unit(index);
     let mut bodies = std::iter::once(&unit.platform)
-        .chain(unit.legs.iter().flat_map(|leg| [&leg.cylinder, &leg.rod]));
+        .chain(unit.legs.iter().flat_map(|leg| [&leg.first, &leg.rod]));
     match bodies.find_map(|body| body.0.iter().position(|&x| x != 0.0)) {
         Some(k) => matches!(BODY_PARAMETERS[k], "XX" | "YY" | "ZZ" | "M"),
         None => true,
     }
 }
 
-/// The first part of `standard` no robot can have, by name.
-fn impossible_part(standard: &Standard) -> Option<String> {
+/// The first part of `standard`, parameters of `geometry`'s bodies, no
+/// robot can have, by name. A slider's tensor is in F0's axes, a crank's
+/// and a cylinder's in their own: positive semidefiniteness does not
+/// depend on the axes, so one test serves every body.
+fn impossible_part(geometry: &Geometry, standard: &Standard) -> Option<String> {
     if !possible(&standard.platform) {
         return Some("the platform".into());
     }
-    for (i, leg) in standard.legs.iter().enumerate() {
+    for (i, (leg, spec)) in standard.legs.iter().zip(&geometry.legs).enumerate() {
         let n = i + 1;
-        if !possible(&leg.cylinder) {
-            return Some(format!("leg {n}'s cylinder (or crank, or slider)"));
+        if !possible(&leg.first) {
+            return Some(format!("leg {n}'s {}", spec.kind.body()));
         }
         if !possible(&leg.rod) {
             return Some(format!("leg {n}'s rod"));

@@ -45,7 +45,9 @@ pub struct Identification {
     pub samples: usize,
     /// Of the observation matrix, its columns scaled to unit norm.
     pub condition_number: f64,
-    /// `√(Σ (τ − τ̂)² / 6N)` over every force (N).
+    /// `√(Σ (τ − τ̂)² / 6N)` over every force (N, or N·m for a motor; for a
+    /// robot with both, over both: `hexgen identify`'s report gives one per
+    /// unit).
     pub residual_rms: f64,
     /// Per leg, the weight its rows had (1 / its residual's σ).
     pub weights: [f64; 6],
@@ -66,14 +68,14 @@ pub struct ParametersFile {
 impl ParametersFile {
     /// `base` of `geometry` with the values `values`.
     pub fn new(geometry: &Geometry, base: &Base, values: &[f64]) -> ParametersFile {
-        let standard = names();
+        let standard = names(geometry);
         ParametersFile {
             geometry: geometry.name.clone(),
             kinematics: fingerprint(geometry),
             parameters: base
                 .combinations
                 .iter()
-                .zip(base.names())
+                .zip(base.names(geometry))
                 .zip(values)
                 .map(|((combination, name), &value)| Entry {
                     name,
@@ -111,7 +113,7 @@ impl ParametersFile {
                 self.geometry, self.kinematics, geometry.name
             ));
         }
-        let standard = names();
+        let standard = names(geometry);
         if self.parameters.len() != base.len() {
             return Err(format!(
                 "{} base parameters in the file, {} for `{}`",

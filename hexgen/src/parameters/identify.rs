@@ -112,7 +112,7 @@ pub fn identify(
             y[6 * index + i] = sample.forces[i];
         }
     }
-    let names = base.names();
+    let names = base.names(geometry);
     let solve = |weights: &[f64; 6]| -> Result<(DVector<f64>, DMatrix<f64>, f64), IdentifyError> {
         let ww = DMatrix::from_fn(rows, b, |r, k| w[(r, k)] * weights[r % 6]);
         let yw = DVector::from_fn(rows, |r, _| y[r] * weights[r % 6]);

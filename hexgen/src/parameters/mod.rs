@@ -15,12 +15,17 @@ mod identify;
 mod models;
 mod standard;
 
-pub use base::{Base, BaseError, RANK_TOLERANCE, STATES, combination_name, stacked_regressor};
-pub use consistency::{Consistency, SIGMAS, consistency, possible, witness};
+pub use base::{
+    Base, BaseError, RANK_TOLERANCE, SEED, STATES, combination_name, stacked_regressor,
+};
+pub use consistency::{
+    Consistency, Found, MAX_ITERATIONS, SIGMAS, consistency, possible, search, search_within,
+    witness,
+};
 pub use file::{Entry, Identification, ParametersFile};
 pub use fingerprint::fingerprint;
 pub use identify::{Estimate, IdentifyError, MAX_CONDITION, Measurement, identify};
-pub use models::WithParameters;
+pub use models::{Regressor, WithParameters};
 pub use standard::{
     BODY_PARAMETERS, COUNT, Inertial, LEG_PARAMETERS, LegParameters, PER_LEG, Standard, names,
 };

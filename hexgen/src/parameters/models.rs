@@ -1,35 +1,62 @@
 //! The IDM and the DDM with base parameters in place of the file's: `hexgen eval --parameters`.
 //!
-//! The forces are `W_b(X, v, v̇) χ_b` (the reference's regressor, its base
-//! columns). They are affine in the acceleration, `τ = A(X, v) v̇ + c(X, v)`,
+//! The forces are `W_b(X, v, v̇) χ_b` (an engine's regressor, the reference's or
+//! the symbolic graph's, its base columns). They are affine in the acceleration, `τ = A(X, v) v̇ + c(X, v)`,
 //! so the DDM is `v̇ = A⁻¹ (τ − c)` with `c` the forces at rest and `A`'s
 //! columns the forces of each unit acceleration less `c`. The joint
 //! coordinates and rates are the kinematics', the same for any parameters;
 //! the spherical joints' forces are not determined by base parameters
 //! (`identify.md`) and are not given.
 
-use nalgebra::{DVector, Matrix6, Vector6};
+use nalgebra::{DMatrix, DVector, Matrix6, Vector6};
 
 use super::Base;
 use crate::engine::Engine;
+use crate::expand::Interpreted;
 use crate::geometry::Geometry;
 use crate::limits::ModelError;
 use crate::reference::Reference;
-use crate::state::{DdmInput, DdmOutput, IdmInput, IdmOutput, PlatformAcceleration};
+use crate::state::{
+    DdmInput, DdmOutput, FkInput, FkOutput, IdmInput, IdmOutput, PlatformAcceleration,
+};
+
+/// An engine that also gives the regressor `W` at a state (6 x
+/// [`COUNT`](super::COUNT)): the reference, or the symbolic graph's
+/// interpreter.
+pub trait Regressor: Engine {
+    fn regressor(&self, input: &IdmInput) -> Result<DMatrix<f64>, ModelError>;
+}
+
+impl Regressor for Reference {
+    fn regressor(&self, input: &IdmInput) -> Result<DMatrix<f64>, ModelError> {
+        Reference::regressor(self, input)
+    }
+}
+
+impl Regressor for Interpreted {
+    fn regressor(&self, input: &IdmInput) -> Result<DMatrix<f64>, ModelError> {
+        Interpreted::regressor(self, input)
+    }
+}
 
 /// A robot's kinematics with base parameters of its own.
 pub struct WithParameters {
-    reference: Reference,
+    engine: Box<dyn Regressor>,
     base: Base,
     values: DVector<f64>,
 }
 
 impl WithParameters {
     /// `geometry`'s kinematics with the values `values` of its base
-    /// parameters `base`.
+    /// parameters `base`, computed by the reference.
     pub fn new(geometry: &Geometry, base: Base, values: &[f64]) -> WithParameters {
+        Self::on(Box::new(Reference::new(geometry.clone())), base, values)
+    }
+
+    /// The same, computed by `engine` (its regressor and kinematics).
+    pub fn on(engine: Box<dyn Regressor>, base: Base, values: &[f64]) -> WithParameters {
         WithParameters {
-            reference: Reference::new(geometry.clone()),
+            engine,
             base,
             values: DVector::from_row_slice(values),
         }
@@ -37,7 +64,7 @@ impl WithParameters {
 
     /// `W_b χ_b` at `input`.
     pub fn forces(&self, input: &IdmInput) -> Result<[f64; 6], ModelError> {
-        let w = self.reference.regressor(input)?;
+        let w = self.engine.regressor(input)?;
         let tau = self.base.reduce(&w) * &self.values;
         let forces = [0, 1, 2, 3, 4, 5].map(|i| tau[i]);
         if forces.iter().all(|f| f.is_finite()) {
@@ -51,7 +78,7 @@ impl WithParameters {
     /// NaN (not determined by base parameters: leave them out).
     pub fn idm(&self, input: &IdmInput) -> Result<IdmOutput, ModelError> {
         let forces = self.forces(input)?;
-        let kinematics = self.reference.idm(input)?;
+        let kinematics = self.engine.idm(input)?;
         Ok(IdmOutput {
             forces,
             spherical_forces: [[f64::NAN; 3]; 6],
@@ -81,7 +108,7 @@ impl WithParameters {
             .solve(&(Vector6::from(input.forces) - rest))
             .ok_or(ModelError::MassMatrixSingular)?;
         let accel: [f64; 6] = accel.into();
-        let kinematics = self.reference.idm(&at(accel))?;
+        let kinematics = self.engine.idm(&at(accel))?;
         let output = DdmOutput {
             accel: at(accel).accel,
             joint_accelerations: kinematics.joint_accelerations,
@@ -98,5 +125,10 @@ impl Engine for WithParameters {
 
     fn ddm(&self, input: &DdmInput) -> Result<DdmOutput, ModelError> {
         WithParameters::ddm(self, input)
+    }
+
+    /// The engine's own: the forward kinematics has no dynamic parameters.
+    fn fk(&self, input: &FkInput) -> Result<FkOutput, ModelError> {
+        self.engine.fk(input)
     }
 }

@@ -3,10 +3,16 @@
 //! A body's ten are `XX, XY, XZ, YY, YZ, ZZ` (its inertia tensor about the
 //! body frame's origin, in the body's axes, products with their minus sign
 //! as in the geometry file), `MX, MY, MZ` (its first moment `M c` about
-//! that origin) and `M`. The body frames are `geometry.md`'s: the platform's
-//! Fp at `p`, the cylinder's leg frame at `A`, the rod's at `B`. Per leg
-//! five more: the actuator's `inertia`, `viscous` and `coulomb` friction and
-//! the U joint's `viscous` on `q1` and `q2` (the file's keys).
+//! that origin) and `M`. The body frames are `geometry.md`'s and
+//! `legs.md`'s: the platform's Fp at `p`; a U-P-S leg's cylinder in its leg
+//! frame at `A` and rod at `B`; a RUS leg's crank at `A` (x = `e_c`, z =
+//! `s`) and a RUS or PUS leg's rod at `C` (x = `w`, z = `n`); a PUS leg's
+//! slider in F0's axes at `C` (it only translates). Per leg five more: the
+//! actuator's `inertia`, `viscous` and `coulomb` friction and the U joint's
+//! two `viscous` (on `q1`, `q2` of a U-P-S leg, `q2`, `q3` of the others:
+//! the file's keys). A leg's first body is named after its kind
+//! ([`LegKind::body`](crate::geometry::LegKind::body): `leg1.cylinder.XX`, `leg1.crank.XX`,
+//! `leg1.slider.XX`), so the names are the geometry's.
 //!
 //! The values come from the file, but which parameters there are does
 //! not: a zero in the file is a parameter whose value is zero.
@@ -27,7 +33,8 @@ pub const LEG_PARAMETERS: [&str; 5] = [
     "u_joint.viscous2",
 ];
 
-/// Parameters per leg: cylinder, rod, then [`LEG_PARAMETERS`].
+/// Parameters per leg: its first body (cylinder, crank or slider), its
+/// rod, then [`LEG_PARAMETERS`].
 pub const PER_LEG: usize = 2 * 10 + LEG_PARAMETERS.len();
 
 /// How many standard parameters a hexapod has: the platform's ten, then
@@ -81,7 +88,9 @@ impl Inertial {
 /// One leg's standard parameters.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LegParameters {
-    pub cylinder: Inertial,
+    /// The body next to the base: cylinder, crank or slider
+    /// ([`Leg::first_body`](crate::geometry::Leg::first_body)).
+    pub first: Inertial,
     pub rod: Inertial,
     /// `[actuator.inertia, actuator.viscous, actuator.coulomb,
     /// u_joint.viscous1, u_joint.viscous2]`.
@@ -101,7 +110,7 @@ impl Standard {
         Standard {
             platform: Inertial::of(&geometry.platform),
             legs: geometry.legs.each_ref().map(|leg| LegParameters {
-                cylinder: Inertial::of(&leg.cylinder),
+                first: Inertial::of(leg.first_body()),
                 rod: Inertial::of(&leg.rod),
                 friction: [
                     leg.actuator.inertia,
@@ -127,7 +136,7 @@ impl Standard {
         values[..10].copy_from_slice(&self.platform.0);
         for (i, leg) in self.legs.iter().enumerate() {
             let at = 10 + i * PER_LEG;
-            values[at..at + 10].copy_from_slice(&leg.cylinder.0);
+            values[at..at + 10].copy_from_slice(&leg.first.0);
             values[at + 10..at + 20].copy_from_slice(&leg.rod.0);
             values[at + 20..at + PER_LEG].copy_from_slice(&leg.friction);
         }
@@ -142,7 +151,7 @@ impl Standard {
             legs: std::array::from_fn(|i| {
                 let at = 10 + i * PER_LEG;
                 LegParameters {
-                    cylinder: ten(at),
+                    first: ten(at),
                     rod: ten(at + 10),
                     friction: std::array::from_fn(|k| values[at + 20 + k]),
                 }
@@ -151,22 +160,20 @@ impl Standard {
     }
 }
 
-/// The standard parameters' names, in their order: `platform.XX`, …,
-/// `platform.M`, `leg1.cylinder.XX`, …, `leg1.rod.M`,
-/// `leg1.actuator.inertia`, …, `leg1.u_joint.viscous2`, `leg2.…` (legs
-/// numbered from 1, as every message names them).
-pub fn names() -> Vec<String> {
+/// The standard parameters' names of `geometry`, in their order:
+/// `platform.XX`, …, `platform.M`, `leg1.cylinder.XX` (or `crank`, or
+/// `slider`: [`LegKind::body`](crate::geometry::LegKind::body)), …, `leg1.rod.M`, `leg1.actuator.inertia`,
+/// …, `leg1.u_joint.viscous2`, `leg2.…` (legs numbered from 1, as every
+/// message names them).
+pub fn names(geometry: &Geometry) -> Vec<String> {
     let mut names = Vec::with_capacity(COUNT);
     names.extend(BODY_PARAMETERS.iter().map(|p| format!("platform.{p}")));
-    for leg in 1..=6 {
-        for body in ["cylinder", "rod"] {
-            names.extend(
-                BODY_PARAMETERS
-                    .iter()
-                    .map(|p| format!("leg{leg}.{body}.{p}")),
-            );
+    for (i, leg) in geometry.legs.iter().enumerate() {
+        let n = i + 1;
+        for body in [leg.kind.body(), "rod"] {
+            names.extend(BODY_PARAMETERS.iter().map(|p| format!("leg{n}.{body}.{p}")));
         }
-        names.extend(LEG_PARAMETERS.iter().map(|p| format!("leg{leg}.{p}")));
+        names.extend(LEG_PARAMETERS.iter().map(|p| format!("leg{n}.{p}")));
     }
     names
 }
@@ -183,7 +190,7 @@ mod tests {
 
     #[test]
     fn names_and_values_line_up() {
-        let names = names();
+        let names = names(&asymmetric());
         assert_eq!(names.len(), COUNT);
         assert_eq!(names[9], "platform.M");
         assert_eq!(names[10], "leg1.cylinder.XX");
@@ -193,6 +200,25 @@ mod tests {
         let standard = Standard::of(&asymmetric());
         assert_eq!(Standard::from_values(&standard.values()), standard);
         assert_eq!(Standard::unit(42).values().iter().sum::<f64>(), 1.0);
+    }
+
+    /// A leg's first body is named after its kind and holds its kind's body
+    /// (the crank, the slider), not the unused `cylinder` field.
+    #[test]
+    fn a_leg_s_first_body_is_its_kind_s() {
+        for (name, body) in [("rotary", "crank"), ("hexaglide", "slider")] {
+            let path = format!("{}/../geometries/{name}.toml", env!("CARGO_MANIFEST_DIR"));
+            let geometry = Geometry::from_path(path).expect("the example reads");
+            let names = names(&geometry);
+            assert_eq!(names[10], format!("leg1.{body}.XX"));
+            assert_eq!(names[19], format!("leg1.{body}.M"));
+            assert_eq!(names[29], "leg1.rod.M");
+            let standard = Standard::of(&geometry);
+            let first = geometry.legs[0].first_body();
+            assert!(first.mass > 0.0 && geometry.legs[0].cylinder.mass == 0.0);
+            assert_eq!(standard.legs[0].first, Inertial::of(first));
+            assert_eq!(standard.legs[0].first.mass(), first.mass);
+        }
     }
 
     /// The parallel-axis theorem, checked on a point mass: `J_O` of a mass

@@ -164,15 +164,10 @@ impl<T: Real> ChainPose<T> {
     /// The checks of leg `index` with their measures, in order: reach,
     /// stroke (range), U joint, then the rail or the crank.
     pub fn checks(&self, index: usize, leg: &Leg) -> [(Check, T); 4] {
-        let coordinate = if self.rotary {
-            Coordinate::Angle
-        } else {
-            Coordinate::Length
-        };
         let stroke = Check::Stroke {
             leg: index,
             stroke: leg.actuator.stroke,
-            coordinate,
+            coordinate: Coordinate::of(&leg.kind),
         };
         [
             (Check::Reach { leg: index }, self.reach),
@@ -191,6 +186,11 @@ impl<T: Real> ChainPose<T> {
             Check::Rail { leg: index }
         };
         (check, self.cosine)
+    }
+
+    /// `g = j1·n`: the actuator's force per unit force along the rod.
+    pub fn gain(&self) -> T {
+        self.gain
     }
 
     /// `J⁻¹`, row by row from the columns' structure (module doc).
@@ -255,11 +255,7 @@ impl<T: Real> ChainPose<T> {
     /// the crank (origin `A`) or the slider (origin `C`), then the rod
     /// (origin `C`).
     fn bodies(&self, leg: &Leg) -> [(T, Vector3<T>, Matrix3<T>); 2] {
-        let first: &Body = match &leg.kind {
-            LegKind::Rus(rus) => &rus.crank,
-            LegKind::Pus(pus) => &pus.slider,
-            LegKind::Ups => unreachable!("a U-P-S leg is a LegPose"),
-        };
+        let first = leg.first_body();
         let rod_frame = Matrix3::from_columns(&[self.w, self.y, self.n]);
         let place = |body: &Body, frame: &Matrix3<T>| {
             (
@@ -291,6 +287,35 @@ impl<T: Real> ChainPose<T> {
                 Matrix3::from_columns(&[rod_v1, self.a.cross(rod), self.w.cross(rod)]),
                 Matrix3::from_columns(&[rod_omega1, self.a, self.w]),
             ),
+        ]
+    }
+
+    /// Each body's frame and motion, in the order of [`ChainPose::bodies`],
+    /// for joint rates `qd` and accelerations `qdd`: what the regressor
+    /// needs to apply a body's standard parameters about its frame's origin.
+    pub fn body_motions(&self, qd: &Vector3<T>, qdd: &Vector3<T>) -> [BodyMotion<T>; 2] {
+        let motion = self.motion(qd, qdd);
+        let zero = Vector3::zeros();
+        // The partial velocities of a point at no offset: the origin's.
+        let [(first_v, first_w), (rod_v, rod_w)] = self.partials([&zero, &zero]);
+        let first_origin = if self.rotary { zero } else { motion.a_c };
+        [
+            BodyMotion {
+                frame: self.crank_frame,
+                origin_acceleration: first_origin,
+                omega: motion.omega1,
+                omega_dot: motion.omega1_dot,
+                jv: first_v,
+                jw: first_w,
+            },
+            BodyMotion {
+                frame: Matrix3::from_columns(&[self.w, self.y, self.n]),
+                origin_acceleration: motion.a_c,
+                omega: motion.omega_rod,
+                omega_dot: motion.omega_rod_dot,
+                jv: rod_v,
+                jw: rod_w,
+            },
         ]
     }
 
@@ -361,6 +386,19 @@ impl<T: Real> ChainPose<T> {
         let normal = self.w * f_w + self.y * f_y;
         (normal, h.x + self.j1.dot(&normal), self.gain)
     }
+}
+
+/// One body of the leg at one motion, in F0: its axes (crank `[e_c, s ×
+/// e_c, s]`, slider F0's, rod `[w, y, n]`), its origin's acceleration (`A`
+/// fixed, or `C`), `ω`, `ω̇`, and its origin's partial velocities
+/// `∂v_O/∂q̇`, `∂ω/∂q̇` (columns `q1, q2, q3`).
+pub(super) struct BodyMotion<T> {
+    pub frame: Matrix3<T>,
+    pub origin_acceleration: Vector3<T>,
+    pub omega: Vector3<T>,
+    pub omega_dot: Vector3<T>,
+    pub jv: Matrix3<T>,
+    pub jw: Matrix3<T>,
 }
 
 /// The bodies' motion for given joint rates and accelerations.

@@ -20,7 +20,7 @@
 use nalgebra::{Matrix3, Matrix6, Rotation3, Vector3, Vector6};
 
 use super::actuation::Actuation;
-use crate::geometry::{Geometry, LegKind};
+use crate::geometry::Geometry;
 use crate::limits::{self, Check, Coordinate, ModelError};
 use crate::state::{FkInput, FkOutput, PlatformAcceleration, Pose, Twist};
 
@@ -36,10 +36,7 @@ pub(super) fn fk(geometry: &Geometry, input: &FkInput) -> Result<FkOutput, Model
         .zip(&input.actuator_positions)
         .enumerate()
         .map(|(leg, (spec, &q))| {
-            let coordinate = match spec.kind {
-                LegKind::Rus(_) => Coordinate::Angle,
-                LegKind::Ups | LegKind::Pus(_) => Coordinate::Length,
-            };
+            let coordinate = Coordinate::of(&spec.kind);
             let stroke = Check::Stroke {
                 leg,
                 stroke: spec.actuator.stroke,

@@ -6,7 +6,7 @@ use nalgebra::Matrix3;
 use super::placed::Placed;
 use super::platform::PlacedPlatform;
 use super::{Pose, Reference, ddm, idm, lift, lift3, lower};
-use crate::limits;
+use crate::limits::{self, Check};
 
 /// The numbers the checks compare with their limits at one pose. Each is
 /// computed even where an earlier check would refuse (NaN where it cannot
@@ -19,6 +19,16 @@ pub struct Measures {
     pub lengths: [f64; 6],
     /// Each leg's `|s × u|`, against [`U_JOINT_MIN_SINE`](crate::limits::U_JOINT_MIN_SINE).
     pub sines: [f64; 6],
+    /// A RUS or PUS leg's transmission, its own singularity's measure: a
+    /// PUS leg's `|n·s|` against [`RAIL_MIN_COSINE`](crate::limits::RAIL_MIN_COSINE),
+    /// a RUS leg's `|n·(s × e_c)|` against
+    /// [`CRANK_MIN_COSINE`](crate::limits::CRANK_MIN_COSINE) (NaN where
+    /// the rod cannot reach); `None` for a U-P-S leg, which has none.
+    pub transmissions: [Option<f64>; 6],
+    /// A RUS or PUS leg's reach, the closure's radicand over `ℓ²`, against
+    /// 0 (negative: the rod cannot reach its S joint, and the leg's other
+    /// measures are NaN); `None` for a U-P-S leg.
+    pub reaches: [Option<f64>; 6],
     /// The platform's conditioning, against
     /// [`PLATFORM_MIN_RCOND`](crate::limits::PLATFORM_MIN_RCOND).
     pub rcond: f64,
@@ -41,6 +51,17 @@ impl Reference {
         let rcond = lower(idm::platform_rcond(&idm::axial_wrenches(&legs, radius)));
         let lengths = std::array::from_fn(|i| legs[i].coordinate());
         let sines = std::array::from_fn(|i| legs[i].sine());
+        let measure = |i: usize, which: fn(&Check) -> bool| {
+            let checks = legs[i].checks(i, &geometry.legs[i]);
+            checks
+                .into_iter()
+                .find(|(check, _)| which(check))
+                .map(|(_, x)| x)
+        };
+        let transmissions = std::array::from_fn(|i| {
+            measure(i, |c| matches!(c, Check::Rail { .. } | Check::Crank { .. }))
+        });
+        let reaches = std::array::from_fn(|i| measure(i, |c| matches!(c, Check::Reach { .. })));
         let pose = Pose { rotation: r, legs };
         let platform = PlacedPlatform::new(&geometry.platform, &pose.rotation);
         let mass = ddm::mass_matrix(geometry, &platform, &pose).mass;
@@ -48,6 +69,8 @@ impl Reference {
         Measures {
             lengths,
             sines,
+            transmissions,
+            reaches,
             rcond,
             mass_pivot,
         }
@@ -118,6 +141,42 @@ mod tests {
             refused > 0 && answered > 0,
             "{refused} refused, {answered} answered"
         );
+    }
+
+    /// A U-P-S leg has no transmission measure; a RUS or PUS leg's is the
+    /// cosine its model refuses on: a hexaglide whose leg 1 cannot reach
+    /// has none there (NaN), and its IDM says so.
+    #[test]
+    fn a_chain_leg_s_transmission_is_its_own_check_s_measure() {
+        let sample = Reference::new(sample());
+        let home = at_rest(sample.geometry().home.position, [0.0; 3]);
+        let m = sample.measures(home.position, &home.rotation);
+        assert_eq!(m.transmissions, [None; 6]);
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../geometries/hexaglide.toml");
+        let hexaglide = Reference::new(Geometry::from_path(path).expect("the example reads"));
+        let home = hexaglide.geometry().home.position;
+        let m = hexaglide.measures(home, &rpy_to_rotation([0.0; 3]));
+        for cosine in m.transmissions {
+            let cosine = cosine.expect("a PUS leg's");
+            assert!(
+                limits::RAIL_MIN_COSINE < cosine && cosine <= 1.0,
+                "{cosine}"
+            );
+        }
+        let far = [home[0] + 2.0, home[1], home[2]];
+        let m = hexaglide.measures(far, &rpy_to_rotation([0.0; 3]));
+        let idm = hexaglide.idm(&IdmInput {
+            state: at_rest(far, [0.0; 3]),
+            accel: PlatformAcceleration {
+                acceleration: [0.0; 3],
+                angular_acceleration: [0.0; 3],
+            },
+        });
+        let Err(ModelError::Unreachable { leg }) = idm else {
+            panic!("{idm:?}")
+        };
+        assert!(m.transmissions[leg].expect("a PUS leg's").is_nan(), "{m:?}");
+        assert!(m.reaches[leg].expect("a PUS leg's") < 0.0, "{m:?}");
     }
 
     /// A robot without mass: the DDM refuses, the pivot measure is zero;

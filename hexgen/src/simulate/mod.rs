@@ -30,6 +30,7 @@
 //! the `encoders` module: the error that adds, and what a refusal of the
 //! forward kinematics does).
 
+mod actuators;
 mod controller;
 mod encoders;
 mod plant;
@@ -39,17 +40,16 @@ mod summary;
 mod trajectory;
 mod waypoints;
 
+pub use actuators::{Actuator, reading_unit};
 pub use controller::{ComputedTorque, Gains, pose_error};
 pub use encoders::{FkRecord, MAX_CONSECUTIVE_FK_FAULTS};
 pub use plant::{ForceLaw, Plant};
-pub use record::{CSV_FK_COLUMNS, CSV_HEADER, write_csv};
-pub use summary::{FkSummary, Summary};
+pub use record::{CSV_FK_COLUMNS, csv_header, write_csv};
+pub use summary::{ActuatorSummary, FkSummary, Summary};
 pub use trajectory::{Manoeuvre, Target, WORKSPACE_FRACTION};
 pub use waypoints::{Waypoints, WaypointsError};
 
 use std::fmt;
-
-use nalgebra::Vector3;
 
 use crate::engine::Engine;
 use crate::geometry::Geometry;
@@ -137,7 +137,8 @@ impl Config {
         if let Feedback::Encoders { resolution } = self.feedback {
             if !(resolution.is_finite() && resolution > 0.0) {
                 return Err(format!(
-                    "the encoder resolution must be a positive length, not {resolution}"
+                    "the encoder resolution must be a positive number (m, or rad for a crank), \
+                     not {resolution}"
                 ));
             }
             if self.control != Control::ZeroOrderHold {
@@ -251,10 +252,11 @@ pub struct Sample {
     pub state: PlatformState,
     /// Tracking error [`pose_error`]: `p − p_ref` (m), `log(R R_refᵀ)` (rad).
     pub error: [f64; 6],
-    /// The forces the controller commands at `t_k` (N).
+    /// The forces the controller commands at `t_k` (N, or N·m for a crank).
     pub forces: [f64; 6],
-    /// The plant's six leg lengths `|p + R b − A|` (m).
-    pub leg_lengths: [f64; 6],
+    /// What the plant's six actuators read ([`Actuator`]: a U-P-S leg's
+    /// length `|p + R b − A|`, a slider's position, a crank's angle).
+    pub actuators: [f64; 6],
     /// With [`Feedback::Encoders`], how the forward kinematics went.
     pub fk: Option<FkRecord>,
 }
@@ -264,18 +266,8 @@ pub struct Sample {
 pub struct Run {
     pub config: Config,
     pub samples: Vec<Sample>,
-    /// The plant's stroke limits `[min, max]` per leg (m).
-    pub strokes: [[f64; 2]; 6],
-}
-
-/// The six leg lengths `|p + R b − A|` of `geometry` at `state`'s pose.
-pub fn leg_lengths(geometry: &Geometry, state: &PlatformState) -> [f64; 6] {
-    let p = Vector3::from(state.position);
-    let r = rotation::matrix(&state.rotation);
-    std::array::from_fn(|i| {
-        let leg = &geometry.legs[i];
-        (p + r * Vector3::from(leg.platform) - Vector3::from(leg.base)).norm()
-    })
+    /// The plant's actuators: what each drives, and its stroke.
+    pub actuators: [Actuator; 6],
 }
 
 /// A reference motion for the controller to track.
@@ -347,7 +339,7 @@ pub fn track(
     let mut run = Run {
         config: *config,
         samples: Vec::with_capacity(steps + 1),
-        strokes: std::array::from_fn(|i| plant.geometry.legs[i].actuator.stroke),
+        actuators: Actuator::all(plant.geometry),
     };
     let stop = |failure: Failure, run: Run| SimulationError::Model {
         failure,
@@ -371,7 +363,7 @@ pub fn track(
             state,
             error: pose_error(&state, &motion.at(time).state),
             forces,
-            leg_lengths: leg_lengths(plant.geometry, &state),
+            actuators: actuators::positions(plant.geometry, &state),
             fk,
         });
         if k == steps {
@@ -401,13 +393,15 @@ impl Feedback {
 }
 
 fn resolved(plant: &Geometry, resolution: f64) -> Result<(), String> {
-    for (index, leg) in plant.legs.iter().enumerate() {
-        let [low, high] = leg.actuator.stroke;
+    for (index, actuator) in Actuator::all(plant).iter().enumerate() {
+        let [low, high] = actuator.stroke;
         if resolution >= high - low {
             return Err(format!(
-                "an encoder resolution of {resolution} does not resolve leg {}'s stroke \
-                 [{low}, {high}]",
-                index + 1
+                "an encoder resolution of {resolution} {unit} does not resolve leg {}'s {} \
+                 [{low}, {high}] {unit}",
+                index + 1,
+                actuator.limits_name(),
+                unit = actuator.coordinate.unit(),
             ));
         }
     }

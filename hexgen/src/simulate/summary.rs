@@ -1,7 +1,7 @@
 //! The few numbers that say how a run went: worst tracking error, largest
-//! force, the legs' range against their strokes.
+//! force, the actuators' travel against their strokes.
 
-use super::{FkRecord, Run};
+use super::{Actuator, FkRecord, Run, actuators};
 
 /// The extremes of a [`Run`].
 #[derive(Clone, Debug, PartialEq)]
@@ -12,17 +12,63 @@ pub struct Summary {
     pub max_orientation_error: (f64, f64),
     /// The mean error over the samples, per component (m, m, m, rad, rad, rad).
     pub mean_error: [f64; 6],
-    /// `max |τ|` (N), its leg (0-based) and time.
-    pub max_force: (f64, usize, f64),
-    /// The shortest leg length (m) and its leg.
-    pub min_length: (f64, usize),
-    /// The longest leg length (m) and its leg.
-    pub max_length: (f64, usize),
-    /// The least distance of any leg to its stroke's lower and upper end
-    /// (m; negative when outside, which the models refuse, so never).
-    pub stroke_margins: [f64; 2],
+    /// The actuators, one entry per leg kind (their units differ).
+    pub actuators: Vec<ActuatorSummary>,
     /// With encoder feedback, how the forward kinematics went.
     pub fk: Option<FkSummary>,
+}
+
+/// The actuators of one leg kind over a run, in their coordinate's unit
+/// ([`Actuator`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ActuatorSummary {
+    /// The kind's actuator (the first leg's: the others differ in stroke
+    /// only).
+    pub actuator: Actuator,
+    /// Its legs (0-based).
+    pub legs: Vec<usize>,
+    /// `max |τ|` (N, or N·m), its leg and time.
+    pub max_force: (f64, usize, f64),
+    /// The least position and its leg.
+    pub min: (f64, usize),
+    /// The greatest position and its leg.
+    pub max: (f64, usize),
+    /// The least distance of any of these legs to its stroke's lower and
+    /// upper end (negative when outside, which the models refuse, so never).
+    pub stroke_margins: [f64; 2],
+}
+
+impl ActuatorSummary {
+    fn of(run: &Run, actuator: Actuator, legs: Vec<usize>) -> ActuatorSummary {
+        let mut summary = ActuatorSummary {
+            actuator,
+            legs,
+            max_force: (0.0, 0, 0.0),
+            min: (f64::INFINITY, 0),
+            max: (f64::NEG_INFINITY, 0),
+            stroke_margins: [f64::INFINITY; 2],
+        };
+        for sample in &run.samples {
+            for &leg in &summary.legs {
+                let force = sample.forces[leg].abs();
+                if force > summary.max_force.0 {
+                    summary.max_force = (force, leg, sample.time);
+                }
+                let q = sample.actuators[leg];
+                if q < summary.min.0 {
+                    summary.min = (q, leg);
+                }
+                if q > summary.max.0 {
+                    summary.max = (q, leg);
+                }
+                let [low, high] = run.actuators[leg].stroke;
+                let margins = &mut summary.stroke_margins;
+                margins[0] = margins[0].min(q - low);
+                margins[1] = margins[1].min(high - q);
+            }
+        }
+        summary
+    }
 }
 
 /// The forward kinematics over a run on encoders.
@@ -80,10 +126,10 @@ impl Summary {
             max_position_error: (0.0, 0.0),
             max_orientation_error: (0.0, 0.0),
             mean_error: [0.0; 6],
-            max_force: (0.0, 0, 0.0),
-            min_length: (f64::INFINITY, 0),
-            max_length: (f64::NEG_INFINITY, 0),
-            stroke_margins: [f64::INFINITY; 2],
+            actuators: actuators::groups(&run.actuators)
+                .into_iter()
+                .map(|(actuator, legs)| ActuatorSummary::of(run, actuator, legs))
+                .collect(),
             fk: None,
         };
         for sample in &run.samples {
@@ -98,23 +144,6 @@ impl Summary {
             }
             for (mean, x) in summary.mean_error.iter_mut().zip(e) {
                 *mean += x / run.samples.len() as f64;
-            }
-            for leg in 0..6 {
-                let force = sample.forces[leg].abs();
-                if force > summary.max_force.0 {
-                    summary.max_force = (force, leg, sample.time);
-                }
-                let length = sample.leg_lengths[leg];
-                if length < summary.min_length.0 {
-                    summary.min_length = (length, leg);
-                }
-                if length > summary.max_length.0 {
-                    summary.max_length = (length, leg);
-                }
-                let [low, high] = run.strokes[leg];
-                let margins = &mut summary.stroke_margins;
-                margins[0] = margins[0].min(length - low);
-                margins[1] = margins[1].min(high - length);
             }
         }
         let records: Vec<FkRecord> = run.samples.iter().filter_map(|s| s.fk).collect();

@@ -5,6 +5,7 @@ use hexgen::Geometry;
 
 use crate::vector::{V3, add, cross, dot, lift_matrix, mat_vec, rotate_inertia, scale, sub};
 
+use super::chain_leg::base_body;
 use super::velocity::{BodyVelocity, Pose, Twist, Velocities, along_curve, velocities};
 
 /// The velocities of everything, and their exact time derivatives.
@@ -50,9 +51,12 @@ impl Wrench {
 /// spend on friction and on the actuator's rotor, per joint coordinate.
 #[derive(Clone, Copy, Debug)]
 pub struct LegEfforts {
-    pub cylinder: Wrench,
+    /// The cylinder's, the crank's or the slider's.
+    pub base_body: Wrench,
     pub rod: Wrench,
-    /// `[f1 q̇1, f2 q̇2, ia q̈3 + fv q̇3 + fs sign(q̇3)]`.
+    /// Per joint coordinate: `ia q̈ + fv q̇ + fs sign(q̇)` on the actuated
+    /// one (q3 of a U-P-S leg, q1 of the others), the U joint's viscous
+    /// friction on the two passive ones in order.
     pub joints: V3<f64>,
 }
 
@@ -97,20 +101,29 @@ pub fn efforts(geometry: &Geometry, pose: &Pose<f64>, motion: &Motion) -> Effort
     let platform_inertia = rotate_inertia(&pose.rotation, &lift_matrix(geometry.platform.inertia));
     let legs = std::array::from_fn(|i| {
         let (spec, lv, la) = (&geometry.legs[i], &v.legs[i], &a.legs[i]);
-        let body = |b: &hexgen::geometry::Body, vel, acc| {
-            wrench(b.mass, &rotate_inertia(&lv.frame, &b.inertia), g, vel, acc)
+        let body = |b: &hexgen::geometry::Body, axes, vel, acc| {
+            wrench(b.mass, &rotate_inertia(axes, &b.inertia), g, vel, acc)
         };
         let act = &spec.actuator;
-        let [f1, f2] = spec.u_joint_viscous;
-        let q3_rate = lv.rates[2];
+        let actuated = spec.kind.actuated();
+        let mut passive = spec.u_joint_viscous.into_iter();
+        let joints = std::array::from_fn(|j| {
+            let rate = lv.rates[j];
+            if j == actuated {
+                act.inertia * la.rates[j] + act.viscous * rate + act.coulomb * sign(rate)
+            } else {
+                passive.next().expect("two passive joints") * rate
+            }
+        });
         LegEfforts {
-            cylinder: body(&spec.cylinder, &lv.cylinder, &la.cylinder),
-            rod: body(&spec.rod, &lv.rod, &la.rod),
-            joints: [
-                f1 * lv.rates[0],
-                f2 * lv.rates[1],
-                act.inertia * la.rates[2] + act.viscous * q3_rate + act.coulomb * sign(q3_rate),
-            ],
+            base_body: body(
+                base_body(spec),
+                &lv.base_frame,
+                &lv.base_body,
+                &la.base_body,
+            ),
+            rod: body(&spec.rod, &lv.frame, &lv.rod, &la.rod),
+            joints,
         }
     });
     Efforts {
@@ -134,7 +147,7 @@ impl Efforts {
             .iter()
             .zip(&virtual_motion.legs)
             .map(|(e, m)| {
-                e.cylinder.power(&m.cylinder) + e.rod.power(&m.rod) + dot(e.joints, m.rates)
+                e.base_body.power(&m.base_body) + e.rod.power(&m.rod) + dot(e.joints, m.rates)
             })
             .sum();
         self.platform.power(&virtual_motion.platform) + legs

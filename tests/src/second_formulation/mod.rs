@@ -4,36 +4,52 @@
 //! # How it works
 //!
 //! - [`velocity`]: one map from the platform's pose and twist to the velocity
-//!   of every body (platform, 6 cylinders, 6 rods) and to the leg joint
-//!   rates. The cylinder's angular velocity is taken from the U joint's
-//!   constraint itself: `ω_c × u = u̇` has the solutions `u × u̇ + λ u`, and
-//!   the U joint picks the one in the plane of its axes `s` and `w`.
+//!   of every body (platform, and each leg's base body and rod) and to the
+//!   leg joint rates. For a U-P-S leg the cylinder's angular velocity is
+//!   taken from the U joint's constraint itself: `ω_c × u = u̇` has the
+//!   solutions `u × u̇ + λ u`, and the U joint picks the one in the plane of
+//!   its axes `s` and `w`.
+//! - [`chain_leg`]: a RUS or PUS leg (legs.md) in the same map. Its actuated
+//!   `q1` is legs.md's root of the closure `|B − C(q1)| = ℓ` on the leg's
+//!   branch; `q̇1` comes from that closure differentiated,
+//!   `n·(v_B − q̇1 ∂C/∂q1) = 0`; the rod's angular velocity from `ω_r × n = ṅ`
+//!   with, relative to the crank (turning about `s`) or the slider (only
+//!   translating), no component off the plane of the U joint's axes `a`, `w`.
+//!   The crank's and the slider's velocities follow from `q̇1`.
 //! - Accelerations (of the centres of mass, angular, and of the joints) are
 //!   that same map differentiated in time along the motion by dual numbers
 //!   ([`crate::dual`]): pose flowing with the twist, twist with the
 //!   acceleration. No acceleration formula is written anywhere.
 //! - [`dynamics`]: each body's wrench `(m (a_G − g), I ω̇ + ω × I ω)` and each
-//!   joint's friction and rotor effort; their virtual power for the six unit
-//!   virtual twists is the generalized force `Q` conjugate to the twist. The
-//!   actuators' power on a virtual twist is `τ · (J ẋ)`, with `J` the map of
-//!   the twist to the six `q̇3` (the same velocity map at the unit twists),
-//!   so the IDM is the one solve `Jᵀ τ = Q`.
+//!   joint's friction and rotor effort (the actuator's on the actuated
+//!   joint, the U joint's viscous friction on the two passive ones); their
+//!   virtual power for the six unit virtual twists is the generalized force
+//!   `Q` conjugate to the twist. The actuators' power on a virtual twist is
+//!   `τ · (J ẋ)`, with `J` the map of the twist to the six actuated rates
+//!   (the same velocity map at the unit twists), so the IDM is the one solve
+//!   `Jᵀ τ = Q`.
 //! - The DDM: `Q` is affine in the platform acceleration `ẍ`, so seven
 //!   evaluations give its matrix `M` and offset `Q(0)`, and `M ẍ = Jᵀ τ − Q(0)`.
-//! - Spherical forces: each leg's own equilibrium as a serial U-P chain
-//!   ([`leg_chain`]), `J_Bᵀ f = (0, 0, τ) − H`, where the leg's partial
-//!   velocities come from its forward kinematics in its joint coordinates
-//!   (differentiated by duals), not from the twist map.
+//! - Spherical forces: each leg's own equilibrium as a serial chain
+//!   ([`leg_chain`]: U-P, R-U or P-U), `J_Bᵀ f = τ e_act − H`, where the
+//!   leg's partial velocities come from its forward kinematics in its joint
+//!   coordinates (differentiated by duals), not from the twist map.
+//! - Refusals: the checks of [`hexgen::limits`] with the measures each leg
+//!   kind defines (a U-P-S leg's length and U-joint sine; a RUS or PUS leg's
+//!   reach, `q1`, U-joint sine and `|n·(s × e_c)|` or `|n·s|`), then the
+//!   platform's rows `[l, (R b) × l]` or the mass matrix's pivots.
 //!
 //! # Why it is independent of `method.md`
 //!
-//! It shares the conventions of `geometry.md` and nothing of the method's
-//! organisation: no leg joint-rate or acceleration formulas (`q̇1 = u̇·w/|n|`,
-//! `X`, `ω̇_c`, ...), no per-leg `H`, `f_w`, `f_y` followed by a 6x6 solve for
-//! the axial forces, no Newton-Euler recursion, no assembly of `A_R` from the
-//! legs' 3x3 inertia matrices. A mistake in those formulas, or in an
-//! implementation of them, does not reappear here.
+//! It shares the conventions of `geometry.md` and `legs.md` and nothing of
+//! the method's organisation: no leg joint-rate or acceleration formulas
+//! (`q̇1 = u̇·w/|n|`, a chain leg's inverse Jacobian, `X`, `ω̇_c`, ...), no
+//! per-leg `H`, `f_w`, `f_y` followed by a 6x6 solve for the axial forces, no
+//! Newton-Euler recursion, no assembly of `A_R` from the legs' 3x3 inertia
+//! matrices. A mistake in those formulas, or in an implementation of them,
+//! does not reappear here.
 
+mod chain_leg;
 mod dynamics;
 mod leg_chain;
 mod velocity;
@@ -41,6 +57,7 @@ mod velocity;
 pub use leg_chain::{partials, placement};
 pub use velocity::{BodyVelocity, LegVelocity, Pose, Twist, Velocities, along_curve, velocities};
 
+use hexgen::geometry::LegKind;
 use hexgen::limits::{Check, Coordinate};
 use hexgen::state::{
     DdmInput, DdmOutput, IdmInput, IdmOutput, PlatformAcceleration, PlatformState,
@@ -48,6 +65,7 @@ use hexgen::state::{
 use hexgen::{Engine, Geometry, ModelError, limits};
 use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 
+use crate::vector::{cross, mat_vec};
 use dynamics::{Efforts, Motion, efforts, motion};
 
 /// The second formulation, for one geometry.
@@ -61,7 +79,7 @@ struct Configuration {
     twist: Twist<f64>,
     /// The velocity map at each unit virtual twist `e_k`.
     basis: [Velocities<f64>; 6],
-    /// `J`: row i maps the twist to leg i's `q̇3`.
+    /// `J`: row i maps the twist to leg i's actuated rate.
     jacobian: Matrix6<f64>,
 }
 
@@ -105,7 +123,8 @@ impl SecondFormulation {
                 },
             )
         });
-        let jacobian = Matrix6::from_fn(|i, k| basis[k].legs[i].rates[2]);
+        let jacobian =
+            Matrix6::from_fn(|i, k| basis[k].legs[i].rates[self.geometry.legs[i].kind.actuated()]);
         Ok(Configuration {
             pose,
             twist,
@@ -115,7 +134,9 @@ impl SecondFormulation {
     }
 
     /// Every engine's checks, in [`limits::verdict`]'s terms: each leg's
-    /// length and U-joint sine, then the model's `conditioning`.
+    /// (a U-P-S leg's length and U-joint sine; a RUS or PUS leg's reach,
+    /// actuated coordinate, U-joint sine and transmission), then the
+    /// model's `conditioning`.
     fn verdict(
         &self,
         config: &Configuration,
@@ -124,16 +145,40 @@ impl SecondFormulation {
         let at_pose = velocities(&self.geometry, &config.pose, &config.twist);
         let mut checks = Vec::new();
         for (leg, (spec, at)) in self.geometry.legs.iter().zip(&at_pose.legs).enumerate() {
+            let (coordinate, own) = match spec.kind {
+                LegKind::Ups => (Coordinate::Length, None),
+                LegKind::Rus(_) => (Coordinate::Angle, Some(Check::Crank { leg })),
+                LegKind::Pus(_) => (Coordinate::Length, Some(Check::Rail { leg })),
+            };
             let stroke = Check::Stroke {
                 leg,
                 stroke: spec.actuator.stroke,
-                coordinate: Coordinate::Length,
+                coordinate,
             };
-            checks.push((stroke, at.positions[2]));
+            if own.is_some() {
+                checks.push((Check::Reach { leg }, at.reach));
+            }
+            checks.push((stroke, at.positions[spec.kind.actuated()]));
             checks.push((Check::UJoint { leg }, at.u_joint_sine));
+            if let Some(own) = own {
+                checks.push((own, at.transmission.abs()));
+            }
         }
         checks.push(conditioning);
         limits::verdict(&checks)
+    }
+
+    /// The platform's 6x6 check: leg i's column `[l_i, (R b_i) × l_i]` with
+    /// `l_i` the line of its actuator's force (`u`, or the rod's `n`).
+    fn platform_rcond(&self, config: &Configuration) -> f64 {
+        let at_pose = velocities(&self.geometry, &config.pose, &config.twist);
+        let columns = std::array::from_fn(|i| {
+            let line = at_pose.legs[i].line;
+            let arm = mat_vec(&config.pose.rotation, self.geometry.legs[i].platform);
+            let moment = cross(arm, line);
+            std::array::from_fn(|k| if k < 3 { line[k] } else { moment[k - 3] })
+        });
+        limits::platform_rcond(&columns, limits::platform_radius(&self.geometry))
     }
 
     /// The motion at acceleration `ẍ = [a; α]`, its efforts, and `Q`.
@@ -164,11 +209,13 @@ impl SecondFormulation {
         let partials = partials(spec, motion.velocities.legs[leg].positions);
         let e = &efforts.legs[leg];
         let needed = Vector3::from_fn(|j, _| {
-            e.cylinder.power(&partials.cylinder[j]) + e.rod.power(&partials.rod[j]) + e.joints[j]
+            e.base_body.power(&partials.base_body[j]) + e.rod.power(&partials.rod[j]) + e.joints[j]
         });
-        // The platform pushes the rod with −f at B: Σ_j q̇_j (Γ_j − ∂B/∂q_j · f) = Σ_j q̇_j H_j.
+        // The platform pushes the rod with −f at B: Σ_j q̇_j (Γ_j − ∂B/∂q_j · f) = Σ_j q̇_j H_j,
+        // with Γ the actuator's τ on its joint and nothing on the passive ones.
         let tip_t = Matrix3::from_fn(|j, k| partials.tip[j][k]);
-        let rhs = Vector3::new(0.0, 0.0, tau) - needed;
+        let actuated = Vector3::from_fn(|j, _| if j == spec.kind.actuated() { tau } else { 0.0 });
+        let rhs = actuated - needed;
         let f = tip_t
             .lu()
             .solve(&rhs)
@@ -206,8 +253,7 @@ impl Engine for SecondFormulation {
                 ("angular_acceleration", &input.accel.angular_acceleration),
             ],
         )?;
-        let columns = std::array::from_fn(|i| std::array::from_fn(|k| config.jacobian[(i, k)]));
-        let rcond = limits::platform_rcond(&columns, limits::platform_radius(&self.geometry));
+        let rcond = self.platform_rcond(&config);
         self.verdict(&config, (Check::Platform, rcond))?;
 
         let a = &input.accel;

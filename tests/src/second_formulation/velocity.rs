@@ -1,8 +1,11 @@
 //! The velocity of every body and the leg joint rates, as maps of the
-//! platform's pose and twist, over any [`Real`] (so duals differentiate them).
+//! platform's pose and twist, over any [`Real`] (so duals differentiate
+//! them); a U-P-S leg here, a RUS or PUS leg in [`chain_leg`].
 
 use hexgen::Geometry;
+use hexgen::geometry::LegKind;
 
+use super::chain_leg;
 use crate::dual::{Dual, Real};
 use crate::vector::{V3, add, cross, dot, from_columns, lift, mat_vec, norm, scale, sub};
 
@@ -30,15 +33,29 @@ pub struct BodyVelocity<T> {
 /// One leg at one pose and twist.
 #[derive(Clone, Copy, Debug)]
 pub struct LegVelocity<T> {
-    /// The leg frame `Q = [w y u]` (columns), row by row.
+    /// The rod's axes, row by row: the leg frame `Q = [w y u]` (UPS), or
+    /// `[w, n × w, n]` (RUS, PUS).
     pub frame: [[T; 3]; 3],
-    /// `|s × u|`, the U joint's distance from its singularity.
+    /// The axes of the body the base carries, row by row: the cylinder's
+    /// `Q` (UPS), the crank's `[e_c, s × e_c, s]` (RUS), F0's (the slider).
+    pub base_frame: [[T; 3]; 3],
+    /// `|s × u|` or `|a × n|`, the U joint's distance from its singularity.
     pub u_joint_sine: T,
-    /// `[q1, q2, q3]` by the definitions of geometry.md.
+    /// The line of the actuator's force on the platform in the 6x6
+    /// platform check: `u` (UPS) or `n` (RUS, PUS).
+    pub line: V3<T>,
+    /// The closure's radicand over `ℓ²`, negative where the rod cannot
+    /// reach `B` (RUS, PUS; 1 for a U-P-S leg, which always reaches).
+    pub reach: T,
+    /// `n·(s × e_c)` (RUS) or `n·s` (PUS), signed: the leg's transmission,
+    /// zero at its singularity (1 for a U-P-S leg).
+    pub transmission: T,
+    /// `[q1, q2, q3]` by the definitions of geometry.md and legs.md.
     pub positions: V3<T>,
     /// `[q̇1, q̇2, q̇3]`.
     pub rates: V3<T>,
-    pub cylinder: BodyVelocity<T>,
+    /// The cylinder (UPS), the crank (RUS) or the slider (PUS).
+    pub base_body: BodyVelocity<T>,
     pub rod: BodyVelocity<T>,
 }
 
@@ -90,12 +107,15 @@ pub fn velocities<T: Real>(geometry: &Geometry, pose: &Pose<T>, twist: &Twist<T>
         let arm = mat_vec(r, lift(leg.platform));
         let tip_velocity = add(v, cross(w, arm));
         let l = sub(add(pose.position, arm), lift(leg.base));
-        leg_velocity(leg, l, tip_velocity)
+        match &leg.kind {
+            LegKind::Ups => leg_velocity(leg, l, tip_velocity),
+            LegKind::Rus(_) | LegKind::Pus(_) => chain_leg::velocity(leg, l, tip_velocity),
+        }
     });
     Velocities { platform, legs }
 }
 
-/// One leg, from `L = B − A` and the velocity of `B`.
+/// One U-P-S leg, from `L = B − A` and the velocity of `B`.
 ///
 /// The leg direction moves as `u̇ = (v_B − q̇3 u) / ℓ`, and the cylinder's
 /// angular velocity must satisfy `ω_c × u = u̇` (the rod slides but does not
@@ -135,10 +155,14 @@ fn leg_velocity<T: Real>(
     let rod_com = mat_vec(&frame, lift(leg.rod.com));
     LegVelocity {
         frame,
+        base_frame: frame,
         u_joint_sine: sine,
+        line: u,
+        reach: T::constant(1.0),
+        transmission: T::constant(1.0),
         positions,
         rates: [dot(omega, s), dot(omega, wa), extension],
-        cylinder: BodyVelocity {
+        base_body: BodyVelocity {
             com: cross(omega, cylinder_com),
             angular: omega,
         },
@@ -160,10 +184,14 @@ impl<T: Real> Velocities<T> {
             platform: body(&self.platform),
             legs: self.legs.each_ref().map(|leg| LegVelocity {
                 frame: leg.frame.map(|row| row.map(f)),
+                base_frame: leg.base_frame.map(|row| row.map(f)),
                 u_joint_sine: f(leg.u_joint_sine),
+                line: leg.line.map(f),
+                reach: f(leg.reach),
+                transmission: f(leg.transmission),
                 positions: leg.positions.map(f),
                 rates: leg.rates.map(f),
-                cylinder: body(&leg.cylinder),
+                base_body: body(&leg.base_body),
                 rod: body(&leg.rod),
             }),
         }

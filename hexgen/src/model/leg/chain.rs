@@ -11,6 +11,7 @@
 //! actuated joint), and the inertia at the tip `Λ = J⁻ᵀ A J⁻¹` from the
 //! same equations at rest with unit joint accelerations.
 
+use super::super::standard::{self, LegStandard};
 use super::super::vector::{
     Vec3, add, affine, combo, cross, dot, dot_k, k_cross, mat_k, scale, scale_k, sub, zero,
 };
@@ -468,6 +469,61 @@ impl Chain {
         [h1, h2, h3]
     }
 
+    /// [`Chain::newton_euler`] with standard parameters: the crank's ten
+    /// about `A` in its axes `(e_c, t, s)`, the slider's about `C` in F0's,
+    /// the rod's about `C` in `(w, y, n)`.
+    fn newton_euler_with<S: Scalar>(
+        &self,
+        pose: &ChainPose<S>,
+        k: &Kinematics<S>,
+        p: &LegStandard<S>,
+        gravity: [f64; 3],
+    ) -> [S; 3] {
+        let rod_frame = [pose.w, pose.y, pose.n];
+        let (f_rod, about_c) = standard::wrench(
+            &p.rod,
+            rod_frame,
+            k.a_c,
+            k.omega_rod,
+            k.omega_rod_dot,
+            gravity,
+        );
+        let h3 = dot(pose.w, about_c);
+        let h2 = dot_k(self.a, about_c);
+        let h1 = match self.joint {
+            Joint::Crank { .. } => {
+                let frame = [pose.e_c, pose.t, self.s.map(S::constant)];
+                let (_, about_a) = standard::wrench(
+                    &p.first,
+                    frame,
+                    [zero(); 3],
+                    k.omega_first,
+                    k.omega_first_dot,
+                    gravity,
+                );
+                dot_k(self.s, add(about_a, add(about_c, cross(pose.c, f_rod))))
+            }
+            Joint::Slider => {
+                let (f, _) = standard::wrench(
+                    &p.first,
+                    standard::base_axes(),
+                    k.a_c,
+                    [zero(); 3],
+                    [zero(); 3],
+                    gravity,
+                );
+                dot_k(self.s, add(f, f_rod))
+            }
+        };
+        let [inertia, viscous, coulomb, f2, f3] = p.friction;
+        let [qd1, qd2, qd3] = k.qd;
+        [
+            h1 + inertia * k.qdd[0] + viscous * qd1 + coulomb * qd1.sign(),
+            h2 + f2 * qd2,
+            h3 + f3 * qd3,
+        ]
+    }
+
     /// `J⁻¹` as rows: column `i` is `J⁻¹ e_i`.
     fn inverse_matrix<S: Scalar>(&self, pose: &ChainPose<S>) -> [[S; 3]; 3] {
         let unit = |i: usize| std::array::from_fn(|k| S::constant(if k == i { 1.0 } else { 0.0 }));
@@ -587,6 +643,19 @@ impl Leg for Chain {
         }
     }
 
+    fn load_with<S: Scalar>(
+        &self,
+        pose: &ChainPose<S>,
+        _rates: &ChainRates<S>,
+        accel: &ChainAccel<S>,
+        parameters: &LegStandard<S>,
+        gravity: [f64; 3],
+    ) -> ChainLoad<S> {
+        ChainLoad {
+            h: self.newton_euler_with(pose, &accel.kinematics, parameters, gravity),
+        }
+    }
+
     /// `Γ2 = Γ3 = 0` in `Γ = H + Jᵀ f`, with `J`'s columns `ℓ|a × n| w`, `−ℓ y`
     /// for `q2`, `q3`.
     fn normal_force<S: Scalar>(&self, pose: &ChainPose<S>, load: &ChainLoad<S>) -> Vec3<S> {
@@ -639,10 +708,9 @@ impl Leg for Chain {
     /// The crank's angle or the slider's position, `q1`.
     const ACTUATED: usize = 0;
 
-    /// `q̇1 = n·v_B / (j1·n)`: the rod's line over the actuator's gain.
-    fn actuated_gradient<S: Scalar>(&self, pose: &ChainPose<S>) -> Vec3<S> {
-        let inverse_gain = S::constant(1.0) / pose.gain;
-        scale(inverse_gain, pose.n)
+    /// `j1·n`: `q̇1 = n·v_B / (j1·n)`.
+    fn actuated_gain<S: Scalar>(&self, pose: &ChainPose<S>) -> Option<S> {
+        Some(pose.gain)
     }
 
     /// `q̈1` from the rod's fixed length (`Chain::actuated_accel`), with

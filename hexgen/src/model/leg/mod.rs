@@ -17,6 +17,7 @@ pub use chain::Chain;
 pub use ups::Ups;
 
 use super::Scalar;
+use super::standard::LegStandard;
 use super::vector::Vec3;
 use crate::geometry;
 use crate::limits::Check;
@@ -103,6 +104,16 @@ pub trait Leg {
         accel: &Self::Accel<S>,
         gravity: [f64; 3],
     ) -> Self::Load<S>;
+    /// [`Leg::load`] with the leg's standard parameters `parameters` in
+    /// place of its file's numbers (`model::standard`): linear in them.
+    fn load_with<S: Scalar>(
+        &self,
+        pose: &Self::Pose<S>,
+        rates: &Self::Rates<S>,
+        accel: &Self::Accel<S>,
+        parameters: &LegStandard<S>,
+        gravity: [f64; 3],
+    ) -> Self::Load<S>;
     /// The force it puts on the platform normal to its line: fixed by its
     /// passive joints, whatever the actuator does.
     fn normal_force<S: Scalar>(&self, pose: &Self::Pose<S>, load: &Self::Load<S>) -> Vec3<S>;
@@ -116,10 +127,13 @@ pub trait Leg {
     /// Which of `[q1, q2, q3]` its actuator drives (the forward
     /// kinematics' `actuator_positions`): 2 for a U-P-S leg's length.
     const ACTUATED: usize;
-    /// `∂q/∂B`, the actuated coordinate's gradient in the tip's position
-    /// (F0): `q̇ = gradient · v_B`, the leg's row `[gradient; r × gradient]`
-    /// of the actuator Jacobian. For a U-P-S leg, its line `u`.
-    fn actuated_gradient<S: Scalar>(&self, pose: &Self::Pose<S>) -> Vec3<S>;
+    /// The actuator's gain `γ`: its coordinate's gradient in the tip's
+    /// position is the leg's line over it, `∂q/∂B = line / γ`, so `γ q̇ =
+    /// line · v_B` and the actuator Jacobian's row is the IDM's column over
+    /// `γ` (but for the moment rows' `1/ρ`). `None` for a U-P-S leg, whose
+    /// line is the gradient (`γ = 1`); a RUS or PUS leg's transmission
+    /// `j1·n`.
+    fn actuated_gain<S: Scalar>(&self, pose: &Self::Pose<S>) -> Option<S>;
     /// `q̈` of the actuated coordinate when its tip moves at `tip_velocity`
     /// and accelerates at `tip_acceleration`: `gradient · a_B` and the
     /// drift the forward kinematics' acceleration map needs. Defined

@@ -6,6 +6,7 @@
 //! `J⁻¹ = diag(1/(ℓ|n|), −1/ℓ, 1) Qᵀ`: every leg quantity below is a few
 //! products of its components along `w, y, u`.
 
+use super::super::standard::{LegStandard, wrench_local};
 use super::super::vector::{
     Vec3, add, affine, combo, cross, cross_k, dot, dot_k, k_cross, mat_k, scale, scale_k, sub,
 };
@@ -281,6 +282,43 @@ impl<S: Scalar> LegLoad<S> {
         }
     }
 
+    /// [`LegLoad::new`] with standard parameters: the cylinder's ten about
+    /// `A` and the rod's about `B`, both in the leg frame, which turns
+    /// with them.
+    fn with(
+        pose: &LegPose<S>,
+        rates: &LegRates<S>,
+        accel: &LegAccel<S>,
+        p: &LegStandard<S>,
+        gravity: [f64; 3],
+    ) -> Self {
+        let (omega, omega_dot) = (rates.omega, accel.omega_dot);
+        let g = [
+            dot_k(gravity, pose.w),
+            dot_k(gravity, pose.y),
+            dot_k(gravity, pose.u),
+        ];
+        let (_, at_a) = wrench_local(&p.first, g.map(|x| -x), omega, omega_dot);
+        let (f_rod, at_b) = wrench_local(&p.rod, sub(accel.a_b, g), omega, omega_dot);
+        // About A: both moments and ℓ u × F_rod, u = (0, 0, 1).
+        let l = pose.length;
+        let m = [
+            at_a[0] + at_b[0] - l * f_rod[1],
+            at_a[1] + at_b[1] + l * f_rod[0],
+            at_a[2] + at_b[2],
+        ];
+        let [inertia, viscous, coulomb, f1, f2] = p.friction;
+        let [qd1, qd2, qd3] = rates.qd;
+        // (s·M + f1 q̇1)/|n| and w·M + f2 q̇2, as in `new`.
+        let h1 = m[1] + pose.kappa * m[2] + f1 * qd1 * pose.inv_sine;
+        let h2 = m[0] + f2 * qd2;
+        let axial = f_rod[2] + inertia * accel.qdd[2] + viscous * qd3 + coulomb * qd3.sign();
+        LegLoad {
+            normal: [-(h1 * pose.inv_length), h2 * pose.inv_length],
+            axial,
+        }
+    }
+
     /// `f_w w + f_y y`, F0.
     fn normal_force(&self, pose: &LegPose<S>) -> Vec3<S> {
         let [fw, fy] = self.normal;
@@ -401,6 +439,17 @@ impl Leg for Ups {
         LegLoad::new(self, pose, rates, accel, gravity)
     }
 
+    fn load_with<S: Scalar>(
+        &self,
+        pose: &LegPose<S>,
+        rates: &LegRates<S>,
+        accel: &LegAccel<S>,
+        parameters: &LegStandard<S>,
+        gravity: [f64; 3],
+    ) -> LegLoad<S> {
+        LegLoad::with(pose, rates, accel, parameters, gravity)
+    }
+
     fn normal_force<S: Scalar>(&self, pose: &LegPose<S>, load: &LegLoad<S>) -> Vec3<S> {
         load.normal_force(pose)
     }
@@ -421,8 +470,8 @@ impl Leg for Ups {
     const ACTUATED: usize = 2;
 
     /// `∂ℓ/∂B = u`.
-    fn actuated_gradient<S: Scalar>(&self, pose: &LegPose<S>) -> Vec3<S> {
-        pose.u
+    fn actuated_gain<S: Scalar>(&self, _: &LegPose<S>) -> Option<S> {
+        None
     }
 
     /// `ℓ̈ = u · a_B + u̇ · v_B` with `u̇ = (v_B − ℓ̇ u) / ℓ`: `u · a_B +

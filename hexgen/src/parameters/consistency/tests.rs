@@ -54,8 +54,13 @@ fn bodies_a_robot_can_have_are_possible_in_any_units() {
 
 #[test]
 fn every_example_files_own_base_parameters_are_consistent() {
-    // The U-P-S examples: the regressor has no R-U-S or P-U-S leg yet.
-    for name in ["sample", "asymmetric", "sample-payload"] {
+    for name in [
+        "sample",
+        "asymmetric",
+        "sample-payload",
+        "rotary",
+        "hexaglide",
+    ] {
         let geometry = example(name);
         let base = Base::of(&geometry, 1).expect("base parameters");
         let values = base.values(&Standard::of(&geometry));
@@ -76,7 +81,7 @@ fn every_example_files_own_base_parameters_are_consistent() {
 fn a_negative_friction_alone_is_inconsistent_and_names_it() {
     let geometry = example("sample");
     let base = Base::of(&geometry, 1).expect("base parameters");
-    let standard = names();
+    let standard = names(&geometry);
     let viscous = standard
         .iter()
         .position(|n| n == "leg1.actuator.viscous")
@@ -121,7 +126,7 @@ fn a_grouped_inertia_made_impossible_is_not_shown_consistent() {
     // file's witness has a negative ZZ.
     let geometry = example("sample");
     let base = Base::of(&geometry, 1).expect("base parameters");
-    let standard = names();
+    let standard = names(&geometry);
     let k = base
         .combinations
         .iter()
@@ -133,4 +138,203 @@ fn a_grouped_inertia_made_impossible_is_not_shown_consistent() {
         Consistency::Undecided { part } => assert!(!part.is_empty()),
         other => panic!("{other:?}"),
     }
+}
+
+#[test]
+fn an_impossible_crank_or_slider_is_named_as_such() {
+    // The base parameter named after leg 1's crank's ZZ (or slider's M), a
+    // combination: hugely negative, the witness's crank (slider) is no body.
+    for (name, own, part) in [
+        ("rotary", "leg1.crank.ZZ", "leg 1's crank"),
+        ("hexaglide", "leg1.slider.M", "leg 1's slider"),
+    ] {
+        let geometry = example(name);
+        let base = Base::of(&geometry, 1).expect("base parameters");
+        let standard = names(&geometry);
+        let k = base
+            .combinations
+            .iter()
+            .position(|c| standard[c[0].0] == own)
+            .expect("a base parameter");
+        assert!(base.combinations[k].len() > 1, "{name}: {own} is grouped");
+        let mut values = base.values(&Standard::of(&geometry));
+        values[k] = -1e3 * values[k].abs().max(1.0);
+        let answer = consistency(&geometry, &base, &values, &[]);
+        assert_eq!(
+            answer,
+            Consistency::Undecided { part: part.into() },
+            "{name}"
+        );
+        assert!(answer.to_string().contains(part), "{answer}");
+    }
+}
+
+/// `geometry` (the sample, or the sample in units `s` times larger: masses
+/// by s³, lengths by s, inertias by s⁵) with a 2 kg platform of small
+/// inertia and 0.2 kg rods: a robot the sample's kinematics cannot tell
+/// from one whose platform and rods are heavier, as long as the sums agree.
+fn light_platform(geometry: &Geometry, s: f64) -> Geometry {
+    let mut light = geometry.clone();
+    let diagonal = |a: f64, b: f64, c: f64| [[a, 0.0, 0.0], [0.0, b, 0.0], [0.0, 0.0, c]];
+    let s5 = s.powi(5);
+    light.platform = Body {
+        mass: 2.0 * s.powi(3),
+        com: [0.0, 0.0, 0.05 * s],
+        inertia: diagonal(0.02 * s5, 0.02 * s5, 0.03 * s5),
+    };
+    for leg in &mut light.legs {
+        leg.rod.mass *= 0.2;
+        leg.rod.inertia = leg.rod.inertia.map(|row| row.map(|x| 0.2 * x));
+    }
+    light
+}
+
+/// The base residual of `witness`, the largest over the base parameters
+/// relative to the largest value of its kind (inertias, first moments,
+/// masses, each friction: values in one unit), or absolute where those
+/// are all zero (the sample's frictions, zero in any units).
+fn residual(geometry: &Geometry, base: &Base, witness: &Standard, values: &[f64]) -> f64 {
+    let standard = names(geometry);
+    let kind = |k: usize| {
+        let own = &standard[base.combinations[k][0].0];
+        match own.rsplit('.').next().expect("a name") {
+            "XX" | "XY" | "XZ" | "YY" | "YZ" | "ZZ" => "J",
+            "MX" | "MY" | "MZ" => "MS",
+            other => other,
+        }
+    };
+    let scale = |k: usize| {
+        (0..values.len())
+            .filter(|&l| kind(l) == kind(k))
+            .map(|l| values[l].abs())
+            .fold(0.0, f64::max)
+    };
+    let found = base.values(witness);
+    (0..values.len())
+        .map(|k| {
+            let size = scale(k);
+            (found[k] - values[k]).abs() / if size > 0.0 { size } else { 1.0 }
+        })
+        .fold(0.0, f64::max)
+}
+
+/// Every body and friction of `standard` possible.
+fn all_possible(standard: &Standard) -> bool {
+    std::iter::once(&standard.platform)
+        .chain(standard.legs.iter().flat_map(|leg| [&leg.first, &leg.rod]))
+        .all(possible)
+        && standard
+            .legs
+            .iter()
+            .all(|leg| leg.friction.iter().all(|&x| x >= 0.0))
+}
+
+#[test]
+fn a_lighter_platform_s_witness_is_found_when_the_simple_one_fails() {
+    // Every leg kind, and the sample in units 1000 times larger: the same
+    // answers, the same number of projections.
+    let mut iterations = Vec::new();
+    for (name, s) in [
+        ("geometries/sample", 1.0),
+        ("tests/geometries/sample-large", 1e3),
+        ("geometries/sample-payload", 1.0),
+        ("geometries/asymmetric", 1.0),
+        ("geometries/rotary", 1.0),
+        ("geometries/hexaglide", 1.0),
+    ] {
+        let geometry = example(&format!("../{name}"));
+        let base = Base::of(&geometry, 1).expect("base parameters");
+        let truth = Standard::of(&light_platform(&geometry, s));
+        assert!(all_possible(&truth), "{name}: the true robot is a robot");
+        let values = base.values(&truth);
+        // The sample's rods are 1 kg each: the simple witness's platform
+        // has 2 + 6·0.2 − 6 kg.
+        let simple = witness(&geometry, &base, &values);
+        assert!(!possible(&simple.platform), "{name}: {:?}", simple.platform);
+        let found = search(&geometry, &base, &values).expect("a witness");
+        assert!(found.iterations > 0, "{name}");
+        assert!(all_possible(&found.witness), "{name}");
+        let r = residual(&geometry, &base, &found.witness, &values);
+        assert!(r <= 1e-9, "{name}: residual {r}");
+        assert_eq!(
+            consistency(&geometry, &base, &values, &[]),
+            Consistency::Consistent,
+            "{name}"
+        );
+        eprintln!("{name}: {} projections, residual {r:.1e}", found.iterations);
+        iterations.push(found.iterations);
+    }
+    assert!(iterations[0].abs_diff(iterations[1]) <= 1, "{iterations:?}");
+}
+
+#[test]
+fn a_negative_total_mass_is_not_shown_consistent_in_any_units() {
+    // `platform.M + Σ legi.rod.M` below zero: every body's mass is ≥ 0, so
+    // no search can succeed.
+    for name in ["geometries/sample", "tests/geometries/sample-large"] {
+        let geometry = example(&format!("../{name}"));
+        let base = Base::of(&geometry, 1).expect("base parameters");
+        let standard = names(&geometry);
+        let k = base
+            .combinations
+            .iter()
+            .position(|c| standard[c[0].0] == "platform.M")
+            .expect("the mass is a base parameter");
+        assert_eq!(base.combinations[k].len(), 7, "{name}: the rods' masses");
+        let mut values = base.values(&Standard::of(&geometry));
+        values[k] *= -0.01;
+        assert!(search(&geometry, &base, &values).is_none(), "{name}");
+        assert_eq!(
+            consistency(&geometry, &base, &values, &[]),
+            Consistency::Undecided {
+                part: "the platform".into()
+            },
+            "{name}"
+        );
+    }
+}
+
+#[test]
+fn a_negative_total_mass_is_consistent_only_within_wide_enough_sigmas() {
+    // The sample's base values with `platform.M + Σ legi.rod.M` at −5 % of
+    // itself: no robot has them exactly. Every value known to 40 %: the
+    // sample with every mass and inertia times 0.3 (base values linear in
+    // them) is within 3σ of each. Known to 1 %: the mass is still below
+    // zero by more than 3σ.
+    let geometry = example("sample");
+    let base = Base::of(&geometry, 1).expect("base parameters");
+    let standard = names(&geometry);
+    let k = base
+        .combinations
+        .iter()
+        .position(|c| standard[c[0].0] == "platform.M")
+        .expect("the mass is a base parameter");
+    let mut values = base.values(&Standard::of(&geometry));
+    values[k] *= -0.05;
+    let sigma = |fraction: f64| -> Vec<f64> { values.iter().map(|v| fraction * v.abs()).collect() };
+    let wide = sigma(0.4);
+    let allowance: Vec<f64> = wide.iter().map(|s| SIGMAS * s).collect();
+    let found = search_within(&geometry, &base, &values, &allowance).expect("a witness");
+    assert!(all_possible(&found.witness));
+    for ((a, v), s) in base.values(&found.witness).iter().zip(&values).zip(&wide) {
+        assert!(
+            (a - v).abs() <= SIGMAS * s * (1.0 + 1e-9) + 1e-12,
+            "{a} {v} {s}"
+        );
+    }
+    eprintln!("within 3σ of 40 %: {} projections", found.iterations);
+    let part = "the platform".to_string();
+    assert_eq!(
+        consistency(&geometry, &base, &values, &wide),
+        Consistency::WithinSigmas { part: part.clone() }
+    );
+    assert!(
+        consistency(&geometry, &base, &values, &wide)
+            .to_string()
+            .starts_with("physically consistent within 3σ: ")
+    );
+    assert_eq!(
+        consistency(&geometry, &base, &values, &sigma(0.01)),
+        Consistency::Undecided { part }
+    );
 }

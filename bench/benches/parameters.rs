@@ -1,0 +1,92 @@
+//! Criterion benchmarks of run-time parameters: the generated
+//! `idm_with_parameters` (the file's values, given at run time) beside the
+//! folded `idm` (every output, and for the sample the forces only of
+//! `controller::sample`), on the same workspace states, f64 and f32.
+//!
+//! `cargo bench -p hexgen-bench --bench parameters`; the results are in
+//! `target/criterion/GEOMETRY_parameters/CASE/`.
+
+use std::hint::black_box;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use hexgen::numbers::Numbers;
+use hexgen::state::WorkspaceSampler;
+use hexgen_bench::{STATES, example};
+
+/// Cycles through `inputs`, one call per iteration.
+fn cycle<I, O>(inputs: &[I], call: impl Fn(&I) -> O) -> impl FnMut() -> O {
+    let mut next = 0;
+    move || {
+        let output = call(black_box(&inputs[next]));
+        next = (next + 1) % inputs.len();
+        output
+    }
+}
+
+#[allow(clippy::cast_possible_truncation)] // f32 is the point
+fn to_f32(x: f64) -> f32 {
+    x as f32
+}
+
+macro_rules! compared {
+    ($c:expr, $name:literal, $module:ident) => {{
+        use hexgen_generated::$module as m;
+        let geometry = example($name).unwrap_or_else(|e| panic!("{e}"));
+        let mut sampler = WorkspaceSampler::new(&geometry, 5);
+        let numbers: Vec<[f64; 24]> = (0..STATES)
+            .map(|_| {
+                sampler
+                    .idm_input()
+                    .to_numbers()
+                    .try_into()
+                    .expect("24 numbers")
+            })
+            .collect();
+        let f64s: Vec<_> = numbers
+            .iter()
+            .map(|n| m::IdmInput::from_array(*n))
+            .collect();
+        let f32s: Vec<_> = numbers
+            .iter()
+            .map(|n| m::IdmInput::from_array(n.map(to_f32)))
+            .collect();
+        let mut group = $c.benchmark_group(concat!($name, "_parameters"));
+        group.bench_function("idm", |b| b.iter(cycle(&f64s, m::idm)));
+        group.bench_function("idm_with_parameters", |b| {
+            b.iter(cycle(&f64s, |input| {
+                m::idm_with_parameters(input, black_box(&m::PARAMETERS))
+            }))
+        });
+        group.bench_function("idm_f32", |b| b.iter(cycle(&f32s, m::idm_f32)));
+        group.bench_function("idm_with_parameters_f32", |b| {
+            b.iter(cycle(&f32s, |input| {
+                m::idm_with_parameters_f32(input, black_box(&m::PARAMETERS_F32))
+            }))
+        });
+        group.finish();
+    }};
+}
+
+fn parameters(c: &mut Criterion) {
+    compared!(c, "sample", sample);
+    // The folded forces alone (`controller::sample`): the fair comparison,
+    // since `idm_with_parameters` computes only the forces.
+    {
+        use hexgen_generated::controller::sample as m;
+        let geometry = example("sample").unwrap_or_else(|e| panic!("{e}"));
+        let mut sampler = WorkspaceSampler::new(&geometry, 5);
+        let f64s: Vec<_> = (0..STATES)
+            .map(|_| {
+                let numbers = sampler.idm_input().to_numbers().try_into().expect("24");
+                m::IdmInput::from_array(numbers)
+            })
+            .collect();
+        let mut group = c.benchmark_group("sample_parameters");
+        group.bench_function("idm (forces only)", |b| b.iter(cycle(&f64s, m::idm)));
+        group.finish();
+    }
+    compared!(c, "rotary", rotary);
+}
+
+criterion_group!(benches, parameters);
+criterion_main!(benches);

@@ -1,0 +1,94 @@
+//! The IDM's graphs with the dynamic parameters in them: the regressor `W(X, v, v̇)`, and the forces of base parameters given at run time.
+//!
+//! The regressor's column `j` is [`idm_with`] at the parameter vector `e_j`: with its
+//! other parameters folded to zero, only the terms of parameter `j` stay,
+//! and a column the kinematics make zero (a cylinder's mass, which turns
+//! about the fixed `A`) is the constant zero. The kinematics are built
+//! once per column and shared by the graph's hash-consing.
+//!
+//! With base parameters at run time, the forces are `W_b χ_b`: the IDM of
+//! the standard set that puts each base value on its own standard
+//! parameter (the column it is named after) and zero on the others, since
+//! `W χ = W_b χ_b` for every standard set. So [`idm_with_parameters`] is
+//! [`idm_with`] over that set, the own parameters as graph inputs.
+
+use super::Expanded;
+use crate::geometry::Geometry;
+use crate::model::standard::StandardParameters;
+use crate::model::{Scalar, idm_with};
+use crate::numbers::{Block, Numbers};
+use crate::parameters::{Base, COUNT};
+use crate::state::{IdmInput, IdmOutput};
+use crate::symbolic::{Expr, Graph, Rules};
+
+/// The graph's one output block: `columns[j][i]`, leg `i`'s force per unit
+/// of standard parameter `j`.
+fn block() -> Block {
+    Block {
+        key: "columns",
+        symbol: "w",
+        shape: vec![COUNT, 6],
+        doc: "Per standard parameter, the six actuator forces per unit of it: the regressor's columns.",
+    }
+}
+
+/// The regressor of `geometry` as a graph over the IDM's input, followed
+/// by the IDM's checks' measures.
+pub fn regressor(geometry: &Geometry, rules: Rules) -> Expanded {
+    let graph = Graph::with_rules(rules);
+    let input: IdmInput<Expr<'_>> = super::inputs(&graph);
+    let mut checks = Vec::new();
+    for j in 0..COUNT {
+        let answer = idm_with(geometry, &input, Some(&StandardParameters::unit(j)));
+        for (i, &force) in answer.output.forces.iter().enumerate() {
+            graph.output(&format!("columns[{j}][{i}]"), force);
+        }
+        if j == 0 {
+            checks = answer.checks;
+        }
+    }
+    for (k, &(_, value)) in checks.iter().enumerate() {
+        graph.output(&format!("checks[{k}]"), value);
+    }
+    Expanded {
+        model: "regressor",
+        dag: graph.dag(),
+        checks: checks.iter().map(|&(check, _)| check).collect(),
+        outputs: COUNT * 6,
+        blocks: vec![block()],
+    }
+}
+
+/// The forces of `geometry`'s kinematics with its base parameters `base`
+/// as inputs after the IDM's (`parameters[k]`, base parameter `k`), and the
+/// IDM's checks' measures.
+pub fn idm_with_parameters(geometry: &Geometry, base: &Base, rules: Rules) -> Expanded {
+    let graph = Graph::with_rules(rules);
+    let input: IdmInput<Expr<'_>> = super::inputs(&graph);
+    let mut standard = [<Expr<'_> as Scalar>::constant(0.0); COUNT];
+    for (k, own) in base.columns().into_iter().enumerate() {
+        standard[own] = graph.input(&format!("parameters[{k}]"));
+    }
+    let answer = idm_with(
+        geometry,
+        &input,
+        Some(&StandardParameters::from_values(&standard)),
+    );
+    for (i, &force) in answer.output.forces.iter().enumerate() {
+        graph.output(&format!("forces[{i}]"), force);
+    }
+    for (k, &(_, value)) in answer.checks.iter().enumerate() {
+        graph.output(&format!("checks[{k}]"), value);
+    }
+    let forces = IdmOutput::<f64>::block_list()
+        .into_iter()
+        .find(|block| block.key == "forces")
+        .unwrap_or_else(|| unreachable!("the IDM gives forces"));
+    Expanded {
+        model: "idm",
+        dag: graph.dag(),
+        checks: answer.checks.iter().map(|&(check, _)| check).collect(),
+        outputs: 6,
+        blocks: vec![forces],
+    }
+}
