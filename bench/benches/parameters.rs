@@ -1,6 +1,7 @@
 //! Criterion benchmarks of run-time parameters: the generated
-//! `idm_with_parameters` (the file's values, given at run time) beside the
-//! folded `idm` (every output, and for the sample the forces only of
+//! `idm_with_parameters` and `ddm_with_parameters` (the file's values,
+//! given at run time) beside the folded `idm` and `ddm` (every output, and
+//! for the sample the forces or the platform's acceleration only of
 //! `controller::sample`), on the same workspace states, f64 and f32.
 //!
 //! `cargo bench -p hexgen-bench --bench parameters`; the results are in
@@ -50,6 +51,25 @@ macro_rules! compared {
             .iter()
             .map(|n| m::IdmInput::from_array(n.map(to_f32)))
             .collect();
+        // The DDM at the forces of the IDM there: a workspace motion.
+        let ddm_numbers: Vec<[f64; 24]> = f64s
+            .iter()
+            .zip(&numbers)
+            .map(|(input, n)| {
+                let forces = m::idm(input).expect("a workspace state").forces;
+                let mut numbers = *n;
+                numbers[18..].copy_from_slice(&forces);
+                numbers
+            })
+            .collect();
+        let ddm_f64s: Vec<_> = ddm_numbers
+            .iter()
+            .map(|n| m::DdmInput::from_array(*n))
+            .collect();
+        let ddm_f32s: Vec<_> = ddm_numbers
+            .iter()
+            .map(|n| m::DdmInput::from_array(n.map(to_f32)))
+            .collect();
         let mut group = $c.benchmark_group(concat!($name, "_parameters"));
         group.bench_function("idm", |b| b.iter(cycle(&f64s, m::idm)));
         group.bench_function("idm_with_parameters", |b| {
@@ -63,14 +83,27 @@ macro_rules! compared {
                 m::idm_with_parameters_f32(input, black_box(&m::PARAMETERS_F32))
             }))
         });
+        group.bench_function("ddm", |b| b.iter(cycle(&ddm_f64s, m::ddm)));
+        group.bench_function("ddm_with_parameters", |b| {
+            b.iter(cycle(&ddm_f64s, |input| {
+                m::ddm_with_parameters(input, black_box(&m::PARAMETERS))
+            }))
+        });
+        group.bench_function("ddm_f32", |b| b.iter(cycle(&ddm_f32s, m::ddm_f32)));
+        group.bench_function("ddm_with_parameters_f32", |b| {
+            b.iter(cycle(&ddm_f32s, |input| {
+                m::ddm_with_parameters_f32(input, black_box(&m::PARAMETERS_F32))
+            }))
+        });
         group.finish();
     }};
 }
 
 fn parameters(c: &mut Criterion) {
     compared!(c, "sample", sample);
-    // The folded forces alone (`controller::sample`): the fair comparison,
-    // since `idm_with_parameters` computes only the forces.
+    // The folded forces and platform acceleration alone
+    // (`controller::sample`): the fair comparison, since the functions with
+    // parameters compute only those.
     {
         use hexgen_generated::controller::sample as m;
         let geometry = example("sample").unwrap_or_else(|e| panic!("{e}"));
@@ -81,8 +114,21 @@ fn parameters(c: &mut Criterion) {
                 m::IdmInput::from_array(numbers)
             })
             .collect();
+        let ddm_f64s: Vec<_> = f64s
+            .iter()
+            .map(|input| m::DdmInput {
+                position: input.position,
+                rotation: input.rotation,
+                velocity: input.velocity,
+                angular_velocity: input.angular_velocity,
+                forces: m::idm(input).expect("a workspace state").forces,
+            })
+            .collect();
         let mut group = c.benchmark_group("sample_parameters");
         group.bench_function("idm (forces only)", |b| b.iter(cycle(&f64s, m::idm)));
+        group.bench_function("ddm (acceleration only)", |b| {
+            b.iter(cycle(&ddm_f64s, m::ddm))
+        });
         group.finish();
     }
     compared!(c, "rotary", rotary);

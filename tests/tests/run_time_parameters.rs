@@ -1,9 +1,10 @@
-//! The generated `idm_with_parameters` (opt-in run-time parameters): with
-//! the file's values it is the generated IDM's forces, with another
-//! robot's base parameters that robot's forces (the reference's, built on
-//! its own file), and it refuses what `idm` refuses; its `Parameters` are
-//! `hexgen parameters`' names and values, in its order. Its `_f32` twin
-//! is within `d·u·κ` of the f64 forces, the bound that
+//! The generated `idm_with_parameters` and `ddm_with_parameters` (opt-in
+//! run-time parameters): with the file's values they are the generated
+//! IDM's forces and DDM's acceleration, with another robot's base
+//! parameters that robot's (the reference's, built on its own file), and
+//! they refuse what `idm` and `ddm` refuse; `Parameters` are `hexgen
+//! parameters`' names and values, in its order. Their `_f32` twins are
+//! within `d·u·κ` of the f64 answers, the bound that
 //! `generated_vs_reference.rs` derives (graph depth `d`, f32's unit
 //! roundoff `u`, the state's sensitivity `κ` to a relative `u` on every
 //! input, the parameters among them).
@@ -11,7 +12,7 @@
 use hexgen::numbers::Numbers;
 use hexgen::parameters::{Base, SEED, Standard};
 use hexgen::reference::Reference;
-use hexgen::state::{IdmInput, WorkspaceSampler};
+use hexgen::state::{DdmInput, IdmInput, PlatformAcceleration, WorkspaceSampler};
 use hexgen::symbolic::Rules;
 use hexgen::{Engine, Geometry};
 use hexgen_tests::{depth, example, other_robot, relative_deviation};
@@ -47,6 +48,62 @@ const U: f64 = f32::EPSILON as f64 / 2.0;
 #[allow(clippy::cast_possible_truncation)]
 fn narrow(x: f64) -> f32 {
     x as f32
+}
+
+/// The platform's acceleration as `[a; ρ α]`, `ρ` the platform's radius:
+/// one unit, so that one relative deviation is fair to both.
+fn flat(accel: &PlatformAcceleration, radius: f64) -> Vec<f64> {
+    let scaled = accel.angular_acceleration.map(|x| x * radius);
+    accel.acceleration.iter().chain(&scaled).copied().collect()
+}
+
+/// The DDM's inputs at `inputs`' states, with the forces of the file's
+/// IDM there (of a workspace motion), or none where it refuses.
+fn ddm_inputs(geometry: &Geometry, seed: u64) -> Vec<DdmInput> {
+    let reference = Reference::new(geometry.clone());
+    inputs(geometry, seed)
+        .into_iter()
+        .map(|input| DdmInput {
+            state: input.state,
+            forces: reference.idm(&input).map_or([0.0; 6], |out| out.forces),
+        })
+        .collect()
+}
+
+/// The worst f32 error over `u κ` of one generated function on `states`,
+/// each asserted within `depth · u · κ`: `f64_of` and `f32_of` are the
+/// function in each precision at a state's numbers and parameters, `κ`
+/// the largest relative change of its f64 answer under a relative `u` on
+/// every number and parameter.
+fn f32_ratio(
+    name: &str,
+    depth: f64,
+    states: &[[f64; 24]],
+    parameters: &[f64],
+    f64_of: impl Fn(&[f64; 24], &[f64]) -> Vec<f64>,
+    f32_of: impl Fn(&[f32; 24], &[f32]) -> Vec<f64>,
+) -> f64 {
+    let mut rng = ChaCha8Rng::seed_from_u64(29);
+    let jitter = |x: f64, rng: &mut ChaCha8Rng| x * (1.0 + U * (2.0 * rng.random::<f64>() - 1.0));
+    let narrowed: Vec<f32> = parameters.iter().map(|&x| narrow(x)).collect();
+    let mut ratio = 0.0f64;
+    for (k, numbers) in states.iter().enumerate() {
+        let want = f64_of(numbers, parameters);
+        let mut kappa = 1.0f64;
+        for _ in 0..4 {
+            let moved: [f64; 24] = numbers.map(|x| jitter(x, &mut rng));
+            let values: Vec<f64> = parameters.iter().map(|&x| jitter(x, &mut rng)).collect();
+            kappa = kappa.max(relative_deviation(&f64_of(&moved, &values), &want) / U);
+        }
+        let got = f32_of(&numbers.map(narrow), &narrowed);
+        let error = relative_deviation(&got, &want);
+        ratio = ratio.max(error / (U * kappa));
+        assert!(
+            error <= depth * U * kappa,
+            "{name} #{k}: f32 error {error:.2e} > depth {depth} x u x κ {kappa:.1}"
+        );
+    }
+    ratio
 }
 
 macro_rules! check_module {
@@ -88,43 +145,93 @@ macro_rules! check_module {
         assert!(file <= TOL && other <= TOL, "{}: {file:.1e} {other:.1e}", $name);
         assert!(refused > 0 && refused < STATES / 2, "{}: {refused} refusals", $name);
 
-        // f32: within depth · u · κ of the f64 forces on workspace states.
-        let graph = hexgen::expand::idm_with_parameters(&geometry, &base, Rules::all());
-        let d = depth(&graph.dag) as f64;
-        let mut rng = ChaCha8Rng::seed_from_u64(29);
-        let mut sampler = WorkspaceSampler::new(&geometry, 31);
-        let mut ratio = 0.0f64;
-        let jitter = |x: f64, rng: &mut ChaCha8Rng| x * (1.0 + U * (2.0 * rng.random::<f64>() - 1.0));
-        for k in 0..STATES / 4 {
-            let numbers: [f64; 24] = sampler.idm_input().to_numbers().try_into().expect("24");
-            let want = m::idm_with_parameters(&m::IdmInput::from_array(numbers), &m::PARAMETERS)
-                .expect("a workspace state");
-            let mut kappa = 1.0f64;
-            for _ in 0..4 {
-                let input = m::IdmInput::from_array(numbers.map(|x| jitter(x, &mut rng)));
-                let parameters = m::Parameters { values: m::PARAMETERS.values.map(|x| jitter(x, &mut rng)) };
-                let moved = m::idm_with_parameters(&input, &parameters).expect("a perturbed state");
-                kappa = kappa.max(relative_deviation(&moved, &want) / U);
-            }
-            let got = m::idm_with_parameters_f32(
-                &m::IdmInput::from_array(numbers.map(narrow)),
-                &m::PARAMETERS_F32,
-            )
-            .unwrap_or_else(|e| panic!("{} #{k}: f32 refuses: {e:?}", $name));
-            let error = relative_deviation(&got.map(f64::from), &want);
-            ratio = ratio.max(error / (U * kappa));
-            assert!(
-                error <= d * U * kappa,
-                "{} #{k}: f32 error {error:.2e} > depth {d} x u x κ {kappa:.1}",
-                $name
-            );
+        // The DDM: the file's values give `ddm`'s acceleration, another
+        // robot's its DDM's, on the same states and with the same refusals.
+        let radius = hexgen::limits::platform_radius(&geometry);
+        let (mut file, mut other, mut refused) = (0.0f64, 0.0f64, 0);
+        for (k, input) in ddm_inputs(&geometry, 37).iter().enumerate() {
+            let numbers = input.to_numbers().try_into().expect("the DDM's numbers");
+            let generated = m::DdmInput::from_array(numbers);
+            let folded = m::ddm(&generated);
+            let with_file = m::ddm_with_parameters(&generated, &m::PARAMETERS);
+            assert_eq!(folded.err(), with_file.err(), "{} #{k}: the same refusal", $name);
+            let (Ok(folded), Ok(with_file)) = (folded, with_file) else {
+                refused += 1;
+                continue;
+            };
+            let accel = |acceleration, angular_acceleration| PlatformAcceleration {
+                acceleration,
+                angular_acceleration,
+            };
+            let folded = accel(folded.acceleration, folded.angular_acceleration);
+            let with_file = accel(with_file.acceleration, with_file.angular_acceleration);
+            file = file.max(relative_deviation(&flat(&with_file, radius), &flat(&folded, radius)));
+            let theirs = m::ddm_with_parameters(&generated, &theirs).expect("computable");
+            let theirs = accel(theirs.acceleration, theirs.angular_acceleration);
+            let expected = robot.ddm(input).expect("the same kinematics").accel;
+            other = other.max(relative_deviation(&flat(&theirs, radius), &flat(&expected, radius)));
         }
-        eprintln!("{}: f32 error / (u κ) at most {ratio:.1} (bound: depth {d})", $name);
+        eprintln!(
+            "{}: DDM: the file's {file:.1e}, another robot's {other:.1e}; {refused} refused",
+            $name
+        );
+        assert!(file <= TOL && other <= TOL, "{} DDM: {file:.1e} {other:.1e}", $name);
+        assert!(refused > 0 && refused < STATES / 2, "{} DDM: {refused} refusals", $name);
+
+        // f32: within depth · u · κ of the f64 answers on workspace states.
+        let values = m::PARAMETERS.values.to_vec();
+        let parameters = |p: &[f64]| m::Parameters { values: p.try_into().expect("B values") };
+        let parameters_f32 = |p: &[f32]| m::Parameters { values: p.try_into().expect("B values") };
+        let mut sampler = WorkspaceSampler::new(&geometry, 31);
+        let states: Vec<[f64; 24]> = (0..STATES / 4)
+            .map(|_| sampler.idm_input().to_numbers().try_into().expect("24"))
+            .collect();
+        let graph = hexgen::expand::idm_with_parameters(&geometry, &base, Rules::all());
+        let ratio = f32_ratio(
+            concat!($name, " idm"),
+            depth(&graph.dag) as f64,
+            &states,
+            &values,
+            |x, p| m::idm_with_parameters(&m::IdmInput::from_array(*x), &parameters(p))
+                .expect("a workspace state").to_vec(),
+            |x, p| m::idm_with_parameters_f32(&m::IdmInput::from_array(*x), &parameters_f32(p))
+                .expect("f32 computes a workspace state").map(f64::from).to_vec(),
+        );
+        eprintln!("{}: idm f32 error / (u κ) at most {ratio:.1} (bound: depth {})", $name, depth(&graph.dag));
+        let reference = Reference::new(geometry.clone());
+        let states: Vec<[f64; 24]> = (0..STATES / 4)
+            .map(|_| {
+                let input = sampler.idm_input();
+                let forces = reference.idm(&input).expect("a workspace state").forces;
+                DdmInput { state: input.state, forces }.to_numbers().try_into().expect("24")
+            })
+            .collect();
+        let graph = hexgen::expand::ddm_with_parameters(&geometry, &base, Rules::all());
+        let flat_of = |a: m::PlatformAcceleration<f64>| {
+            a.acceleration.iter().chain(&a.angular_acceleration.map(|x| x * radius)).copied().collect::<Vec<f64>>()
+        };
+        let ratio = f32_ratio(
+            concat!($name, " ddm"),
+            depth(&graph.dag) as f64,
+            &states,
+            &values,
+            |x, p| flat_of(m::ddm_with_parameters(&m::DdmInput::from_array(*x), &parameters(p))
+                .expect("a workspace state")),
+            |x, p| {
+                let a = m::ddm_with_parameters_f32(&m::DdmInput::from_array(*x), &parameters_f32(p))
+                    .expect("f32 computes a workspace state");
+                flat_of(m::PlatformAcceleration {
+                    acceleration: a.acceleration.map(f64::from),
+                    angular_acceleration: a.angular_acceleration.map(f64::from),
+                })
+            },
+        );
+        eprintln!("{}: ddm f32 error / (u κ) at most {ratio:.1} (bound: depth {})", $name, depth(&graph.dag));
     }};
 }
 
 #[test]
-fn run_time_parameters_give_the_robot_s_forces_and_the_idm_s_refusals() {
+fn run_time_parameters_give_the_robot_s_models_and_their_refusals() {
     check_module!("sample", hexgen_generated::sample);
     check_module!("asymmetric", hexgen_generated::asymmetric);
     check_module!("rotary", hexgen_generated::rotary);

@@ -1,7 +1,8 @@
 //! A link-time proof that the generated models cannot panic.
 //!
 //! Each wrapper below calls one generated function, `idm`, `ddm`, `fk`,
-//! `fk_rates`, `joint_idm`, `idm_with_parameters` and their `_f32` twins of the example geometries
+//! `fk_rates`, `joint_idm`, `idm_with_parameters`, `ddm_with_parameters`
+//! and their `_f32` twins of the example geometries
 //! (`hexgen-generated`: the sample, the asymmetric, the rotary and the
 //! hexaglide) and of the sample with only a controller's outputs
 //! (`controller::sample`), those and the batch functions of
@@ -176,7 +177,7 @@ macro_rules! joint_wrappers {
 macro_rules! parameters_wrappers {
     ($name:ident, $($module:ident)::+) => {
         pub mod $name {
-            use generated::{Error, IdmInput, Parameters};
+            use generated::{DdmInput, Error, IdmInput, Parameters, PlatformAcceleration};
             use hexgen_generated::$($module)::+ as generated;
 
             #[cfg_attr(feature = "prove", no_panic::no_panic)]
@@ -195,6 +196,24 @@ macro_rules! parameters_wrappers {
                 parameters: &Parameters<f32>,
             ) -> Result<[f32; 6], Error> {
                 generated::idm_with_parameters_f32(input, parameters)
+            }
+
+            #[cfg_attr(feature = "prove", no_panic::no_panic)]
+            #[inline(never)]
+            pub fn ddm_with_parameters(
+                input: &DdmInput<f64>,
+                parameters: &Parameters<f64>,
+            ) -> Result<PlatformAcceleration<f64>, Error> {
+                generated::ddm_with_parameters(input, parameters)
+            }
+
+            #[cfg_attr(feature = "prove", no_panic::no_panic)]
+            #[inline(never)]
+            pub fn ddm_with_parameters_f32(
+                input: &DdmInput<f32>,
+                parameters: &Parameters<f32>,
+            ) -> Result<PlatformAcceleration<f32>, Error> {
+                generated::ddm_with_parameters_f32(input, parameters)
             }
         }
     };
@@ -382,7 +401,7 @@ fn exercise(sample_height: f64, asymmetric_height: f64) -> String {
     // The forces with run-time parameters (the file's, through black_box).
     macro_rules! with_parameters {
         ($name:ident, $height:expr) => {{
-            use hexgen_generated::$name::{IdmInput, PARAMETERS, PARAMETERS_F32};
+            use hexgen_generated::$name::{DdmInput, IdmInput, PARAMETERS, PARAMETERS_F32};
             let rotation = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
             let input = black_box(IdmInput {
                 position: [0.0, 0.0, $height],
@@ -406,8 +425,30 @@ fn exercise(sample_height: f64, asymmetric_height: f64) -> String {
                 }),
                 &black_box(PARAMETERS_F32),
             );
+            let ddm_answer = wrapped::parameters::$name::ddm_with_parameters(
+                &black_box(DdmInput {
+                    position: [0.0, 0.0, $height],
+                    rotation,
+                    velocity: [0.01; 3],
+                    angular_velocity: [0.0; 3],
+                    forces: [100.0; 6],
+                }),
+                &black_box(PARAMETERS),
+            );
+            #[allow(clippy::cast_possible_truncation)]
+            let ddm_f32_answer = wrapped::parameters::$name::ddm_with_parameters_f32(
+                &black_box(DdmInput {
+                    position: [0.0, 0.0, $height as f32],
+                    rotation: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+                    velocity: [0.01; 3],
+                    angular_velocity: [0.0; 3],
+                    forces: [100.0; 6],
+                }),
+                &black_box(PARAMETERS_F32),
+            );
             line.push_str(&format!(
-                "{}: idm_with_parameters {f64_answer:?}, idm_with_parameters_f32 {f32_answer:?}; ",
+                "{}: idm_with_parameters {f64_answer:?}, idm_with_parameters_f32 {f32_answer:?}, \
+                 ddm_with_parameters {ddm_answer:?}, ddm_with_parameters_f32 {ddm_f32_answer:?}; ",
                 stringify!($name),
             ));
         }};

@@ -256,7 +256,8 @@ impl<'g> Module<'g> {
                     self.run_time
                         .iter()
                         .flatten()
-                        .map(|run_time| ("idm_with_parameters", run_time.expanded.dag.op_counts())),
+                        .flat_map(|run_time| run_time.costs())
+                        .map(|(name, expanded)| (name, expanded.dag.op_counts())),
                 )
                 .collect(),
         }
@@ -312,7 +313,7 @@ impl<'g> Module<'g> {
             selected
                 .iter()
                 .map(|(_, e)| &e.dag)
-                .chain(run_time.map(|r| &r.expanded.dag))
+                .chain(run_time.into_iter().flat_map(|r| [&r.idm.dag, &r.ddm.dag]))
         };
         let uses_sign = dags().any(uses_sign);
         let mut functions = TokenStream::new();
@@ -321,7 +322,7 @@ impl<'g> Module<'g> {
                 functions.extend((m.function)(geometry, expanded, float, options.math));
             }
             if let Some(run_time) = run_time {
-                functions.extend(run_time.function(geometry, float, options.math));
+                functions.extend(run_time.functions(geometry, float, options.math));
             }
             if options.batch {
                 for (m, expanded) in &selected {

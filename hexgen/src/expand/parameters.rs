@@ -1,4 +1,4 @@
-//! The IDM's graphs with the dynamic parameters in them: the regressor `W(X, v, v̇)`, and the forces of base parameters given at run time.
+//! The models' graphs with the dynamic parameters in them: the regressor `W(X, v, v̇)`, and the IDM and DDM of base parameters given at run time.
 //!
 //! The regressor's column `j` is [`idm_with`] at the parameter vector `e_j`: with its
 //! other parameters folded to zero, only the terms of parameter `j` stay,
@@ -10,15 +10,17 @@
 //! the standard set that puts each base value on its own standard
 //! parameter (the column it is named after) and zero on the others, since
 //! `W χ = W_b χ_b` for every standard set. So [`idm_with_parameters`] is
-//! [`idm_with`] over that set, the own parameters as graph inputs.
+//! [`idm_with`] over that set, the own parameters as graph inputs, and
+//! [`ddm_with_parameters`] is [`ddm_with`] over it: the DDM follows from
+//! the IDM's forces, so from the base parameters alone.
 
 use super::Expanded;
 use crate::geometry::Geometry;
 use crate::model::standard::StandardParameters;
-use crate::model::{Scalar, idm_with};
+use crate::model::{Answer, Scalar, ddm_with, idm_with};
 use crate::numbers::{Block, Numbers};
 use crate::parameters::{Base, COUNT};
-use crate::state::{IdmInput, IdmOutput};
+use crate::state::{DdmInput, IdmInput, IdmOutput, PlatformAcceleration};
 use crate::symbolic::{Expr, Graph, Rules};
 
 /// The graph's one output block: `columns[j][i]`, leg `i`'s force per unit
@@ -59,36 +61,76 @@ pub fn regressor(geometry: &Geometry, rules: Rules) -> Expanded {
     }
 }
 
+/// The standard parameters that put base parameter `k`, the graph input
+/// `parameters[k]` (after the model's own inputs), on the standard
+/// parameter it is named after, and zero on the others.
+fn standard_of_base<'g>(graph: &'g Graph, base: &Base) -> StandardParameters<Expr<'g>> {
+    let mut standard = [<Expr<'_> as Scalar>::constant(0.0); COUNT];
+    for (k, own) in base.columns().into_iter().enumerate() {
+        standard[own] = graph.input(&format!("parameters[{k}]"));
+    }
+    StandardParameters::from_values(&standard)
+}
+
+/// The graph of `outputs` (of the output struct's blocks `blocks`) and the
+/// model's checks.
+fn with_checks<'g>(
+    graph: &'g Graph,
+    model: &'static str,
+    answer: &Answer<Vec<(String, Expr<'g>)>, Expr<'g>>,
+    blocks: Vec<Block>,
+) -> Expanded {
+    for (name, value) in &answer.output {
+        graph.output(name, *value);
+    }
+    for (k, &(_, value)) in answer.checks.iter().enumerate() {
+        graph.output(&format!("checks[{k}]"), value);
+    }
+    Expanded {
+        model,
+        dag: graph.dag(),
+        checks: answer.checks.iter().map(|&(check, _)| check).collect(),
+        outputs: answer.output.len(),
+        blocks,
+    }
+}
+
 /// The forces of `geometry`'s kinematics with its base parameters `base`
 /// as inputs after the IDM's (`parameters[k]`, base parameter `k`), and the
 /// IDM's checks' measures.
 pub fn idm_with_parameters(geometry: &Geometry, base: &Base, rules: Rules) -> Expanded {
     let graph = Graph::with_rules(rules);
     let input: IdmInput<Expr<'_>> = super::inputs(&graph);
-    let mut standard = [<Expr<'_> as Scalar>::constant(0.0); COUNT];
-    for (k, own) in base.columns().into_iter().enumerate() {
-        standard[own] = graph.input(&format!("parameters[{k}]"));
-    }
-    let answer = idm_with(
-        geometry,
-        &input,
-        Some(&StandardParameters::from_values(&standard)),
-    );
-    for (i, &force) in answer.output.forces.iter().enumerate() {
-        graph.output(&format!("forces[{i}]"), force);
-    }
-    for (k, &(_, value)) in answer.checks.iter().enumerate() {
-        graph.output(&format!("checks[{k}]"), value);
-    }
-    let forces = IdmOutput::<f64>::block_list()
+    let answer = idm_with(geometry, &input, Some(&standard_of_base(&graph, base)));
+    let forces = Answer {
+        output: answer
+            .output
+            .forces
+            .iter()
+            .enumerate()
+            .map(|(i, &force)| (format!("forces[{i}]"), force))
+            .collect(),
+        checks: answer.checks,
+    };
+    let block = IdmOutput::<f64>::block_list()
         .into_iter()
         .find(|block| block.key == "forces")
         .unwrap_or_else(|| unreachable!("the IDM gives forces"));
-    Expanded {
-        model: "idm",
-        dag: graph.dag(),
-        checks: answer.checks.iter().map(|&(check, _)| check).collect(),
-        outputs: 6,
-        blocks: vec![forces],
-    }
+    with_checks(&graph, "idm", &forces, vec![block])
+}
+
+/// The platform's acceleration of `geometry`'s kinematics with its base
+/// parameters `base` as inputs after the DDM's (as for
+/// [`idm_with_parameters`]), and the DDM's checks' measures.
+pub fn ddm_with_parameters(geometry: &Geometry, base: &Base, rules: Rules) -> Expanded {
+    let graph = Graph::with_rules(rules);
+    let input: DdmInput<Expr<'_>> = super::inputs(&graph);
+    let answer = ddm_with(geometry, &input, Some(&standard_of_base(&graph, base)));
+    let blocks = PlatformAcceleration::<f64>::block_list();
+    let paths = blocks.iter().flat_map(Block::paths);
+    let accel = Answer {
+        output: paths.zip(answer.output.accel.to_numbers()).collect(),
+        checks: answer.checks,
+    };
+    with_checks(&graph, "ddm", &accel, blocks)
 }

@@ -3,6 +3,7 @@
 use super::leg::{Leg, on_leg};
 use super::robot::Robot;
 use super::solve::ldlt_solve;
+use super::standard::{self, LegStandard, StandardParameters};
 use super::vector::{Vec3, add, cross, rotate_k};
 use super::{Answer, Model, Scalar};
 use crate::engine::Engine;
@@ -53,6 +54,7 @@ fn leg_ddm<'a, L: Leg, S: Scalar + 'a>(
     r: Vec3<S>,
     tau: S,
     gravity: [f64; 3],
+    parameters: Option<&LegStandard<S>>,
 ) -> LegDdm<'a, S> {
     let pose = leg.pose(state.position, r);
     let omega = state.angular_velocity;
@@ -60,14 +62,20 @@ fn leg_ddm<'a, L: Leg, S: Scalar + 'a>(
     let rates = leg.rates(&pose, add(state.velocity, omega_r));
     let centripetal = cross(omega, omega_r);
     let accel = leg.accel(&pose, &rates, centripetal);
-    let load = leg.load(&pose, &rates, &accel, gravity);
+    let load = match parameters {
+        None => leg.load(&pose, &rates, &accel, gravity),
+        Some(p) => leg.load_with(&pose, &rates, &accel, p, gravity),
+    };
     let along = leg.actuation(&pose, &load).along(tau);
     let line = leg.line(&pose);
     let force = add(leg.normal_force(&pose, &load), line.map(|x| x * along));
     LegDdm {
         r,
         force,
-        inertia: leg.inertia_at_tip(&pose),
+        inertia: match parameters {
+            None => leg.inertia_at_tip(&pose),
+            Some(p) => leg.inertia_at_tip_with(&pose, p),
+        },
         checks: leg.checks(index, &pose),
         joint_accelerations: Box::new(move |delta| leg.shifted(&pose, &accel, delta)),
     }
@@ -81,17 +89,47 @@ fn leg_ddm<'a, L: Leg, S: Scalar + 'a>(
 /// balance about `p` is `(A_p + Σ J_vᵀ Λ J_v) ẍ = Σ J_vᵀ f₀ − h_p`, with
 /// `J_v = [1, −r̂]` and `f₀` each leg's force at zero platform acceleration.
 pub fn ddm<S: Scalar>(geometry: &Geometry, input: &DdmInput<S>) -> Answer<DdmOutput<S>, S> {
+    ddm_with(geometry, input, None)
+}
+
+/// [`ddm`] with the standard parameters `parameters` in place of the
+/// file's (`model::standard`): the file's kinematics, these dynamics. Its
+/// mass matrix is linear in them and the same for every set with the same
+/// base parameters (it is the slope of the IDM's forces, mapped through
+/// the kinematics), so it is positive definite exactly when they are a
+/// physical robot's.
+pub fn ddm_with<S: Scalar>(
+    geometry: &Geometry,
+    input: &DdmInput<S>,
+    parameters: Option<&StandardParameters<S>>,
+) -> Answer<DdmOutput<S>, S> {
     let robot = Robot::new(geometry);
     let state = &input.state;
 
-    let moment = robot.platform.moment(state);
-    let mut mass = robot.platform.mass_matrix(state, moment);
+    let (mut mass, bias) = match parameters {
+        None => {
+            let moment = robot.platform.moment(state);
+            (
+                robot.platform.mass_matrix(state, moment),
+                robot.platform.wrench(state, moment, None),
+            )
+        }
+        Some(p) => {
+            let rest = ([S::constant(0.0); 3], [S::constant(0.0); 3]);
+            (
+                standard::platform_mass_matrix(&p.platform, state),
+                standard::platform_wrench(&p.platform, state, rest, robot.gravity),
+            )
+        }
+    };
     let mut rhs = [S::constant(0.0); 6];
 
     let legs: [LegDdm<'_, S>; 6] = std::array::from_fn(|i| {
         let r = rotate_k(&state.rotation, geometry.legs[i].platform);
         let tau = input.forces[i];
-        let leg = on_leg!(&robot.legs[i], leg => leg_ddm(leg, i, state, r, tau, robot.gravity));
+        let own = parameters.map(|p| &p.legs[i]);
+        let leg =
+            on_leg!(&robot.legs[i], leg => leg_ddm(leg, i, state, r, tau, robot.gravity, own));
         let torque = cross(r, leg.force);
         for k in 0..3 {
             rhs[k] = rhs[k] + leg.force[k];
@@ -101,7 +139,6 @@ pub fn ddm<S: Scalar>(geometry: &Geometry, input: &DdmInput<S>) -> Answer<DdmOut
         leg
     });
 
-    let bias = robot.platform.wrench(state, moment, None);
     let rhs = std::array::from_fn(|k| rhs[k] - bias[k]);
     let (x, conditioning) = ldlt_solve(&mass, rhs);
     let a = [x[0], x[1], x[2]];
@@ -142,6 +179,42 @@ fn add_leg_inertia<S: Scalar>(a: &mut [[S; 6]; 6], r: Vec3<S>, lambda: &[[S; 3];
         for k in j..3 {
             let (k1, k2) = ((k + 1) % 3, (k + 2) % 3);
             a[3 + j][3 + k] = a[3 + j][3 + k] + (r[k1] * row[k2] - r[k2] * row[k1]);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::numbers::Numbers;
+    use crate::parameters::Standard;
+    use crate::state::WorkspaceSampler;
+
+    /// With the file's own standard parameters, `ddm_with` (every body's
+    /// ten, the legs' inertia read off their loads) is `ddm` (the folded
+    /// constants, the legs' inertia in closed form), on every leg kind.
+    #[test]
+    fn the_file_s_parameters_give_the_folded_ddm() {
+        for name in ["sample", "asymmetric", "rotary", "hexaglide"] {
+            let path = format!("{}/../geometries/{name}.toml", env!("CARGO_MANIFEST_DIR"));
+            let geometry = Geometry::from_path(&path).expect("bundled geometry");
+            let values = Standard::of(&geometry).values();
+            let parameters = StandardParameters::from_values(&values);
+            let mut sampler = WorkspaceSampler::new(&geometry, 3);
+            for _ in 0..50 {
+                let input = DdmInput {
+                    state: sampler.state(),
+                    forces: [40.0, -25.0, 60.0, 10.0, -5.0, 30.0],
+                };
+                let folded = ddm(&geometry, &input);
+                let with = ddm_with(&geometry, &input, Some(&parameters));
+                let (a, b) = (folded.output.to_numbers(), with.output.to_numbers());
+                let scale = a.iter().fold(1e-300f64, |m, x| m.max(x.abs()));
+                for (x, y) in a.iter().zip(&b) {
+                    assert!((x - y).abs() <= 1e-10 * scale, "{name}: {x} vs {y}");
+                }
+                assert_eq!(folded.checks.len(), with.checks.len());
+            }
         }
     }
 }

@@ -46,20 +46,6 @@ struct LegIdm<S> {
     actuation: Actuation<S>,
 }
 
-/// The platform's `[F; M_p]` with its ten about `p` in Fp's axes (the
-/// columns of `R`).
-fn standard_platform_wrench<S: Scalar>(
-    p: &[S; 10],
-    state: &PlatformState<S>,
-    (a, alpha): (Vec3<S>, Vec3<S>),
-    gravity: [f64; 3],
-) -> [S; 6] {
-    let r = &state.rotation;
-    let axes = std::array::from_fn(|k| [r[0][k], r[1][k], r[2][k]]);
-    let (f, m) = standard::wrench(p, axes, a, state.angular_velocity, alpha, gravity);
-    [f[0], f[1], f[2], m[0], m[1], m[2]]
-}
-
 /// Kinematics and dynamics of one leg at the platform's motion.
 fn leg_idm<L: Leg, S: Scalar>(
     leg: &L,
@@ -136,7 +122,7 @@ pub fn idm_with<S: Scalar>(
             let moment = robot.platform.moment(state);
             robot.platform.wrench(state, moment, Some(accel))
         }
-        Some(p) => standard_platform_wrench(&p.platform, state, accel, robot.gravity),
+        Some(p) => standard::platform_wrench(&p.platform, state, accel, robot.gravity),
     };
     let mut rhs: [S; 6] = std::array::from_fn(|k| {
         if k < 3 {

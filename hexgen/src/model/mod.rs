@@ -30,7 +30,7 @@ mod solve;
 pub mod standard;
 pub mod vector;
 
-pub use ddm::{Ddm, ddm};
+pub use ddm::{Ddm, ddm, ddm_with};
 pub use fk::{FkRates, FkStep};
 pub use idm::{Idm, idm, idm_with};
 pub use joint_idm::{JointIdm, joint_idm};

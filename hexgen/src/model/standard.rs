@@ -1,4 +1,4 @@
-//! The IDM's dynamics with the standard parameters as values of `S`: the symbolic regressor and run-time parameters.
+//! The models' dynamics with the standard parameters as values of `S`: the symbolic regressor and run-time parameters.
 //!
 //! The folded models take each body's numbers from the file, combined
 //! once at build (a U-P-S leg's cylinder and rod inertias summed, a rod's
@@ -20,6 +20,7 @@
 use super::Scalar;
 use super::vector::{Vec3, add, cross, dot, zero};
 use crate::parameters::{COUNT, LEG_PARAMETERS, PER_LEG};
+use crate::state::PlatformState;
 
 /// One leg's standard parameters: its first body's ten (cylinder, crank or
 /// slider), its rod's, and `[inertia, viscous, coulomb, viscous1,
@@ -120,4 +121,44 @@ pub fn wrench<S: Scalar>(
 pub fn base_axes<S: Scalar>() -> [Vec3<S>; 3] {
     let (one, o) = (S::constant(1.0), zero());
     [[one, o, o], [o, one, o], [o, o, one]]
+}
+
+/// The platform's `[F; M_p]` with its ten `p` about `p` in Fp's axes (the
+/// columns of `R`), at the acceleration `(a, α)`.
+pub fn platform_wrench<S: Scalar>(
+    p: &[S; 10],
+    state: &PlatformState<S>,
+    (a, alpha): (Vec3<S>, Vec3<S>),
+    gravity: [f64; 3],
+) -> [S; 6] {
+    let r = &state.rotation;
+    let axes = std::array::from_fn(|k| [r[0][k], r[1][k], r[2][k]]);
+    let (f, m) = wrench(p, axes, a, state.angular_velocity, alpha, gravity);
+    [f[0], f[1], f[2], m[0], m[1], m[2]]
+}
+
+/// `A_p` of the platform with its ten `p`, upper triangle (`i ≤ j`; the
+/// rest is zero), as `PlatformConstants::mass_matrix` gives the file's:
+/// [`platform_wrench`] is affine in `[a, α]`, so column `k` is the wrench
+/// at a unit acceleration `k`, at rest and without gravity.
+pub fn platform_mass_matrix<S: Scalar>(p: &[S; 10], state: &PlatformState<S>) -> [[S; 6]; 6] {
+    let rest = PlatformState {
+        velocity: [zero(); 3],
+        angular_velocity: [zero(); 3],
+        ..*state
+    };
+    let columns: [[S; 6]; 6] = std::array::from_fn(|k| {
+        let unit: [S; 6] = std::array::from_fn(|i| S::constant(if i == k { 1.0 } else { 0.0 }));
+        let accel = ([unit[0], unit[1], unit[2]], [unit[3], unit[4], unit[5]]);
+        platform_wrench(p, &rest, accel, [0.0; 3])
+    });
+    std::array::from_fn(|i| {
+        std::array::from_fn(|j| {
+            if i <= j {
+                columns[j][i]
+            } else {
+                S::constant(0.0)
+            }
+        })
+    })
 }

@@ -123,6 +123,28 @@ pub trait Leg {
     /// `Λ`, its inertia seen at the S joint (symmetric, F0): the slope of
     /// its force on the platform in its tip's acceleration.
     fn inertia_at_tip<S: Scalar>(&self, pose: &Self::Pose<S>) -> [[S; 3]; 3];
+    /// [`Leg::inertia_at_tip`] with the leg's standard parameters
+    /// `parameters`: its force on the platform is affine in the tip's
+    /// acceleration, so column `k` is minus that force at a unit
+    /// acceleration along axis `k`, at rest, without gravity and with no
+    /// actuator force ([`Leg::load_with`] there has no other term).
+    fn inertia_at_tip_with<S: Scalar>(
+        &self,
+        pose: &Self::Pose<S>,
+        parameters: &LegStandard<S>,
+    ) -> [[S; 3]; 3] {
+        let zero = S::constant(0.0);
+        let rest = self.rates(pose, [zero; 3]);
+        let line = self.line(pose);
+        std::array::from_fn(|k| {
+            let unit = std::array::from_fn(|i| S::constant(if i == k { 1.0 } else { 0.0 }));
+            let accel = self.accel(pose, &rest, unit);
+            let load = self.load_with(pose, &rest, &accel, parameters, [0.0; 3]);
+            let along = self.actuation(pose, &load).along(zero);
+            let normal = self.normal_force(pose, &load);
+            std::array::from_fn(|i| -(normal[i] + line[i] * along))
+        })
+    }
 
     /// Which of `[q1, q2, q3]` its actuator drives (the forward
     /// kinematics' `actuator_positions`): 2 for a U-P-S leg's length.
