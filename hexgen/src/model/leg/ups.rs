@@ -326,33 +326,76 @@ impl<S: Scalar> LegLoad<S> {
     }
 }
 
-/// `Λ = J⁻ᵀ A J⁻¹`, the leg's inertia seen at its S joint, leg frame
-/// (symmetric): the map from `J q̈` to `(−f_w, −f_y, H3)`.
-///
-/// With `ω̇ = (−η, ε, κε)/ℓ` and `a_B = ω̇ × ℓu + ζ u` for `J q̈ = (ε, η, ζ)`,
-/// the moment about `A` is `J_A ω̇ + m_r ζ e×u` and the rod's axial force
-/// `m_r ζ + m_r (e×u)·ω̇`, where `J_A = K + m_r(|e|² − e eᵀ)` is the whole
-/// leg's inertia about `A`.
-fn inertia_at_joint<S: Scalar>(leg: &Ups, pose: &LegPose<S>) -> [[S; 3]; 3] {
-    let (k, m, d) = (&leg.inertia, leg.rod_mass, leg.rod_com);
-    let e_u = affine(d[2], 1.0, pose.length);
-    let e_uu = combo([(m, e_u * e_u)]);
-    let j_ww = affine(k[0][0] + m * d[1] * d[1], 1.0, e_uu);
-    let j_yy = affine(k[1][1] + m * d[0] * d[0], 1.0, e_uu);
-    let j_uu = k[2][2] + m * (d[0] * d[0] + d[1] * d[1]);
-    let j_wy = k[0][1] - m * d[0] * d[1];
-    let j_wu = affine(k[0][2], -m * d[0], e_u);
-    let j_yu = affine(k[1][2], -m * d[1], e_u);
-    let kappa = pose.kappa;
-    let il = pose.inv_length;
-    let il2 = il * il;
-    let ee = (j_yy + kappa * (S::constant(2.0) * j_yu + combo([(j_uu, kappa)]))) * il2;
-    let eh = -(affine(j_wy, 1.0, kappa * j_wu) * il2);
-    let hh = j_ww * il2;
-    let ez = combo([(-m * d[0], il)]);
-    let hz = combo([(-m * d[1], il)]);
-    let zz = S::constant(m + leg.actuator_inertia);
-    [[ee, eh, ez], [eh, hh, hz], [ez, hz, zz]]
+/// What `Λ` needs of a leg's bodies, in the leg frame: the whole leg's
+/// inertia about `A` (`J_A = K + m_r(|e|² − e eᵀ)`, its entries `ww`, `yy`,
+/// `uu`, `wy`, `wu`, `yu`), the rod's first moment about `A` across the
+/// leg (`m_r e_w`, `m_r e_y`), and the mass the actuator moves along it
+/// (the rod's and the actuator's inertia).
+struct AboutA<S> {
+    j: [S; 6],
+    across: [S; 2],
+    along: S,
+}
+
+impl<S: Scalar> AboutA<S> {
+    /// The file's bodies, folded.
+    fn folded(leg: &Ups, pose: &LegPose<S>) -> Self {
+        let (k, m, d) = (&leg.inertia, leg.rod_mass, leg.rod_com);
+        let e_u = affine(d[2], 1.0, pose.length);
+        let e_uu = combo([(m, e_u * e_u)]);
+        AboutA {
+            j: [
+                affine(k[0][0] + m * d[1] * d[1], 1.0, e_uu),
+                affine(k[1][1] + m * d[0] * d[0], 1.0, e_uu),
+                S::constant(k[2][2] + m * (d[0] * d[0] + d[1] * d[1])),
+                S::constant(k[0][1] - m * d[0] * d[1]),
+                affine(k[0][2], -m * d[0], e_u),
+                affine(k[1][2], -m * d[1], e_u),
+            ],
+            across: [S::constant(m * d[0]), S::constant(m * d[1])],
+            along: S::constant(m + leg.actuator_inertia),
+        }
+    }
+
+    /// Standard parameters: the cylinder's ten about `A`, the rod's about
+    /// `B = A + ℓu`, moved to `A` (`2(MS·c) 1 − MS cᵀ − c MSᵀ + M(|c|² − c cᵀ)`
+    /// for `c = ℓu`).
+    fn with(p: &LegStandard<S>, pose: &LegPose<S>) -> Self {
+        let (c, r, l) = (&p.first, &p.rod, pose.length);
+        let [sx, sy, sz, m] = [r[6], r[7], r[8], r[9]];
+        let across_axis = l * (S::constant(2.0) * sz + m * l);
+        AboutA {
+            j: [
+                c[0] + r[0] + across_axis,
+                c[3] + r[3] + across_axis,
+                c[5] + r[5],
+                c[1] + r[1],
+                c[2] + r[2] - l * sx,
+                c[4] + r[4] - l * sy,
+            ],
+            across: [sx, sy],
+            along: m + p.friction[0],
+        }
+    }
+
+    /// `Λ = J⁻ᵀ A J⁻¹`, the leg's inertia seen at its S joint, leg frame
+    /// (symmetric): the map from `J q̈` to `(−f_w, −f_y, H3)`.
+    ///
+    /// With `ω̇ = (−η, ε, κε)/ℓ` and `a_B = ω̇ × ℓu + ζ u` for `J q̈ = (ε, η,
+    /// ζ)`, the moment about `A` is `J_A ω̇ + m_r ζ e×u` and the rod's axial
+    /// force `m_r ζ + m_r (e×u)·ω̇`.
+    fn at_joint(&self, pose: &LegPose<S>) -> [[S; 3]; 3] {
+        let [j_ww, j_yy, j_uu, j_wy, j_wu, j_yu] = self.j;
+        let kappa = pose.kappa;
+        let il = pose.inv_length;
+        let il2 = il * il;
+        let ee = (j_yy + kappa * (S::constant(2.0) * j_yu + j_uu * kappa)) * il2;
+        let eh = -((j_wy + kappa * j_wu) * il2);
+        let hh = j_ww * il2;
+        let ez = -(self.across[0] * il);
+        let hz = -(self.across[1] * il);
+        [[ee, eh, ez], [eh, hh, hz], [ez, hz, self.along]]
+    }
 }
 
 /// `Q Λ Qᵀ`: a leg-frame symmetric matrix in F0.
@@ -463,7 +506,16 @@ impl Leg for Ups {
     }
 
     fn inertia_at_tip<S: Scalar>(&self, pose: &LegPose<S>) -> [[S; 3]; 3] {
-        to_base(pose, &inertia_at_joint(self, pose))
+        to_base(pose, &AboutA::folded(self, pose).at_joint(pose))
+    }
+
+    /// In closed form, as [`Leg::inertia_at_tip`].
+    fn inertia_at_tip_with<S: Scalar>(
+        &self,
+        pose: &LegPose<S>,
+        parameters: &LegStandard<S>,
+    ) -> [[S; 3]; 3] {
+        to_base(pose, &AboutA::with(parameters, pose).at_joint(pose))
     }
 
     /// The length `q3 = ℓ`.
@@ -514,7 +566,7 @@ mod tests {
                 [-load.normal[0], -load.normal[1], load.axial]
             };
             let (h0, h1) = (load(a0), load(a1));
-            let lambda = to_base(&pose, &inertia_at_joint(&leg, &pose));
+            let lambda = to_base(&pose, &AboutA::folded(&leg, &pose).at_joint(&pose));
             let da = sub(a1, a0);
             let predicted = pose.in_leg(std::array::from_fn(|i| dot(lambda[i], da)));
             for k in 0..3 {
