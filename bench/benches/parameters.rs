@@ -2,7 +2,8 @@
 //! `idm_with_parameters` and `ddm_with_parameters` (the file's values,
 //! given at run time) beside the folded `idm` and `ddm` (every output, and
 //! for the sample the forces or the platform's acceleration only of
-//! `controller::sample`), on the same workspace states, f64 and f32.
+//! `controller::sample`), and the base regressor beside the IDM, on the
+//! same workspace states, f64 and f32.
 //!
 //! `cargo bench -p hexgen-bench --bench parameters`; the results are in
 //! `target/criterion/GEOMETRY_parameters/CASE/`.
@@ -99,6 +100,31 @@ macro_rules! compared {
     }};
 }
 
+/// The base regressor beside the IDM of the same module, f64 and f32.
+macro_rules! regressor {
+    ($c:expr, $name:literal, $module:ident) => {{
+        use hexgen_generated::regressor::$module as m;
+        let geometry = example($name).unwrap_or_else(|e| panic!("{e}"));
+        let mut sampler = WorkspaceSampler::new(&geometry, 5);
+        let numbers: Vec<[f64; 24]> = (0..STATES)
+            .map(|_| sampler.idm_input().to_numbers().try_into().expect("24"))
+            .collect();
+        let f64s: Vec<_> = numbers
+            .iter()
+            .map(|n| m::IdmInput::from_array(*n))
+            .collect();
+        let f32s: Vec<_> = numbers
+            .iter()
+            .map(|n| m::IdmInput::from_array(n.map(to_f32)))
+            .collect();
+        let mut group = $c.benchmark_group(concat!($name, "_regressor"));
+        group.bench_function("idm", |b| b.iter(cycle(&f64s, m::idm)));
+        group.bench_function("regressor", |b| b.iter(cycle(&f64s, m::regressor)));
+        group.bench_function("regressor_f32", |b| b.iter(cycle(&f32s, m::regressor_f32)));
+        group.finish();
+    }};
+}
+
 fn parameters(c: &mut Criterion) {
     compared!(c, "sample", sample);
     // The folded forces and platform acceleration alone
@@ -132,6 +158,8 @@ fn parameters(c: &mut Criterion) {
         group.finish();
     }
     compared!(c, "rotary", rotary);
+    regressor!(c, "sample", sample);
+    regressor!(c, "rotary", rotary);
 }
 
 criterion_group!(benches, parameters);

@@ -9,7 +9,9 @@
 //! `pub mod` that this file includes; [`controller::sample`] is the same
 //! geometry with only what a controller reads (`hexgen::Builder::outputs`),
 //! [`batch::sample`] the same with the batch functions too
-//! (`hexgen::Builder::batch`: `idm_batch`, four states per call).
+//! (`hexgen::Builder::batch`: `idm_batch`, four states per call), and
+//! [`regressor::sample`] and [`regressor::rotary`] with their base
+//! regressors (`hexgen::Builder::regressor`).
 //! The crate is `no_std` without
 //! `alloc`: it needs only `core` and `libm` (square roots, `atan2`,
 //! `asin`), so the same code runs on a microcontroller.
@@ -39,6 +41,13 @@ include!(concat!(env!("OUT_DIR"), "/hexaglide.rs"));
 /// platform's acceleration alone (no joint accelerations).
 pub mod controller {
     include!(concat!(env!("OUT_DIR"), "/controller/sample.rs"));
+}
+
+/// The sample's and the rotary's models with their base regressors
+/// (`hexgen::Builder::regressor`: `regressor`, `regressor_f32`).
+pub mod regressor {
+    include!(concat!(env!("OUT_DIR"), "/regressor/sample.rs"));
+    include!(concat!(env!("OUT_DIR"), "/regressor/rotary.rs"));
 }
 
 /// The sample's models with their batch functions: `idm_batch`,

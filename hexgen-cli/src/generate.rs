@@ -21,11 +21,12 @@ use hexgen::symbolic::OpCounts;
 use crate::{MathName, PrecisionName};
 
 /// The functions a module holds only when asked: `--batch`,
-/// `--joint-idm`, `--run-time-parameters`.
+/// `--joint-idm`, `--run-time-parameters`, `--regressor`.
 pub struct OptIns {
     pub batch: bool,
     pub joint_idm: bool,
     pub parameters: bool,
+    pub regressor: bool,
 }
 
 pub fn run(
@@ -40,6 +41,7 @@ pub fn run(
         batch,
         joint_idm,
         parameters,
+        regressor,
     } = opt_ins;
     let started = Instant::now();
     let outputs = match outputs
@@ -60,9 +62,14 @@ pub fn run(
             return ExitCode::from(2);
         }
     };
-    if parameters {
+    if parameters || regressor {
         if let Err(error) = hexgen::parameters::Base::of(&geometry, hexgen::parameters::SEED) {
-            eprintln!("error: --run-time-parameters: {error}");
+            let flag = if parameters {
+                "--run-time-parameters"
+            } else {
+                "--regressor"
+            };
+            eprintln!("error: {flag}: {error}");
             return ExitCode::from(2);
         }
     }
@@ -81,6 +88,7 @@ pub fn run(
         batch,
         joint_idm,
         parameters,
+        regressor,
         ..Options::default()
     };
     let (code, cost) = emit::render_with_cost(&geometry, &options);

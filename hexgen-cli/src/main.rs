@@ -145,11 +145,16 @@ enum Command {
         /// actuators' rates and accelerations at the pose `fk` found).
         #[arg(long)]
         joint_idm: bool,
-        /// Also emit the IDM's forces with base parameters given at run
-        /// time (`idm_with_parameters`, `Parameters`, the file's values as
+        /// Also emit the IDM's forces and the DDM's platform acceleration
+        /// with base parameters given at run time (`idm_with_parameters`,
+        /// `ddm_with_parameters`, `Parameters`, the file's values as
         /// `PARAMETERS`), in `hexgen parameters`' order.
         #[arg(long)]
         run_time_parameters: bool,
+        /// Also emit the base regressor (`regressor`: the IDM's forces per
+        /// unit of each base parameter, in `hexgen parameters`' order).
+        #[arg(long)]
+        regressor: bool,
     },
     /// Count the operations of the IDM and DDM (emitted, and the generic
     /// reference's) and of the forward kinematics' calls.
@@ -274,6 +279,7 @@ fn main() -> ExitCode {
             batch,
             joint_idm,
             run_time_parameters,
+            regressor,
         } => generate::run(
             &geometry,
             output.as_deref(),
@@ -284,6 +290,7 @@ fn main() -> ExitCode {
                 batch,
                 joint_idm,
                 parameters: run_time_parameters,
+                regressor,
             },
         ),
         Command::Ops { geometry, format } => ops::run(&geometry, format),

@@ -35,6 +35,7 @@ pub struct Builder {
     batch: bool,
     joint_idm: bool,
     parameters: bool,
+    regressor: bool,
 }
 
 /// Why [`Builder::compile`] failed.
@@ -53,8 +54,8 @@ pub enum BuildError {
     NoOutDir,
     /// An output choice names what no model has (or names nothing).
     Outputs(OutputsError),
-    /// Run-time parameters were asked for a geometry whose base parameters
-    /// could not be found.
+    /// Run-time parameters or the regressor were asked for a geometry
+    /// whose base parameters could not be found.
     Parameters {
         path: PathBuf,
         error: crate::parameters::BaseError,
@@ -88,7 +89,7 @@ impl fmt::Display for BuildError {
             BuildError::Parameters { path, error } => {
                 write!(
                     f,
-                    "{}: no base parameters for run-time parameters: {error}",
+                    "{}: no base parameters for run-time parameters or the regressor: {error}",
                     shown(path)
                 )
             }
@@ -166,11 +167,20 @@ impl Builder {
         self
     }
 
-    /// Also emit the IDM's forces with base parameters given at run time
-    /// (`idm_with_parameters`, `Parameters`, `PARAMETERS`: the file's
+    /// Also emit the IDM's forces and the DDM's platform acceleration with
+    /// base parameters given at run time (`idm_with_parameters`,
+    /// `ddm_with_parameters`, `Parameters`, `PARAMETERS`: the file's
     /// values). Off by default.
     pub fn parameters(mut self, parameters: bool) -> Self {
         self.parameters = parameters;
+        self
+    }
+
+    /// Also emit the base regressor (`regressor`: the IDM's forces per
+    /// unit of each base parameter, for identification or adaptation on
+    /// the robot; with `Parameters` and `PARAMETER_NAMES`). Off by default.
+    pub fn regressor(mut self, regressor: bool) -> Self {
+        self.regressor = regressor;
         self
     }
 
@@ -197,7 +207,7 @@ impl Builder {
         for path in &self.geometries {
             println!("cargo:rerun-if-changed={}", path.display());
             let geometry = Geometry::from_path(path)?;
-            if self.parameters {
+            if self.parameters || self.regressor {
                 crate::parameters::Base::of(&geometry, crate::parameters::SEED).map_err(
                     |error| BuildError::Parameters {
                         path: path.clone(),
@@ -228,6 +238,7 @@ impl Builder {
                     batch: self.batch,
                     joint_idm: self.joint_idm,
                     parameters: self.parameters,
+                    regressor: self.regressor,
                 };
                 let code = emit::render(&geometry, &options);
                 (module, code)

@@ -30,6 +30,7 @@ struct Arguments {
     outputs: Outputs,
     joint_idm: bool,
     parameters: bool,
+    regressor: bool,
 }
 
 fn arguments(input: ParseStream<'_>) -> syn::Result<Arguments> {
@@ -39,6 +40,7 @@ fn arguments(input: ParseStream<'_>) -> syn::Result<Arguments> {
     let mut outputs = Outputs::all();
     let mut joint_idm = false;
     let mut parameters = false;
+    let mut regressor = false;
     while !input.is_empty() {
         input.parse::<Token![,]>()?;
         if input.is_empty() {
@@ -66,6 +68,10 @@ fn arguments(input: ParseStream<'_>) -> syn::Result<Arguments> {
             parameters = input.parse::<syn::LitBool>()?.value;
             continue;
         }
+        if key == "regressor" {
+            regressor = input.parse::<syn::LitBool>()?.value;
+            continue;
+        }
         let value: Ident = input.parse()?;
         let unexpected = |what: &str| Err(syn::Error::new(value.span(), what));
         match (key.to_string().as_str(), value.to_string().as_str()) {
@@ -80,8 +86,8 @@ fn arguments(input: ParseStream<'_>) -> syn::Result<Arguments> {
                 return Err(syn::Error::new(
                     key.span(),
                     "expected `math = libm | std`, `precision = f64 | f32 | both`, \
-                     `joint_idm = true | false`, `parameters = true | false` or \
-                     `MODEL = [OUTPUT, …]`",
+                     `joint_idm = true | false`, `parameters = true | false`, \
+                     `regressor = true | false` or `MODEL = [OUTPUT, …]`",
                 ));
             }
         }
@@ -96,6 +102,7 @@ fn arguments(input: ParseStream<'_>) -> syn::Result<Arguments> {
         outputs,
         joint_idm,
         parameters,
+        regressor,
     })
 }
 
@@ -116,6 +123,7 @@ fn expand(input: TokenStream, manifest_dir: Option<&Path>) -> syn::Result<TokenS
         outputs,
         joint_idm,
         parameters,
+        regressor,
     } = arguments.parse2(input)?;
     let Some(manifest_dir) = manifest_dir else {
         return Err(syn::Error::new(
@@ -137,6 +145,7 @@ fn expand(input: TokenStream, manifest_dir: Option<&Path>) -> syn::Result<TokenS
         outputs,
         joint_idm,
         parameters,
+        regressor,
         ..Options::default()
     };
     Ok(emit::models(&geometry, &options))
@@ -205,6 +214,21 @@ mod tests {
             with.contains("fn idm_with_parameters_f32 (") && with.contains("struct Parameters")
         );
         assert!(with.contains("PARAMETERS_F32") && !with.contains("fn idm_with_parameters ("));
+        assert!(with.contains("fn ddm_with_parameters_f32 (") && !with.contains("fn regressor"));
+    }
+
+    #[test]
+    fn regressor_true_adds_the_base_regressor_alone() {
+        let with = hexapod(
+            quote!("geometries/sample.toml", regressor = true, precision = f64),
+            Some(&root()),
+        )
+        .to_string();
+        assert!(with.contains("fn regressor (") && with.contains("PARAMETER_NAMES"));
+        assert!(
+            !with.contains("fn idm_with_parameters"),
+            "run-time parameters are their own"
+        );
     }
 
     #[test]

@@ -11,7 +11,7 @@ use hexgen_tests::{EXAMPLES, example, geometry_path};
 
 /// Every combination of options, rendered for every example; the batch
 /// functions and chosen outputs, and the run-time parameters, with both
-/// maths.
+/// maths; the regressor with the default one.
 fn renders() -> Vec<(String, String)> {
     let mut out = Vec::new();
     for name in EXAMPLES {
@@ -45,6 +45,12 @@ fn renders() -> Vec<(String, String)> {
             let what = format!("{name} {math:?} run-time parameters");
             out.push((what, emit::render(&geometry, &options)));
         }
+        let options = Options {
+            regressor: true,
+            ..Options::default()
+        };
+        let what = format!("{name} {:?} regressor", Math::default());
+        out.push((what, emit::render(&geometry, &options)));
     }
     out
 }

@@ -237,3 +237,107 @@ fn run_time_parameters_give_the_robot_s_models_and_their_refusals() {
     check_module!("rotary", hexgen_generated::rotary);
     check_module!("hexaglide", hexgen_generated::hexaglide);
 }
+
+/// The generated base regressor (opt-in `regressor`): column `k` is the
+/// reference's regressor's column of the standard parameter base
+/// parameter `k` is named after (`Base::reduce`, written independently),
+/// to 1e-10 of the column's size over 300 states; with the file's values
+/// it gives `idm`'s forces to 1e-10 relative, and refuses what `idm`
+/// refuses, on 1,000 states; its `_f32` twin's forces are within `d·u·κ`.
+macro_rules! check_regressor {
+    ($name:literal, $module:ident) => {{
+        use hexgen_generated::regressor::$module as m;
+        let geometry = example($name);
+        let base = Base::of(&geometry, SEED).expect("base parameters");
+        assert_eq!(m::PARAMETER_NAMES.to_vec(), base.names(&geometry), $name);
+        let reference = Reference::new(geometry.clone());
+        let mut sampler = WorkspaceSampler::new(&geometry, 41);
+        let (mut size, mut deviation) = (vec![0.0f64; base.len()], vec![0.0f64; base.len()]);
+        for _ in 0..300 {
+            let input = sampler.idm_input();
+            let numbers = input.to_numbers().try_into().expect("the IDM's numbers");
+            let got = m::regressor(&m::IdmInput::from_array(numbers)).expect("a workspace state");
+            let expected = base.reduce(&reference.regressor(&input).expect("the same state"));
+            for (k, column) in got.iter().enumerate() {
+                for (i, x) in column.iter().enumerate() {
+                    size[k] = size[k].max(expected[(i, k)].abs());
+                    deviation[k] = deviation[k].max((x - expected[(i, k)]).abs());
+                }
+            }
+        }
+        let worst = (0..base.len()).fold(0.0f64, |m, k| m.max(deviation[k] / size[k]));
+        let (mut forces, mut refused) = (0.0f64, 0);
+        for (k, input) in inputs(&geometry, 43).iter().enumerate() {
+            let numbers = input.to_numbers().try_into().expect("the IDM's numbers");
+            let input = m::IdmInput::from_array(numbers);
+            let (idm, w) = (m::idm(&input), m::regressor(&input));
+            assert_eq!(
+                idm.as_ref().err(),
+                w.as_ref().err(),
+                "{} #{k}: the same refusal",
+                $name
+            );
+            let (Ok(idm), Ok(w)) = (idm, w) else {
+                refused += 1;
+                continue;
+            };
+            let product: Vec<f64> = (0..6)
+                .map(|i| {
+                    w.iter()
+                        .zip(m::PARAMETERS.values)
+                        .map(|(c, x)| c[i] * x)
+                        .sum()
+                })
+                .collect();
+            forces = forces.max(relative_deviation(&product, &idm.forces));
+        }
+        eprintln!(
+            "{}: regressor columns {worst:.1e}, W_b χ_b {forces:.1e}; {refused} refused",
+            $name
+        );
+        assert!(
+            worst <= TOL && forces <= TOL,
+            "{}: {worst:.1e} {forces:.1e}",
+            $name
+        );
+        assert!(
+            refused > 0 && refused < STATES / 2,
+            "{}: {refused} refusals",
+            $name
+        );
+
+        let graph = hexgen::expand::base_regressor(&geometry, &base, Rules::all());
+        let states: Vec<[f64; 24]> = (0..STATES / 4)
+            .map(|_| sampler.idm_input().to_numbers().try_into().expect("24"))
+            .collect();
+        let ratio = f32_ratio(
+            concat!($name, " regressor"),
+            depth(&graph.dag) as f64,
+            &states,
+            &m::PARAMETERS.values,
+            |x, p| {
+                let w = m::regressor(&m::IdmInput::from_array(*x)).expect("a workspace state");
+                (0..6)
+                    .map(|i| w.iter().zip(p).map(|(c, x)| c[i] * x).sum())
+                    .collect()
+            },
+            |x, p| {
+                let w = m::regressor_f32(&m::IdmInput::from_array(*x))
+                    .expect("f32 computes a workspace state");
+                let sum = |i: usize| w.iter().zip(p).map(|(c, x)| c[i] * x).sum::<f32>();
+                (0..6).map(|i| f64::from(sum(i))).collect()
+            },
+        );
+        eprintln!(
+            "{}: regressor f32 error / (u κ) at most {ratio:.1} (bound: depth {})",
+            $name,
+            depth(&graph.dag)
+        );
+    }};
+}
+
+#[test]
+fn the_generated_regressor_is_the_reference_s() {
+    check_regressor!("sample", sample);
+    check_regressor!("rotary", rotary);
+}

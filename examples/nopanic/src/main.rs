@@ -7,7 +7,8 @@
 //! hexaglide) and of the sample with only a controller's outputs
 //! (`controller::sample`), those and the batch functions of
 //! `batch::sample` (`idm_batch`, `ddm_batch`, `fk_rates_batch` and their
-//! `_f32` twins), and the firmware's control step (its FK, then its IDM).
+//! `_f32` twins), the base regressors of `regressor::{sample, rotary}`, and
+//! the firmware's control step (its FK, then its IDM).
 //! With the feature `prove` each carries
 //! dtolnay's `#[no_panic]`: a guard whose `Drop`, run only if the body
 //! unwinds, calls a symbol that exists nowhere. If the optimiser cannot
@@ -219,6 +220,30 @@ macro_rules! parameters_wrappers {
     };
 }
 
+macro_rules! regressor_wrappers {
+    ($name:ident) => {
+        pub mod $name {
+            use generated::{Error, IdmInput, PARAMETERS};
+            use hexgen_generated::regressor::$name as generated;
+
+            /// As many rows as base parameters.
+            pub type Rows<T> = [[T; 6]; PARAMETERS.values.len()];
+
+            #[cfg_attr(feature = "prove", no_panic::no_panic)]
+            #[inline(never)]
+            pub fn regressor(input: &IdmInput<f64>) -> Result<Rows<f64>, Error> {
+                generated::regressor(input)
+            }
+
+            #[cfg_attr(feature = "prove", no_panic::no_panic)]
+            #[inline(never)]
+            pub fn regressor_f32(input: &IdmInput<f32>) -> Result<Rows<f32>, Error> {
+                generated::regressor_f32(input)
+            }
+        }
+    };
+}
+
 mod wrapped {
     use hexgen_firmware::Controller;
 
@@ -245,6 +270,12 @@ mod wrapped {
         parameters_wrappers!(asymmetric, asymmetric);
         parameters_wrappers!(rotary, rotary);
         parameters_wrappers!(hexaglide, hexaglide);
+    }
+
+    /// The base regressors (`hexgen_generated::regressor`).
+    pub mod regressor {
+        regressor_wrappers!(sample);
+        regressor_wrappers!(rotary);
     }
 
     /// The firmware's whole step: table look-up, simulated sensors, FK from
@@ -457,6 +488,34 @@ fn exercise(sample_height: f64, asymmetric_height: f64) -> String {
     with_parameters!(asymmetric, asymmetric_height);
     with_parameters!(rotary, black_box(0.625));
     with_parameters!(hexaglide, black_box(0.418));
+    macro_rules! regressor {
+        ($name:ident, $height:expr) => {{
+            use hexgen_generated::regressor::$name::IdmInput;
+            let input = IdmInput {
+                position: [0.0, 0.0, $height],
+                rotation: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+                acceleration: [0.1; 3],
+                ..IdmInput::default()
+            };
+            let w = wrapped::regressor::$name::regressor(&black_box(input));
+            #[allow(clippy::cast_possible_truncation)]
+            let w_f32 = wrapped::regressor::$name::regressor_f32(&black_box(IdmInput {
+                position: [0.0, 0.0, $height as f32],
+                rotation: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+                acceleration: [0.1; 3],
+                ..IdmInput::default()
+            }));
+            // The first row is enough to show that it ran.
+            line.push_str(&format!(
+                "{}: regressor {:?}, regressor_f32 {:?}; ",
+                stringify!($name),
+                w.map(|w| w[0]),
+                w_f32.map(|w| w[0]),
+            ));
+        }};
+    }
+    regressor!(sample, sample_height);
+    regressor!(rotary, black_box(0.625));
     {
         use hexgen_generated::batch::sample::{DdmInput, FkRatesInput, IdmInput};
         let heights = black_box([0.58, 0.6, 0.62, 2.0]);

@@ -116,10 +116,15 @@ pub struct Options {
     /// the pose `fk` found, the rate maps and the IDM in one graph. Off by
     /// default.
     pub joint_idm: bool,
-    /// Also emit `idm_with_parameters` (and `_f32`): the IDM's forces with
+    /// Also emit `idm_with_parameters` and `ddm_with_parameters` (and
+    /// `_f32`): the IDM's forces and the DDM's platform acceleration with
     /// the base parameters given at run time, the `Parameters` struct, its
     /// names and the file's values. Off by default.
     pub parameters: bool,
+    /// Also emit `regressor` (and `_f32`): the base regressor, the IDM's
+    /// forces per unit of each base parameter, with the `Parameters`
+    /// struct, its names and the file's values. Off by default.
+    pub regressor: bool,
 }
 
 /// The module of `geometry`'s models, as tokens: `pub mod NAME { … }`.
@@ -191,8 +196,8 @@ fn output_blocks() -> Vec<(&'static str, Vec<Block>)> {
 pub struct Module<'g> {
     geometry: &'g Geometry,
     models: Vec<Emitted>,
-    /// With [`Options::parameters`]: the base parameters and their graph,
-    /// or why the kinematics have none.
+    /// With [`Options::parameters`] or [`Options::regressor`]: the base
+    /// parameters and their graphs, or why the kinematics have none.
     run_time: Option<Result<parameters::RunTime, crate::parameters::BaseError>>,
 }
 
@@ -234,8 +239,12 @@ impl<'g> Module<'g> {
         if options.joint_idm {
             module.models.push(Emitted::new::<JointIdm>(geometry));
         }
-        if options.parameters {
-            module.run_time = Some(parameters::RunTime::new(geometry));
+        if options.parameters || options.regressor {
+            module.run_time = Some(parameters::RunTime::new(
+                geometry,
+                options.parameters,
+                options.regressor,
+            ));
         }
         module
     }
@@ -256,7 +265,7 @@ impl<'g> Module<'g> {
                     self.run_time
                         .iter()
                         .flatten()
-                        .flat_map(|run_time| run_time.costs())
+                        .flat_map(parameters::RunTime::graphs)
                         .map(|(name, expanded)| (name, expanded.dag.op_counts())),
                 )
                 .collect(),
@@ -310,10 +319,11 @@ impl<'g> Module<'g> {
             }
         };
         let dags = || {
-            selected
-                .iter()
-                .map(|(_, e)| &e.dag)
-                .chain(run_time.into_iter().flat_map(|r| [&r.idm.dag, &r.ddm.dag]))
+            selected.iter().map(|(_, e)| &e.dag).chain(
+                run_time
+                    .into_iter()
+                    .flat_map(|r| r.graphs().map(|(_, e)| &e.dag)),
+            )
         };
         let uses_sign = dags().any(uses_sign);
         let mut functions = TokenStream::new();

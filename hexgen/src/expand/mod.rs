@@ -12,7 +12,7 @@ mod interpreted;
 mod parameters;
 
 pub use interpreted::Interpreted;
-pub use parameters::{ddm_with_parameters, idm_with_parameters, regressor};
+pub use parameters::{base_regressor, ddm_with_parameters, idm_with_parameters, regressor};
 
 use crate::geometry::Geometry;
 use crate::limits::Check;

@@ -61,6 +61,30 @@ pub fn regressor(geometry: &Geometry, rules: Rules) -> Expanded {
     }
 }
 
+/// The base regressor `W_b` of `geometry` as a graph over the IDM's input:
+/// `columns[k][i]`, leg `i`'s force per unit of base parameter `k`, which is
+/// the column of the standard parameter it is named after (`Base::reduce`);
+/// then the IDM's checks' measures.
+pub fn base_regressor(geometry: &Geometry, base: &Base, rules: Rules) -> Expanded {
+    let graph = Graph::with_rules(rules);
+    let input: IdmInput<Expr<'_>> = super::inputs(&graph);
+    let mut output = Vec::new();
+    let mut checks = Vec::new();
+    for (k, own) in base.columns().into_iter().enumerate() {
+        let answer = idm_with(geometry, &input, Some(&StandardParameters::unit(own)));
+        for (i, &force) in answer.output.forces.iter().enumerate() {
+            output.push((format!("columns[{k}][{i}]"), force));
+        }
+        checks = answer.checks;
+    }
+    let block = Block {
+        shape: vec![base.len(), 6],
+        doc: "Per base parameter, the six actuator forces per unit of it: the base regressor's columns.",
+        ..block()
+    };
+    with_checks(&graph, "regressor", &Answer { output, checks }, vec![block])
+}
+
 /// The standard parameters that put base parameter `k`, the graph input
 /// `parameters[k]` (after the model's own inputs), on the standard
 /// parameter it is named after, and zero on the others.
