@@ -25,10 +25,10 @@ const TOL: f64 = 1e-10;
 
 /// States of the workspace box and of one six times its size around home,
 /// where legs leave their strokes and the models refuse.
-fn inputs(geometry: &Geometry, seed: u64) -> Vec<IdmInput> {
+fn inputs(geometry: &Geometry, seed: u64, count: usize) -> Vec<IdmInput> {
     let mut sampler = WorkspaceSampler::new(geometry, seed);
     let home = geometry.home.position;
-    (0..STATES)
+    (0..count)
         .map(|k| {
             let mut input = sampler.idm_input();
             if k % 4 == 3 {
@@ -61,7 +61,7 @@ fn flat(accel: &PlatformAcceleration, radius: f64) -> Vec<f64> {
 /// IDM there (of a workspace motion), or none where it refuses.
 fn ddm_inputs(geometry: &Geometry, seed: u64) -> Vec<DdmInput> {
     let reference = Reference::new(geometry.clone());
-    inputs(geometry, seed)
+    inputs(geometry, seed, STATES)
         .into_iter()
         .map(|input| DdmInput {
             state: input.state,
@@ -123,7 +123,7 @@ macro_rules! check_module {
         };
         let robot = Reference::new(truth);
         let (mut file, mut other, mut refused) = (0.0f64, 0.0f64, 0);
-        for (k, input) in inputs(&geometry, 23).iter().enumerate() {
+        for (k, input) in inputs(&geometry, 23, STATES).iter().enumerate() {
             let numbers = input.to_numbers().try_into().expect("the IDM's numbers");
             let generated = m::IdmInput::from_array(numbers);
             let folded = m::idm(&generated);
@@ -176,6 +176,21 @@ macro_rules! check_module {
             $name
         );
         assert!(file <= TOL && other <= TOL, "{} DDM: {file:.1e} {other:.1e}", $name);
+        // Base parameters no robot can have (the file's, negated: a negative
+        // definite mass matrix) are refused by `ddm`'s own check.
+        let negated = m::Parameters { values: m::PARAMETERS.values.map(|x| -x) };
+        for input in ddm_inputs(&geometry, 47).iter().take(100) {
+            let numbers = input.to_numbers().try_into().expect("the DDM's numbers");
+            let generated = m::DdmInput::from_array(numbers);
+            if m::ddm(&generated).is_ok() {
+                assert_eq!(
+                    m::ddm_with_parameters(&generated, &negated).err(),
+                    Some(m::Error::MassMatrixSingular),
+                    "{}: negated parameters",
+                    $name
+                );
+            }
+        }
         assert!(refused > 0 && refused < STATES / 2, "{} DDM: {refused} refusals", $name);
 
         // f32: within depth · u · κ of the f64 answers on workspace states.
@@ -243,7 +258,7 @@ fn run_time_parameters_give_the_robot_s_models_and_their_refusals() {
 /// parameter `k` is named after (`Base::reduce`, written independently),
 /// to 1e-10 of the column's size over 300 states; with the file's values
 /// it gives `idm`'s forces to 1e-10 relative, and refuses what `idm`
-/// refuses, on 1,000 states; its `_f32` twin's forces are within `d·u·κ`.
+/// refuses, on 10,000 states; its `_f32` twin's forces are within `d·u·κ`.
 macro_rules! check_regressor {
     ($name:literal, $module:ident) => {{
         use hexgen_generated::regressor::$module as m;
@@ -267,7 +282,7 @@ macro_rules! check_regressor {
         }
         let worst = (0..base.len()).fold(0.0f64, |m, k| m.max(deviation[k] / size[k]));
         let (mut forces, mut refused) = (0.0f64, 0);
-        for (k, input) in inputs(&geometry, 43).iter().enumerate() {
+        for (k, input) in inputs(&geometry, 43, 10 * STATES).iter().enumerate() {
             let numbers = input.to_numbers().try_into().expect("the IDM's numbers");
             let input = m::IdmInput::from_array(numbers);
             let (idm, w) = (m::idm(&input), m::regressor(&input));
@@ -301,7 +316,7 @@ macro_rules! check_regressor {
             $name
         );
         assert!(
-            refused > 0 && refused < STATES / 2,
+            refused > 0 && refused < 5 * STATES,
             "{}: {refused} refusals",
             $name
         );

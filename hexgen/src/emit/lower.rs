@@ -1,5 +1,13 @@
 //! A graph as straight-line statements: one `let` per node used more than
 //! once (or read as an output), every other node inlined into its one user.
+//!
+//! Rust nests a scope per `let`, and rustc's debug information recurses
+//! through them: with full debug information rustc 1.95 overflowed its
+//! stack on the 3,956 statements of the sample's base regressor (a
+//! segmentation fault in LLVM's `DwarfCompileUnit`). So past [`CHUNKED`]
+//! statements, each [`CHUNK`] of them goes into a block that hands on,
+//! as an array, the values read after it: the nesting stays shallow and
+//! the code the same.
 
 use proc_macro2::{Ident, TokenStream};
 use quote::{format_ident, quote};
@@ -15,6 +23,11 @@ pub(super) struct Lowered {
     /// Per output of the graph, in order: a variable, an input or a literal.
     pub(super) outputs: Vec<Expression>,
 }
+
+/// How many statements a function may hold as one flat run.
+const CHUNKED: usize = 1500;
+/// How many statements go into each block past that.
+const CHUNK: usize = 1000;
 
 /// A node of constants alone: a value the graph could not fold because it
 /// is not finite (`1/0`), emitted as `f64::INFINITY` and the like.
@@ -85,17 +98,23 @@ pub(super) fn lower(dag: &Dag, inputs: &[Ident], builder: &Builder) -> Lowered {
     // The expression of each node, until its user takes it (named nodes
     // and literals are copied, inlined ones moved).
     let mut exprs: Vec<Option<Expression>> = vec![None; dag.nodes().len()];
+    // The statements each node's expression reads (its own, once named).
+    let mut reads: Vec<Vec<usize>> = vec![Vec::new(); dag.nodes().len()];
     let mut statements = Vec::new();
+    // Per statement, the statements it reads.
+    let mut statement_reads: Vec<Vec<usize>> = Vec::new();
     for index in schedule(dag) {
         let node = &dag.nodes()[index];
         if let Some(special) = non_finite_constant(*node, &exprs, builder) {
             exprs[index] = Some(special);
             continue;
         }
+        let mut read = Vec::new();
         let mut operand = |id: NodeId| -> Expression {
             let slot = &mut exprs[id.index()];
             let inlined = uses[id.index()] == 1 && !is_output[id.index()];
             let expr = if inlined { slot.take() } else { slot.clone() };
+            read.extend_from_slice(&reads[id.index()]);
             expr.unwrap_or_else(|| {
                 unreachable!("operands come first and are read once when inlined")
             })
@@ -148,11 +167,25 @@ pub(super) fn lower(dag: &Dag, inputs: &[Ident], builder: &Builder) -> Lowered {
         exprs[index] = Some(if computed && (uses[index] > 1 || is_output[index]) {
             let name = format_ident!("x{}", statements.len());
             let value = expr.into_tokens();
+            reads[index] = vec![statements.len()];
             statements.push(quote!(let #name = #value;));
+            statement_reads.push(read);
             Expression::name(&name)
         } else {
+            reads[index] = read;
             expr
         });
+    }
+    let mut last_read: Vec<usize> = (0..statements.len()).collect();
+    for (k, read) in statement_reads.iter().enumerate() {
+        for &i in read {
+            last_read[i] = last_read[i].max(k);
+        }
+    }
+    for &(_, id) in dag.outputs() {
+        for &i in &reads[id.index()] {
+            last_read[i] = usize::MAX;
+        }
     }
     let outputs = dag
         .outputs()
@@ -164,9 +197,38 @@ pub(super) fn lower(dag: &Dag, inputs: &[Ident], builder: &Builder) -> Lowered {
         })
         .collect();
     Lowered {
-        statements,
+        statements: chunked(statements, &last_read),
         outputs,
     }
+}
+
+/// `statements` as they are, or past [`CHUNKED`] of them in blocks of
+/// [`CHUNK`], each `let [x…] = { …; [x…] };` with the values that a later
+/// statement or an output reads (`last_read[i]`: the last statement that
+/// reads statement `i`'s value, `usize::MAX` for an output).
+fn chunked(statements: Vec<TokenStream>, last_read: &[usize]) -> Vec<TokenStream> {
+    if statements.len() <= CHUNKED {
+        return statements;
+    }
+    let mut blocks = Vec::new();
+    let mut statements = statements.into_iter().enumerate().peekable();
+    while statements.peek().is_some() {
+        let chunk: Vec<(usize, TokenStream)> = statements.by_ref().take(CHUNK).collect();
+        let end = chunk.last().map_or(0, |&(i, _)| i + 1);
+        let handed_on: Vec<Ident> = chunk
+            .iter()
+            .filter(|&&(i, _)| last_read[i] >= end)
+            .map(|&(i, _)| format_ident!("x{i}"))
+            .collect();
+        let body = chunk.into_iter().map(|(_, statement)| statement);
+        blocks.push(quote! {
+            let [#(#handed_on),*] = {
+                #(#body)*
+                [#(#handed_on),*]
+            };
+        });
+    }
+    blocks
 }
 
 #[cfg(test)]
@@ -316,6 +378,41 @@ mod tests {
         assert_eq!(
             lowered(Float::F32, Math::Std, |[a, _, _]| a + k(-1.0) / k(0.0)),
             "letx0=p0+f32::NEG_INFINITY;"
+        );
+    }
+
+    /// Past `CHUNKED` statements they come in blocks of `CHUNK`, each
+    /// handing on exactly the values read after it: here a chain where each
+    /// value is read by the next only, and the first also by the output.
+    #[test]
+    fn long_runs_come_in_blocks_that_hand_on_what_is_read_later() {
+        let graph = Graph::with_rules(Rules::none());
+        let [a, b, _] = ["position[0]", "position[1]", "position[2]"].map(|n| graph.input(n));
+        let first = a * b;
+        let mut y = first;
+        for _ in 1..2500 {
+            y = y * y + a;
+        }
+        graph.output("y", y + first);
+        let builder = Builder {
+            float: Float::F64,
+            math: Math::Std,
+            lanes: false,
+        };
+        let variables = ["p0", "p1", "p2"].map(|name| Ident::new(name, Span::call_site()));
+        let lowered = lower(&graph.dag(), &variables, &builder);
+        let heads: Vec<String> = lowered
+            .statements
+            .iter()
+            .map(|block| {
+                let text = block.to_string().replace(' ', "");
+                text[..text.find('{').unwrap_or(0)].to_string()
+            })
+            .collect();
+        assert_eq!(
+            heads,
+            ["let[x0,x999]=", "let[x1999]=", "let[x2499]="],
+            "three blocks of at most 1,000; x0 stays in scope after the first"
         );
     }
 }
