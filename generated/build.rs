@@ -33,18 +33,20 @@ fn main() {
         .out_dir(controller)
         .compile()
         .unwrap_or_else(|error| panic!("{error}"));
-    // The base regressor, on one leg kind of each family: the sample's
-    // U-P-S legs and the rotary's chains.
-    let regressor =
-        Path::new(&std::env::var_os("OUT_DIR").expect("set by Cargo")).join("regressor");
-    std::fs::create_dir_all(&regressor).unwrap_or_else(|error| panic!("{error}"));
-    hexgen::Builder::new()
-        .geometry(root.join("geometries/sample.toml"))
-        .geometry(root.join("geometries/rotary.toml"))
-        .regressor(true)
-        .out_dir(regressor)
-        .compile()
-        .unwrap_or_else(|error| panic!("{error}"));
+    // With the feature `regressor`, the base regressor, on one leg kind of
+    // each family: the sample's U-P-S legs and the rotary's chains.
+    if std::env::var_os("CARGO_FEATURE_REGRESSOR").is_some() {
+        let regressor =
+            Path::new(&std::env::var_os("OUT_DIR").expect("set by Cargo")).join("regressor");
+        std::fs::create_dir_all(&regressor).unwrap_or_else(|error| panic!("{error}"));
+        hexgen::Builder::new()
+            .geometry(root.join("geometries/sample.toml"))
+            .geometry(root.join("geometries/rotary.toml"))
+            .regressor(true)
+            .out_dir(regressor)
+            .compile()
+            .unwrap_or_else(|error| panic!("{error}"));
+    }
     // Four states per call: every function, and `idm_batch`, `ddm_batch`, ….
     let batch = Path::new(&std::env::var_os("OUT_DIR").expect("set by Cargo")).join("batch");
     std::fs::create_dir_all(&batch).unwrap_or_else(|error| panic!("{error}"));

@@ -10,8 +10,8 @@
 //! geometry with only what a controller reads (`hexgen::Builder::outputs`),
 //! [`batch::sample`] the same with the batch functions too
 //! (`hexgen::Builder::batch`: `idm_batch`, four states per call), and
-//! [`regressor::sample`] and [`regressor::rotary`] with their base
-//! regressors (`hexgen::Builder::regressor`).
+//! `regressor::sample` and `regressor::rotary` with their base regressors
+//! (`hexgen::Builder::regressor`; with the feature `regressor`).
 //! The crate is `no_std` without
 //! `alloc`: it needs only `core` and `libm` (square roots, `atan2`,
 //! `asin`), so the same code runs on a microcontroller.
@@ -44,7 +44,9 @@ pub mod controller {
 }
 
 /// The sample's and the rotary's models with their base regressors
-/// (`hexgen::Builder::regressor`: `regressor`, `regressor_f32`).
+/// (`hexgen::Builder::regressor`: `regressor`, `regressor_f32`); with the
+/// feature `regressor`.
+#[cfg(feature = "regressor")]
 pub mod regressor {
     include!(concat!(env!("OUT_DIR"), "/regressor/sample.rs"));
     include!(concat!(env!("OUT_DIR"), "/regressor/rotary.rs"));

@@ -49,6 +49,7 @@ pub fn with_parameters(
         .map_err(|e| format!("{}: {e}", file.display()))?;
     Ok(Box::new(parameters::WithParameters::on(
         engine.regressor(geometry.clone()),
+        geometry,
         base,
         &values,
     )))

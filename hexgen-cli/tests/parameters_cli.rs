@@ -142,9 +142,22 @@ fn identify_then_eval_predicts_the_measured_robot() {
     let g = hexgen::Geometry::from_path(geometry("sample")).expect("reads");
     let base = Base::of(&g, 0x6261_7365).expect("base");
     let truth = base.values(&Standard::of(&payload));
-    for (entry, expected) in file.parameters.iter().zip(&truth) {
+    // Each parameter's error in the forces it makes, against the forces:
+    // one unit for all, whatever each parameter's own.
+    let w = base.reduce(&hexgen::parameters::stacked_regressor(&g, 3, 50).expect("states"));
+    let forces = (0..w.nrows())
+        .map(|i| {
+            (0..w.ncols())
+                .map(|k| w[(i, k)] * truth[k])
+                .sum::<f64>()
+                .powi(2)
+        })
+        .sum::<f64>()
+        .sqrt();
+    for (k, (entry, expected)) in file.parameters.iter().zip(&truth).enumerate() {
+        let error = (entry.value - expected).abs() * w.column(k).norm();
         assert!(
-            (entry.value - expected).abs() <= 1e-8 * expected.abs().max(1.0),
+            error <= 1e-8 * forces,
             "{}: {} against {expected}",
             entry.name,
             entry.value

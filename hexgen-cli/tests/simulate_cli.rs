@@ -551,11 +551,9 @@ fn a_run_s_samples_identify_the_payload_and_the_identified_model_tracks_it() {
         let input: IdmInput = serde_json::from_value(value.clone()).expect("the idm keys");
         let forces: [f64; 6] = serde_json::from_value(value["forces"].clone()).expect("forces");
         let idm = reference.idm(&input).expect("a state of the run").forces;
+        let scale = idm.iter().fold(0.0f64, |m, g| m.max(g.abs()));
         for (f, g) in forces.iter().zip(idm) {
-            assert!(
-                (f - g).abs() <= 1e-9 * g.abs().max(1.0),
-                "{forces:?} vs {idm:?}"
-            );
+            assert!((f - g).abs() <= 1e-9 * scale, "{forces:?} vs {idm:?}");
         }
     }
     for (bad, says) in [

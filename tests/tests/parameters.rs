@@ -482,6 +482,7 @@ fn identification_recovers_another_robot_exactly() {
         // symbolic --parameters`), fewer states: its graph is interpreted.
         let symbolic = parameters::WithParameters::on(
             Box::new(Interpreted::new(file.clone())),
+            &file,
             base.clone(),
             &estimate.values,
         );

@@ -9,8 +9,10 @@
 //! roundoff `u`, the state's sensitivity `κ` to a relative `u` on every
 //! input, the parameters among them).
 
+use hexgen::expand::Interpreted;
+use hexgen::limits::ModelError;
 use hexgen::numbers::Numbers;
-use hexgen::parameters::{Base, SEED, Standard};
+use hexgen::parameters::{Base, SEED, Standard, WithParameters};
 use hexgen::reference::Reference;
 use hexgen::state::{DdmInput, IdmInput, PlatformAcceleration, WorkspaceSampler};
 use hexgen::symbolic::Rules;
@@ -178,8 +180,18 @@ macro_rules! check_module {
         assert!(file <= TOL && other <= TOL, "{} DDM: {file:.1e} {other:.1e}", $name);
         // Base parameters no robot can have (the file's, negated: a negative
         // definite mass matrix) are refused by `ddm`'s own check.
+        // So do the engines with them (`eval --parameters`, either engine).
         let negated = m::Parameters { values: m::PARAMETERS.values.map(|x| -x) };
-        for input in ddm_inputs(&geometry, 47).iter().take(100) {
+        let engines = [
+            WithParameters::new(&geometry, base.clone(), &negated.values),
+            WithParameters::on(
+                Box::new(Interpreted::new(geometry.clone())),
+                &geometry,
+                base.clone(),
+                &negated.values,
+            ),
+        ];
+        for (k, input) in ddm_inputs(&geometry, 47).iter().take(100).enumerate() {
             let numbers = input.to_numbers().try_into().expect("the DDM's numbers");
             let generated = m::DdmInput::from_array(numbers);
             if m::ddm(&generated).is_ok() {
@@ -189,6 +201,15 @@ macro_rules! check_module {
                     "{}: negated parameters",
                     $name
                 );
+                // The interpreted regressor is slow: every tenth state.
+                for engine in &engines[..if k % 10 == 0 { 2 } else { 1 }] {
+                    assert_eq!(
+                        engine.ddm(input).err(),
+                        Some(ModelError::MassMatrixSingular),
+                        "{}: an engine with negated parameters",
+                        $name
+                    );
+                }
             }
         }
         assert!(refused > 0 && refused < STATES / 2, "{} DDM: {refused} refusals", $name);

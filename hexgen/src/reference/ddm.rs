@@ -77,7 +77,7 @@ pub(super) fn mass_matrix<T: Real>(
 /// The Cholesky factorization of `A_R` with what [`limits::DDM_MIN_PIVOT`]
 /// bounds: the smallest ratio of a pivot `L_kk²` to its own diagonal entry
 /// `A_kk`. `None` when the factorization fails (not positive definite).
-pub(super) fn pivots<T: Real>(mass: Matrix6<T>) -> Option<(Cholesky<T, U6>, T)> {
+pub(crate) fn pivots<T: Real>(mass: Matrix6<T>) -> Option<(Cholesky<T, U6>, T)> {
     let diagonal = mass.diagonal();
     let cholesky = Cholesky::new(mass)?;
     let pivots = cholesky.l_dirty().diagonal().map(|l| l * l);

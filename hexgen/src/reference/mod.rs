@@ -54,6 +54,7 @@ use crate::state::{
     self, DdmInput, DdmOutput, FkInput, FkOutput, IdmInput, IdmOutput, PlatformState,
 };
 
+pub(crate) use ddm::pivots;
 pub use measures::Measures;
 use placed::Placed;
 pub use regressor::Motion;

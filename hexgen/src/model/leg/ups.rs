@@ -126,6 +126,11 @@ impl<S: Scalar> LegPose<S> {
         [dot(self.w, v), dot(self.y, v), dot(self.u, v)]
     }
 
+    /// A constant vector of F0 (gravity) in the leg frame.
+    fn in_leg_frame(&self, v: [f64; 3]) -> Vec3<S> {
+        [dot_k(v, self.w), dot_k(v, self.y), dot_k(v, self.u)]
+    }
+
     /// `[q1, q2, q3]`: `q1 = atan2(u·w0, u·u0)`, `q2 = −asin(u·s)`, `q3 = ℓ`.
     fn joint_positions(&self, leg: &Ups) -> [S; 3] {
         let q1 = dot_k(leg.zero_normal, self.u).atan2(dot_k(leg.zero_direction, self.u));
@@ -238,11 +243,7 @@ impl<S: Scalar> LegLoad<S> {
         gravity: [f64; 3],
     ) -> Self {
         let (omega, omega_dot) = (rates.omega, accel.omega_dot);
-        let g = [
-            dot_k(gravity, pose.w),
-            dot_k(gravity, pose.y),
-            dot_k(gravity, pose.u),
-        ];
+        let g = pose.in_leg_frame(gravity);
         // The rod's force: m_r (a_B + ω̇×d + ω×(ω×d) − g).
         let d = leg.rod_com;
         let a_rod = add(
@@ -293,11 +294,7 @@ impl<S: Scalar> LegLoad<S> {
         gravity: [f64; 3],
     ) -> Self {
         let (omega, omega_dot) = (rates.omega, accel.omega_dot);
-        let g = [
-            dot_k(gravity, pose.w),
-            dot_k(gravity, pose.y),
-            dot_k(gravity, pose.u),
-        ];
+        let g = pose.in_leg_frame(gravity);
         let (_, at_a) = wrench_local(&p.first, g.map(|x| -x), omega, omega_dot);
         let (f_rod, at_b) = wrench_local(&p.rod, sub(accel.a_b, g), omega, omega_dot);
         // About A: both moments and ℓ u × F_rod, u = (0, 0, 1).
