@@ -217,10 +217,7 @@ fn base_parameters_are_the_rank_and_do_not_depend_on_the_states() {
             let terms = |c: &Vec<(usize, f64)>| c.iter().map(|t| t.0).collect::<Vec<_>>();
             assert_eq!(terms(a), terms(b), "{name}");
             for (x, y) in a.iter().zip(b) {
-                assert!(
-                    (x.1 - y.1).abs() <= 1e-9 * x.1.abs().max(1.0),
-                    "{name}: {a:?} {b:?}"
-                );
+                assert!((x.1 - y.1).abs() <= 1e-9 * x.1.abs(), "{name}: {a:?} {b:?}");
             }
         }
         // A third, fresh set of states: the rank by SVD. The columns of no
@@ -314,7 +311,7 @@ fn base_parameters_group_as_mechanics_says() {
         let close = |own: &str, term: &str, expected: f64| {
             let found = coefficient(&base, &standard, own, term);
             assert!(
-                (found - expected).abs() <= 1e-9 * expected.abs().max(1.0),
+                (found - expected).abs() <= 1e-9 * expected.abs(),
                 "{name}: {term} in {own}: {found}, not {expected}"
             );
         };

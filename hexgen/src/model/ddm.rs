@@ -96,8 +96,10 @@ pub fn ddm<S: Scalar>(geometry: &Geometry, input: &DdmInput<S>) -> Answer<DdmOut
 /// file's (`model::standard`): the file's kinematics, these dynamics. Its
 /// mass matrix is linear in them and the same for every set with the same
 /// base parameters (it is the slope of the IDM's forces, mapped through
-/// the kinematics), so it is positive definite exactly when they are a
-/// physical robot's.
+/// the kinematics). It is positive definite for any physical robot; an
+/// estimate whose matrix is not, at a state, is refused there by `ddm`'s
+/// own check (an estimate can be unphysical and still pass it: friction
+/// never enters the matrix).
 pub fn ddm_with<S: Scalar>(
     geometry: &Geometry,
     input: &DdmInput<S>,

@@ -9,7 +9,8 @@
 //! coordinates (actuator power is `τ·q̇ = (Jᵀ τ)·v`), symmetric, the one
 //! `ddm` factors, so it is refused by `ddm`'s own bound
 //! ([`limits::DDM_MIN_PIVOT`]) as the generated `ddm_with_parameters`
-//! refuses it: parameters no physical robot has give an indefinite one. The joint
+//! refuses it (positive definite for any physical robot; an estimate may
+//! give one that is not, at some states, and is refused there). The joint
 //! coordinates and rates are the kinematics', the same for any parameters;
 //! the spherical joints' forces are not determined by base parameters
 //! (`identify.md`) and are not given.

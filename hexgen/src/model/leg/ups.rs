@@ -566,10 +566,12 @@ mod tests {
             let lambda = to_base(&pose, &AboutA::folded(&leg, &pose).at_joint(&pose));
             let da = sub(a1, a0);
             let predicted = pose.in_leg(std::array::from_fn(|i| dot(lambda[i], da)));
+            // One scale for the three forces: the largest change.
+            let scale = (0..3).fold(0.0f64, |m, k| m.max((h1[k] - h0[k]).abs()));
             for k in 0..3 {
                 let dh = h1[k] - h0[k];
                 assert!(
-                    (predicted[k] - dh).abs() < 1e-12 * (1.0 + dh.abs()),
+                    (predicted[k] - dh).abs() < 1e-12 * scale,
                     "component {k}: {} vs {dh}",
                     predicted[k]
                 );
@@ -591,10 +593,9 @@ mod tests {
             let rates = LegRates::new(&pose, v);
             let want = LegAccel::new(&pose, &rates, a).qdd[2];
             let got = leg.actuated_acceleration(&pose, v, a);
-            assert!(
-                (got - want).abs() < 1e-13 * (1.0 + want.abs()),
-                "{got} vs {want}"
-            );
+            // The size of its terms, `u · a_B` and `|v_B|² / ℓ`.
+            let scale = dot(a, a).sqrt() + dot(v, v) / pose.length;
+            assert!((got - want).abs() < 1e-13 * scale, "{got} vs {want}");
         }
     }
 }
