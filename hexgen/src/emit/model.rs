@@ -47,10 +47,7 @@ pub(super) fn function<M: Model>(
 
     let name = format_ident!("{}{}", M::NAME, float.fn_suffix());
     let input_type = format_ident!("{}Input", M::TYPES);
-    let finite_input = expr::all(variables.iter().map(|v| quote!(#v.is_finite())));
-    let statements = &lowered.statements;
-    let checks = verdict(expanded, float, &lowered);
-    let finite_output = finite(lowered.outputs[..expanded.outputs].iter());
+    let body = body(&pattern, &variables, &lowered, expanded, float, &result);
     let precision = match float {
         Float::F64 => "",
         Float::F32 => {
@@ -73,15 +70,36 @@ pub(super) fn function<M: Model>(
         #doc
         #allow
         pub fn #name(input: &#input_type<#ty>) -> Result<#output_type<#ty>, Error> {
-            #(#pattern)*
-            if !(#finite_input) {
-                return Err(Error::NonFiniteInput);
-            }
-            #(#statements)*
-            #checks
-            #finite_output
-            Ok(#result)
+            #body
         }
+    }
+}
+
+/// What a model function does between its signature and its end: bind the
+/// input's numbers (`pattern`, to `variables`), refuse a non-finite one,
+/// compute `lowered`, run the checks, refuse a non-finite output, return
+/// `Ok(result)`.
+pub(super) fn body(
+    pattern: &[TokenStream],
+    variables: &[Ident],
+    lowered: &Lowered,
+    expanded: &Expanded,
+    float: Float,
+    result: &TokenStream,
+) -> TokenStream {
+    let finite_input = expr::all(variables.iter().map(|v| quote!(#v.is_finite())));
+    let statements = &lowered.statements;
+    let checks = verdict(expanded, float, lowered);
+    let finite_output = finite(lowered.outputs[..expanded.outputs].iter());
+    quote! {
+        #(#pattern)*
+        if !(#finite_input) {
+            return Err(Error::NonFiniteInput);
+        }
+        #(#statements)*
+        #checks
+        #finite_output
+        Ok(#result)
     }
 }
 

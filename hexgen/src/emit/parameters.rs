@@ -12,10 +12,10 @@ use proc_macro2::{Ident, Literal, TokenStream};
 use quote::{format_ident, quote};
 
 use super::Math;
-use super::expr::{self, Builder};
+use super::expr::Builder;
 use super::float::Float;
 use super::lower::lower;
-use super::model::{destructured, finite, ident, lints, nested, verdict};
+use super::model::{body, destructured, ident, lints, nested};
 use super::name::variables as variables_of;
 use crate::expand::{self, Expanded};
 use crate::geometry::Geometry;
@@ -27,11 +27,20 @@ use crate::symbolic::Rules;
 /// The base parameters of one geometry and the graphs over them that the
 /// module's opt-ins ask for.
 pub(super) struct RunTime {
-    /// `idm_with_parameters` and `ddm_with_parameters`.
-    with_parameters: Option<[Expanded; 2]>,
-    regressor: Option<Expanded>,
+    graphs: Vec<(Function, Expanded)>,
     names: Vec<String>,
     values: Vec<f64>,
+}
+
+/// A function over the base parameters.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum Function {
+    /// `idm_with_parameters`: the IDM's forces.
+    Idm,
+    /// `ddm_with_parameters`: the DDM's platform acceleration.
+    Ddm,
+    /// `regressor`: the base regressor, which takes no parameters.
+    Regressor,
 }
 
 impl RunTime {
@@ -44,14 +53,25 @@ impl RunTime {
         regressor: bool,
     ) -> Result<RunTime, parameters::BaseError> {
         let base = Base::of(geometry, parameters::SEED)?;
+        let mut graphs = Vec::new();
+        if with_parameters {
+            graphs.push((
+                Function::Idm,
+                expand::idm_with_parameters(geometry, &base, Rules::all()),
+            ));
+            graphs.push((
+                Function::Ddm,
+                expand::ddm_with_parameters(geometry, &base, Rules::all()),
+            ));
+        }
+        if regressor {
+            graphs.push((
+                Function::Regressor,
+                expand::base_regressor(geometry, &base, Rules::all()),
+            ));
+        }
         Ok(RunTime {
-            with_parameters: with_parameters.then(|| {
-                [
-                    expand::idm_with_parameters(geometry, &base, Rules::all()),
-                    expand::ddm_with_parameters(geometry, &base, Rules::all()),
-                ]
-            }),
-            regressor: regressor.then(|| expand::base_regressor(geometry, &base, Rules::all())),
+            graphs,
             names: base.names(geometry),
             values: base.values(&Standard::of(geometry)),
         })
@@ -59,11 +79,7 @@ impl RunTime {
 
     /// Each emitted function's name (without `_f32`) and graph.
     pub fn graphs(&self) -> impl Iterator<Item = (&'static str, &Expanded)> {
-        let with = self
-            .with_parameters
-            .iter()
-            .flat_map(|[idm, ddm]| [("idm_with_parameters", idm), ("ddm_with_parameters", ddm)]);
-        with.chain(self.regressor.iter().map(|r| ("regressor", r)))
+        self.graphs.iter().map(|(f, e)| (f.name(), e))
     }
 
     /// The graph's parameter inputs as a block of `Parameters`.
@@ -97,13 +113,17 @@ impl RunTime {
                 pub const #name: Parameters<#ty> = Parameters { values: [#(#values),*] };
             }
         });
-        let accel = self.with_parameters.as_ref().map(|[_, ddm]| {
-            super::items::plain(
-                &format_ident!("PlatformAcceleration"),
-                PlatformAcceleration::<f64>::doc(),
-                &ddm.blocks,
-            )
-        });
+        let accel = self
+            .graphs
+            .iter()
+            .find(|(f, _)| *f == Function::Ddm)
+            .map(|(_, ddm)| {
+                super::items::plain(
+                    &format_ident!("PlatformAcceleration"),
+                    PlatformAcceleration::<f64>::doc(),
+                    &ddm.blocks,
+                )
+            });
         quote! {
             #accel
 
@@ -129,76 +149,37 @@ impl RunTime {
     /// `pub fn regressor(input: &IdmInput<f64>) -> Result<[[f64; 6]; B],
     /// Error>`, as asked (or `_f32`).
     pub fn functions(&self, geometry: &Geometry, float: Float, math: Math) -> TokenStream {
-        let ty = float.ty();
-        let n = Literal::usize_unsuffixed(self.values.len());
-        self.graphs()
-            .map(|(name, expanded)| {
-                let function = match name {
-                    "idm_with_parameters" => Function {
-                        expanded,
-                        input: IdmInput::<f64>::block_list(),
-                        types: ("IdmInput", quote!([#ty; 6])),
-                        parameters: true,
-                        doc: "The actuator forces of the inverse dynamic model (`{}`) with the base\n \
-                              parameters `parameters` instead of the file's: `W_b χ_b`, after the\n \
-                              same checks as `idm`. The joint motion is `idm`'s, and base parameters\n \
-                              do not determine the S joints' forces.",
-                    },
-                    "ddm_with_parameters" => Function {
-                        expanded,
-                        input: DdmInput::<f64>::block_list(),
-                        types: ("DdmInput", quote!(PlatformAcceleration<#ty>)),
-                        parameters: true,
-                        doc: "The platform's acceleration of the direct dynamic model (`{}`) with the\n \
-                              base parameters `parameters` instead of the file's: the acceleration\n \
-                              whose `idm_with_parameters` forces are `input`'s, after the same checks\n \
-                              as `ddm`. Its mass matrix is positive definite for the base parameters\n \
-                              of a physical robot. The joint accelerations are `ddm`'s.",
-                    },
-                    _ => Function {
-                        expanded,
-                        input: IdmInput::<f64>::block_list(),
-                        types: ("IdmInput", quote!([[#ty; 6]; #n])),
-                        parameters: false,
-                        doc: "The base regressor `W_b` of the inverse dynamic model (`{}`): row `k` is\n \
-                              the six actuator forces per unit of base parameter `k` (named by\n \
-                              [`PARAMETER_NAMES`]), so that the forces of parameters `χ_b` are\n \
-                              `Σ_k W_b[k] χ_b[k]`, after the same checks as `idm`.",
-                    },
-                };
-                function.tokens(self, geometry, name, float, math)
-            })
+        self.graphs
+            .iter()
+            .map(|(function, expanded)| self.function(*function, expanded, geometry, float, math))
             .collect()
     }
-}
 
-/// One function over the base parameters.
-struct Function<'a> {
-    expanded: &'a Expanded,
-    input: Vec<Block>,
-    /// Its input struct and what it returns, over `T`.
-    types: (&'static str, TokenStream),
-    /// Whether it takes `parameters: &Parameters<T>`.
-    parameters: bool,
-    /// Its doc, `{}` the geometry's name.
-    doc: &'static str,
-}
-
-impl Function<'_> {
-    fn tokens(
+    fn function(
         &self,
-        run_time: &RunTime,
+        function: Function,
+        expanded: &Expanded,
         geometry: &Geometry,
-        name: &str,
         float: Float,
         math: Math,
     ) -> TokenStream {
         let ty = float.ty();
-        let (mut pattern, mut variables) = destructured(&self.input);
-        let input_type = format_ident!("{}", self.types.0);
+        let input_blocks = match function {
+            Function::Ddm => DdmInput::<f64>::block_list(),
+            Function::Idm | Function::Regressor => IdmInput::<f64>::block_list(),
+        };
+        let (mut pattern, mut variables) = destructured(&input_blocks);
+        let input_type = format_ident!(
+            "{}",
+            if function == Function::Ddm {
+                "DdmInput"
+            } else {
+                "IdmInput"
+            }
+        );
         let mut arguments = vec![quote!(input: &#input_type<#ty>)];
-        if self.parameters {
-            let chi: Vec<Ident> = variables_of(&run_time.block())
+        if function != Function::Regressor {
+            let chi: Vec<Ident> = variables_of(&self.block())
                 .iter()
                 .map(|v| ident(v))
                 .collect();
@@ -211,45 +192,81 @@ impl Function<'_> {
             math,
             lanes: false,
         };
-        let expanded = self.expanded;
         let lowered = lower(&expanded.dag, &variables, &builder);
-        let outputs = &lowered.outputs[..expanded.outputs];
-        let mut values = outputs.iter().map(|e| e.clone().into_tokens());
-        let result = match expanded.model {
-            "idm" => nested(&[6], &mut values),
-            "regressor" => nested(&expanded.blocks[0].shape, &mut values),
-            _ => {
-                let fields = expanded.blocks.iter().map(|block| {
-                    let key = ident(block.key);
-                    let value = nested(&block.shape, &mut values);
-                    quote!(#key: #value)
-                });
-                quote!(PlatformAcceleration { #(#fields),* })
+        let mut values = lowered.outputs[..expanded.outputs]
+            .iter()
+            .map(|e| e.clone().into_tokens());
+        let n = Literal::usize_unsuffixed(self.values.len());
+        let (output_type, result) = match function {
+            Function::Idm => (quote!([#ty; 6]), nested(&[6], &mut values)),
+            Function::Regressor => (
+                quote!([[#ty; 6]; #n]),
+                nested(&expanded.blocks[0].shape, &mut values),
+            ),
+            Function::Ddm => {
+                let fields: Vec<TokenStream> = expanded
+                    .blocks
+                    .iter()
+                    .map(|block| {
+                        let key = ident(block.key);
+                        let value = nested(&block.shape, &mut values);
+                        quote!(#key: #value)
+                    })
+                    .collect();
+                (
+                    quote!(PlatformAcceleration<#ty>),
+                    quote!(PlatformAcceleration { #(#fields),* }),
+                )
             }
         };
-        let finite_input = expr::all(variables.iter().map(|v| quote!(#v.is_finite())));
-        let statements = &lowered.statements;
-        let checks = verdict(expanded, float, &lowered);
-        let finite_output = finite(outputs.iter());
-        let name = format_ident!("{name}{}", float.fn_suffix());
+        let body = body(&pattern, &variables, &lowered, expanded, float, &result);
+        let name = format_ident!("{}{}", function.name(), float.fn_suffix());
         let doc = super::doc(&format!(
             " {}\n\n # Errors\n\n The first failed check, in the order of [`Error`].",
-            self.doc.replace("{}", &geometry.name),
+            function.doc().replace("{}", &geometry.name),
         ));
         let allow = lints(float);
-        let output_type = &self.types.1;
         quote! {
             #doc
             #allow
             pub fn #name(#(#arguments),*) -> Result<#output_type, Error> {
-                #(#pattern)*
-                if !(#finite_input) {
-                    return Err(Error::NonFiniteInput);
-                }
-                #(#statements)*
-                #checks
-                #finite_output
-                Ok(#result)
+                #body
+            }
+        }
+    }
+}
+
+impl Function {
+    /// Its name, without `_f32`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Function::Idm => "idm_with_parameters",
+            Function::Ddm => "ddm_with_parameters",
+            Function::Regressor => "regressor",
+        }
+    }
+
+    /// Its doc, `{}` the geometry's name.
+    fn doc(self) -> &'static str {
+        match self {
+            Function::Idm => {
+                "The actuator forces of the inverse dynamic model (`{}`) with the base\n \
+                 parameters `parameters` instead of the file's: `W_b χ_b`, after the\n \
+                 same checks as `idm`. The joint motion is `idm`'s, and base parameters\n \
+                 do not determine the S joints' forces."
+            }
+            Function::Ddm => {
+                "The platform's acceleration of the direct dynamic model (`{}`) with the\n \
+                 base parameters `parameters` instead of the file's: the acceleration\n \
+                 whose `idm_with_parameters` forces are `input`'s, after the same checks\n \
+                 as `ddm`. Its mass matrix is positive definite for the base parameters\n \
+                 of a physical robot. The joint accelerations are `ddm`'s."
+            }
+            Function::Regressor => {
+                "The base regressor `W_b` of the inverse dynamic model (`{}`): row `k` is\n \
+                 the six actuator forces per unit of base parameter `k` (named by\n \
+                 [`PARAMETER_NAMES`]), so that the forces of parameters `χ_b` are\n \
+                 `Σ_k W_b[k] χ_b[k]`, after the same checks as `idm`."
             }
         }
     }
