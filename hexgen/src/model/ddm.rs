@@ -62,10 +62,7 @@ fn leg_ddm<'a, L: Leg, S: Scalar + 'a>(
     let rates = leg.rates(&pose, add(state.velocity, omega_r));
     let centripetal = cross(omega, omega_r);
     let accel = leg.accel(&pose, &rates, centripetal);
-    let load = match parameters {
-        None => leg.load(&pose, &rates, &accel, gravity),
-        Some(p) => leg.load_with(&pose, &rates, &accel, p, gravity),
-    };
+    let load = leg.load_given(&pose, &rates, &accel, parameters, gravity);
     let along = leg.actuation(&pose, &load).along(tau);
     let line = leg.line(&pose);
     let force = add(leg.normal_force(&pose, &load), line.map(|x| x * along));

@@ -63,10 +63,7 @@ fn leg_idm<L: Leg, S: Scalar>(
     let centripetal = cross(omega, omega_r);
     let a_b = add(add(a, cross(alpha, r)), centripetal);
     let accel = leg.accel(&pose, &rates, a_b);
-    let load = match parameters {
-        None => leg.load(&pose, &rates, &accel, gravity),
-        Some(p) => leg.load_with(&pose, &rates, &accel, p, gravity),
-    };
+    let load = leg.load_given(&pose, &rates, &accel, parameters, gravity);
     LegIdm {
         line: leg.line(&pose),
         joint_positions: leg.joint_positions(&pose),

@@ -114,6 +114,21 @@ pub trait Leg {
         parameters: &LegStandard<S>,
         gravity: [f64; 3],
     ) -> Self::Load<S>;
+    /// [`Leg::load`] with the file's numbers, or [`Leg::load_with`] with
+    /// `parameters` when they are given: what the models call.
+    fn load_given<S: Scalar>(
+        &self,
+        pose: &Self::Pose<S>,
+        rates: &Self::Rates<S>,
+        accel: &Self::Accel<S>,
+        parameters: Option<&LegStandard<S>>,
+        gravity: [f64; 3],
+    ) -> Self::Load<S> {
+        match parameters {
+            None => self.load(pose, rates, accel, gravity),
+            Some(p) => self.load_with(pose, rates, accel, p, gravity),
+        }
+    }
     /// The force it puts on the platform normal to its line: fixed by its
     /// passive joints, whatever the actuator does.
     fn normal_force<S: Scalar>(&self, pose: &Self::Pose<S>, load: &Self::Load<S>) -> Vec3<S>;
