@@ -8,14 +8,12 @@
 //! `cargo bench -p hexgen-bench --bench fk`; the results are in
 //! `target/criterion/GEOMETRY_fk/CASE/`.
 
-use std::hint::black_box;
-
 use criterion::{Criterion, criterion_group, criterion_main};
 use hexgen::reference::Reference;
 use hexgen::simulate::Manoeuvre;
 use hexgen::state::{FkInput, IdmInput, Pose};
 use hexgen::{Engine, Geometry};
-use hexgen_bench::example;
+use hexgen_bench::{cycle, example};
 
 /// Samples of the manoeuvre benchmarked, from its second second at 1 kHz.
 const SAMPLES: usize = 1000;
@@ -63,16 +61,6 @@ fn ticks(geometry: &Geometry) -> Vec<Tick> {
             }
         })
         .collect()
-}
-
-/// Cycles through `inputs`, one call per iteration.
-fn cycle<I, O>(inputs: &[I], call: impl Fn(&I) -> O) -> impl FnMut() -> O {
-    let mut next = 0;
-    move || {
-        let output = call(black_box(&inputs[next]));
-        next = (next + 1) % inputs.len();
-        output
-    }
 }
 
 macro_rules! generated {

@@ -3,7 +3,7 @@
 //! given at run time) beside the folded `idm` and `ddm` (every output, and
 //! for the sample the forces or the platform's acceleration only of
 //! `controller::sample`), and the base regressor beside the IDM, on the
-//! same workspace states, f64 and f32.
+//! workload of `hexgen_bench::Workload`, f64 and f32.
 //!
 //! `cargo bench -p hexgen-bench --bench parameters`; the results are in
 //! `target/criterion/GEOMETRY_parameters/CASE/`.
@@ -11,66 +11,33 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use hexgen::numbers::Numbers;
-use hexgen::state::WorkspaceSampler;
-use hexgen_bench::{STATES, example};
+use hexgen_bench::{STATES, Workload, cycle, example, narrow};
 
-/// Cycles through `inputs`, one call per iteration.
-fn cycle<I, O>(inputs: &[I], call: impl Fn(&I) -> O) -> impl FnMut() -> O {
-    let mut next = 0;
-    move || {
-        let output = call(black_box(&inputs[next]));
-        next = (next + 1) % inputs.len();
-        output
-    }
+/// `module`'s input structs of `numbers`, in f64 and in f32.
+macro_rules! inputs {
+    ($numbers:expr, $($input:ident)::+) => {{
+        let f64s: Vec<_> = $numbers.iter().map(|n| $($input)::+::from_array(*n)).collect();
+        let f32s: Vec<_> = $numbers
+            .iter()
+            .map(|n| $($input)::+::from_array(n.map(narrow)))
+            .collect();
+        (f64s, f32s)
+    }};
 }
 
-#[allow(clippy::cast_possible_truncation)] // f32 is the point
-fn to_f32(x: f64) -> f32 {
-    x as f32
+/// The workload of `name`'s states (`hexgen_bench::Workload`: the DDM at
+/// the IDM's forces there), as numbers.
+fn numbers(name: &str) -> (Vec<[f64; 24]>, Vec<[f64; 24]>) {
+    let geometry = example(name).unwrap_or_else(|e| panic!("{e}"));
+    Workload::new(&geometry, STATES).numbers()
 }
 
 macro_rules! compared {
     ($c:expr, $name:literal, $module:ident) => {{
         use hexgen_generated::$module as m;
-        let geometry = example($name).unwrap_or_else(|e| panic!("{e}"));
-        let mut sampler = WorkspaceSampler::new(&geometry, 5);
-        let numbers: Vec<[f64; 24]> = (0..STATES)
-            .map(|_| {
-                sampler
-                    .idm_input()
-                    .to_numbers()
-                    .try_into()
-                    .expect("24 numbers")
-            })
-            .collect();
-        let f64s: Vec<_> = numbers
-            .iter()
-            .map(|n| m::IdmInput::from_array(*n))
-            .collect();
-        let f32s: Vec<_> = numbers
-            .iter()
-            .map(|n| m::IdmInput::from_array(n.map(to_f32)))
-            .collect();
-        // The DDM at the forces of the IDM there: a workspace motion.
-        let ddm_numbers: Vec<[f64; 24]> = f64s
-            .iter()
-            .zip(&numbers)
-            .map(|(input, n)| {
-                let forces = m::idm(input).expect("a workspace state").forces;
-                let mut numbers = *n;
-                numbers[18..].copy_from_slice(&forces);
-                numbers
-            })
-            .collect();
-        let ddm_f64s: Vec<_> = ddm_numbers
-            .iter()
-            .map(|n| m::DdmInput::from_array(*n))
-            .collect();
-        let ddm_f32s: Vec<_> = ddm_numbers
-            .iter()
-            .map(|n| m::DdmInput::from_array(n.map(to_f32)))
-            .collect();
+        let (idm, ddm) = numbers($name);
+        let (f64s, f32s) = inputs!(idm, m::IdmInput);
+        let (ddm_f64s, ddm_f32s) = inputs!(ddm, m::DdmInput);
         let mut group = $c.benchmark_group(concat!($name, "_parameters"));
         group.bench_function("idm", |b| b.iter(cycle(&f64s, m::idm)));
         group.bench_function("idm_with_parameters", |b| {
@@ -104,19 +71,7 @@ macro_rules! compared {
 macro_rules! regressor {
     ($c:expr, $name:literal, $module:ident) => {{
         use hexgen_generated::regressor::$module as m;
-        let geometry = example($name).unwrap_or_else(|e| panic!("{e}"));
-        let mut sampler = WorkspaceSampler::new(&geometry, 5);
-        let numbers: Vec<[f64; 24]> = (0..STATES)
-            .map(|_| sampler.idm_input().to_numbers().try_into().expect("24"))
-            .collect();
-        let f64s: Vec<_> = numbers
-            .iter()
-            .map(|n| m::IdmInput::from_array(*n))
-            .collect();
-        let f32s: Vec<_> = numbers
-            .iter()
-            .map(|n| m::IdmInput::from_array(n.map(to_f32)))
-            .collect();
+        let (f64s, f32s) = inputs!(numbers($name).0, m::IdmInput);
         let mut group = $c.benchmark_group(concat!($name, "_regressor"));
         group.bench_function("idm", |b| b.iter(cycle(&f64s, m::idm)));
         group.bench_function("regressor", |b| b.iter(cycle(&f64s, m::regressor)));
@@ -132,24 +87,9 @@ fn parameters(c: &mut Criterion) {
     // parameters compute only those.
     {
         use hexgen_generated::controller::sample as m;
-        let geometry = example("sample").unwrap_or_else(|e| panic!("{e}"));
-        let mut sampler = WorkspaceSampler::new(&geometry, 5);
-        let f64s: Vec<_> = (0..STATES)
-            .map(|_| {
-                let numbers = sampler.idm_input().to_numbers().try_into().expect("24");
-                m::IdmInput::from_array(numbers)
-            })
-            .collect();
-        let ddm_f64s: Vec<_> = f64s
-            .iter()
-            .map(|input| m::DdmInput {
-                position: input.position,
-                rotation: input.rotation,
-                velocity: input.velocity,
-                angular_velocity: input.angular_velocity,
-                forces: m::idm(input).expect("a workspace state").forces,
-            })
-            .collect();
+        let (idm, ddm) = numbers("sample");
+        let (f64s, _) = inputs!(idm, m::IdmInput);
+        let (ddm_f64s, _) = inputs!(ddm, m::DdmInput);
         let mut group = c.benchmark_group("sample_parameters");
         group.bench_function("idm (forces only)", |b| b.iter(cycle(&f64s, m::idm)));
         group.bench_function("ddm (acceleration only)", |b| {

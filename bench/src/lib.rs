@@ -74,6 +74,36 @@ impl Workload {
     }
 }
 
+impl Workload {
+    /// Its states as the generated functions' numbers (`from_array`'s
+    /// order): the IDM's, then the DDM's.
+    pub fn numbers(&self) -> (Vec<[f64; 24]>, Vec<[f64; 24]>) {
+        use hexgen::numbers::Numbers;
+        let numbers = |n: Vec<f64>| -> [f64; 24] { n.try_into().expect("24 numbers") };
+        (
+            self.idm.iter().map(|i| numbers(i.to_numbers())).collect(),
+            self.ddm.iter().map(|i| numbers(i.to_numbers())).collect(),
+        )
+    }
+}
+
+/// Cycles through `inputs`, one call of `call` per call of the closure: a
+/// criterion iteration's body.
+pub fn cycle<I, O>(inputs: &[I], call: impl Fn(&I) -> O) -> impl FnMut() -> O {
+    let mut next = 0;
+    move || {
+        let output = call(std::hint::black_box(&inputs[next]));
+        next = (next + 1) % inputs.len();
+        output
+    }
+}
+
+/// Rounds to the nearest `f32`: the input of an f32 function.
+#[allow(clippy::cast_possible_truncation)] // f32 is the point
+pub fn narrow(x: f64) -> f32 {
+    x as f32
+}
+
 /// The dynamic models.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Model {
