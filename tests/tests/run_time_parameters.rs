@@ -14,7 +14,7 @@ use hexgen::limits::ModelError;
 use hexgen::numbers::Numbers;
 use hexgen::parameters::{Base, SEED, Standard, WithParameters};
 use hexgen::reference::Reference;
-use hexgen::state::{DdmInput, IdmInput, PlatformAcceleration, WorkspaceSampler};
+use hexgen::state::{DdmInput, IdmInput, WorkspaceSampler};
 use hexgen::symbolic::Rules;
 use hexgen::{Engine, Geometry};
 use hexgen_tests::{depth, example, other_robot, relative_deviation};
@@ -52,11 +52,16 @@ fn narrow(x: f64) -> f32 {
     x as f32
 }
 
-/// The platform's acceleration as `[a; ρ α]`, `ρ` the platform's radius:
-/// one unit, so that one relative deviation is fair to both.
-fn flat(accel: &PlatformAcceleration, radius: f64) -> Vec<f64> {
-    let scaled = accel.angular_acceleration.map(|x| x * radius);
-    accel.acceleration.iter().chain(&scaled).copied().collect()
+/// The platform's acceleration as `[a; ρ α]`, `ρ` the platform's radius,
+/// of any struct with its two fields (hexgen's, a generated module's, over
+/// f64 or f32): one unit, so that one relative deviation is fair to both.
+macro_rules! flat {
+    ($accel:expr, $radius:expr) => {{
+        let accel = &$accel;
+        let linear = accel.acceleration.map(f64::from);
+        let angular = accel.angular_acceleration.map(|x| f64::from(x) * $radius);
+        linear.iter().chain(&angular).copied().collect::<Vec<f64>>()
+    }};
 }
 
 /// The DDM's inputs at `inputs`' states, with the forces of the file's
@@ -161,17 +166,10 @@ macro_rules! check_module {
                 refused += 1;
                 continue;
             };
-            let accel = |acceleration, angular_acceleration| PlatformAcceleration {
-                acceleration,
-                angular_acceleration,
-            };
-            let folded = accel(folded.acceleration, folded.angular_acceleration);
-            let with_file = accel(with_file.acceleration, with_file.angular_acceleration);
-            file = file.max(relative_deviation(&flat(&with_file, radius), &flat(&folded, radius)));
+            file = file.max(relative_deviation(&flat!(with_file, radius), &flat!(folded, radius)));
             let theirs = m::ddm_with_parameters(&generated, &theirs).expect("computable");
-            let theirs = accel(theirs.acceleration, theirs.angular_acceleration);
             let expected = robot.ddm(input).expect("the same kinematics").accel;
-            other = other.max(relative_deviation(&flat(&theirs, radius), &flat(&expected, radius)));
+            other = other.max(relative_deviation(&flat!(theirs, radius), &flat!(expected, radius)));
         }
         eprintln!(
             "{}: DDM: the file's {file:.1e}, another robot's {other:.1e}; {refused} refused",
@@ -243,24 +241,15 @@ macro_rules! check_module {
             })
             .collect();
         let graph = hexgen::expand::ddm_with_parameters(&geometry, &base, Rules::all());
-        let flat_of = |a: m::PlatformAcceleration<f64>| {
-            a.acceleration.iter().chain(&a.angular_acceleration.map(|x| x * radius)).copied().collect::<Vec<f64>>()
-        };
         let ratio = f32_ratio(
             concat!($name, " ddm"),
             depth(&graph.dag) as f64,
             &states,
             &values,
-            |x, p| flat_of(m::ddm_with_parameters(&m::DdmInput::from_array(*x), &parameters(p))
-                .expect("a workspace state")),
-            |x, p| {
-                let a = m::ddm_with_parameters_f32(&m::DdmInput::from_array(*x), &parameters_f32(p))
-                    .expect("f32 computes a workspace state");
-                flat_of(m::PlatformAcceleration {
-                    acceleration: a.acceleration.map(f64::from),
-                    angular_acceleration: a.angular_acceleration.map(f64::from),
-                })
-            },
+            |x, p| flat!(m::ddm_with_parameters(&m::DdmInput::from_array(*x), &parameters(p))
+                .expect("a workspace state"), radius),
+            |x, p| flat!(m::ddm_with_parameters_f32(&m::DdmInput::from_array(*x), &parameters_f32(p))
+                .expect("f32 computes a workspace state"), radius),
         );
         eprintln!("{}: ddm f32 error / (u κ) at most {ratio:.1} (bound: depth {})", $name, depth(&graph.dag));
     }};

@@ -185,7 +185,6 @@ fn add_leg_inertia<S: Scalar>(a: &mut [[S; 6]; 6], r: Vec3<S>, lambda: &[[S; 3];
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::numbers::Numbers;
     use crate::parameters::Standard;
     use crate::state::WorkspaceSampler;
 
@@ -207,10 +206,24 @@ mod tests {
                 };
                 let folded = ddm(&geometry, &input);
                 let with = ddm_with(&geometry, &input, Some(&parameters));
-                let (a, b) = (folded.output.to_numbers(), with.output.to_numbers());
-                let scale = a.iter().fold(1e-300f64, |m, x| m.max(x.abs()));
-                for (x, y) in a.iter().zip(&b) {
-                    assert!((x - y).abs() <= 1e-10 * scale, "{name}: {x} vs {y}");
+                // Each quantity against its own largest: one unit each (the
+                // examples have one leg kind each, so one unit per joint).
+                let close = |a: &[f64], b: &[f64], what: &str| {
+                    let scale = a.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+                    for (x, y) in a.iter().zip(b) {
+                        assert!((x - y).abs() <= 1e-10 * scale, "{name} {what}: {x} vs {y}");
+                    }
+                };
+                let (f, w) = (&folded.output, &with.output);
+                close(&f.accel.acceleration, &w.accel.acceleration, "a");
+                close(
+                    &f.accel.angular_acceleration,
+                    &w.accel.angular_acceleration,
+                    "α",
+                );
+                for k in 0..3 {
+                    let joint = |o: &DdmOutput<f64>| o.joint_accelerations.map(|q| q[k]);
+                    close(&joint(f), &joint(w), "joint accelerations");
                 }
                 assert_eq!(folded.checks.len(), with.checks.len());
             }
