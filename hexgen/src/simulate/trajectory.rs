@@ -286,13 +286,33 @@ mod tests {
     #[test]
     fn rates_are_the_derivatives_of_the_pose() {
         let manoeuvre = Manoeuvre::new(&sample(), 2.0);
+        // Each rate's largest size over the manoeuvre, in its own units:
+        // what its errors are measured against.
+        let peak = |f: &dyn Fn(&Target) -> [f64; 3]| -> f64 {
+            (0..=2000)
+                .map(|i| Vector3::from(f(&manoeuvre.at(f64::from(i) * 1e-3))).norm())
+                .fold(0.0, f64::max)
+        };
+        let sizes = [
+            ("velocity", peak(&|x| x.state.velocity)),
+            ("acceleration", peak(&|x| x.accel.acceleration)),
+            ("angular velocity", peak(&|x| x.state.angular_velocity)),
+            (
+                "angular acceleration",
+                peak(&|x| x.accel.angular_acceleration),
+            ),
+        ];
         let h = 1e-5;
         for t in [0.13, 0.71, 1.38] {
             let (before, now, after) = (manoeuvre.at(t - h), manoeuvre.at(t), manoeuvre.at(t + h));
             let near = |what: &str, numeric: Vector3<f64>, analytic: [f64; 3]| {
                 let analytic = Vector3::from(analytic);
+                let size = sizes
+                    .iter()
+                    .find(|(name, _)| *name == what)
+                    .map_or(0.0, |s| s.1);
                 assert!(
-                    (numeric - analytic).norm() <= 1e-6 * analytic.norm().max(1.0),
+                    (numeric - analytic).norm() <= 1e-6 * size,
                     "{what} at {t}: {numeric:?} vs {analytic:?}"
                 );
             };

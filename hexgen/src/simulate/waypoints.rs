@@ -284,27 +284,46 @@ position = [0.01, 0.0, -0.02]
     #[test]
     fn the_rates_are_the_derivatives_of_the_pose() {
         let waypoints = Waypoints::parse(HEAVE_AND_ROLL, "heave.toml", &sample()).expect("valid");
+        // Each quantity's largest component over the motion: what its
+        // errors are measured against, in its own units.
+        let peak = |f: &dyn Fn(&Target) -> [f64; 3]| -> f64 {
+            (0..=2500)
+                .flat_map(|i| f(&waypoints.at(f64::from(i) * 1e-3)))
+                .fold(0.0, |m: f64, x| m.max(x.abs()))
+        };
+        let peak_acceleration = peak(&|x| x.accel.acceleration);
+        let peak_angular_acceleration = peak(&|x| x.accel.angular_acceleration);
+        // At rest at a waypoint, the acceleration grows as the jerk: a
+        // minimum-jerk segment's peak jerk is 10.4 peak accelerations per
+        // span, and the shortest span here is 1.0.
         for h in [1e-4, 1e-6] {
             for side in [waypoints.at(1.0 - h), waypoints.at(1.0 + h)] {
-                let a = side
-                    .accel
-                    .acceleration
-                    .into_iter()
-                    .chain(side.accel.angular_acceleration);
-                assert!(
-                    a.clone().all(|x| x.abs() < 1e2 * h),
-                    "{h}: {:?}",
-                    a.collect::<Vec<_>>()
-                );
+                let near_rest = |a: [f64; 3], peak: f64| {
+                    assert!(
+                        a.iter().all(|x| x.abs() <= 11.0 * h * peak),
+                        "{h}: {a:?} against a peak of {peak}"
+                    );
+                };
+                near_rest(side.accel.acceleration, peak_acceleration);
+                near_rest(side.accel.angular_acceleration, peak_angular_acceleration);
             }
         }
         let h = 1e-5;
+        let sizes = [
+            ("velocity", peak(&|x| x.state.velocity)),
+            ("acceleration", peak_acceleration),
+            ("angular acceleration", peak_angular_acceleration),
+        ];
         for t in [0.21, 0.77, 1.63, 2.2] {
             let (before, now, after) = (waypoints.at(t - h), waypoints.at(t), waypoints.at(t + h));
             let close = |what: &str, numeric: [f64; 3], analytic: [f64; 3]| {
+                let size = sizes
+                    .iter()
+                    .find(|(name, _)| *name == what)
+                    .map_or(0.0, |s| s.1);
                 for (n, a) in numeric.iter().zip(analytic) {
                     assert!(
-                        (n - a).abs() <= 1e-6 * a.abs().max(1.0),
+                        (n - a).abs() <= 1e-6 * size,
                         "{what} at {t}: {numeric:?} vs {analytic:?}"
                     );
                 }

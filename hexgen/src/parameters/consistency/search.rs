@@ -501,10 +501,9 @@ mod tests {
         let coordinates =
             Coordinates::new(&geometry, &base, &base.values(&Standard::of(&geometry)));
         let y = coordinates.scaled(&chi);
-        let again = coordinates.standard(&y);
-        for (a, b) in again.iter().zip(&chi) {
-            assert!((a - b).abs() <= 1e-14 * b.abs().max(1.0), "{a} {b}");
-        }
+        // Compared in the scaled coordinates, which have no units.
+        let again = coordinates.scaled(&coordinates.standard(&y));
+        assert!((&again - &y).amax() <= 1e-14 * y.amax(), "{again} {y}");
         let (at, m0, l0) = coordinates.bodies[0];
         let ten: [f64; 10] = std::array::from_fn(|k| chi[at + k]);
         let frobenius = pseudo_inertia(&ten, m0, l0).norm();
@@ -531,8 +530,9 @@ mod tests {
         assert!(!possible(&Inertial(std::array::from_fn(|k| chi[k]))));
         assert!(possible(&standard.platform));
         assert!(standard.legs[0].friction[0] > 0.0);
-        for (a, b) in projected[10..30].iter().zip(&chi[10..30]) {
-            assert!((a - b).abs() <= 1e-12 * b.abs().max(1.0), "{a} {b}");
-        }
+        // Legs 1's bodies (10..30) untouched, in the scaled coordinates.
+        let (before, after) = (coordinates.scaled(&chi), coordinates.scaled(&projected));
+        let (a, b) = (after.rows(10, 20), before.rows(10, 20));
+        assert!((a - b).amax() <= 1e-12 * b.amax(), "{a} {b}");
     }
 }

@@ -69,10 +69,17 @@ fn every_example_files_own_base_parameters_are_consistent() {
             Consistency::Consistent,
             "{name}"
         );
-        // The witness has the given base values.
-        let again = base.values(&witness(&geometry, &base, &values));
-        for (a, b) in again.iter().zip(&values) {
-            assert!((a - b).abs() <= 1e-12 * b.abs().max(1.0), "{name}: {a} {b}");
+        // The witness has the given base values, each to the rounding of
+        // the terms that make it (in its own units).
+        let witness = witness(&geometry, &base, &values);
+        let again = base.values(&witness);
+        let standard = witness.values();
+        for ((a, b), combination) in again.iter().zip(&values).zip(&base.combinations) {
+            let terms: f64 = combination
+                .iter()
+                .map(|&(j, c)| (c * standard[j]).abs())
+                .sum();
+            assert!((a - b).abs() <= 1e-12 * terms, "{name}: {a} {b}");
         }
     }
 }

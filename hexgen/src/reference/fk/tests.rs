@@ -68,6 +68,10 @@ fn each_leg_gives_its_coordinate_its_rate_and_its_acceleration_as_the_idm_does()
     for _ in 0..50 {
         let input = sampler.idm_input();
         let expected = measured(&geometry, &input);
+        // The coordinates', rates' and accelerations' largest over the legs:
+        // each compared in its own units.
+        let size: [f64; 3] =
+            std::array::from_fn(|k| expected.iter().fold(0.0, |m: f64, q| m.max(q[k].abs())));
         let (state, accel) = (&input.state, &input.accel);
         let p = Vector3::from(state.position);
         let r = matrix(&state.rotation);
@@ -82,9 +86,8 @@ fn each_leg_gives_its_coordinate_its_rate_and_its_acceleration_as_the_idm_does()
             let actuation = Actuation::new(leg, &p, &r);
             let qdd = actuation.row().dot(&acceleration) + actuation.drift(&v, &w);
             let got = [actuation.coordinate(), actuation.row().dot(&twist), qdd];
-            let scale = [1.0, 1.0, q[2].abs().max(1.0)];
             for k in 0..3 {
-                assert!((got[k] - q[k]).abs() < 1e-13 * scale[k], "{got:?} vs {q:?}");
+                assert!((got[k] - q[k]).abs() < 1e-13 * size[k], "{got:?} vs {q:?}");
             }
         }
     }
