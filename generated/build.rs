@@ -47,7 +47,7 @@ fn main() {
             .compile()
             .unwrap_or_else(|error| panic!("{error}"));
     }
-    // Four states per call: every function, and `idm_batch`, `ddm_batch`, ….
+    // Several states per call: every function, and `idm_batch`, `ddm_batch`, ….
     let batch = Path::new(&std::env::var_os("OUT_DIR").expect("set by Cargo")).join("batch");
     std::fs::create_dir_all(&batch).unwrap_or_else(|error| panic!("{error}"));
     hexgen::Builder::new()

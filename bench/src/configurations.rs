@@ -102,8 +102,8 @@ pub fn section(dir: &Path, out: &mut String) {
          load of the shared machine weighs on all alike; instr: instructions per state \
          (callgrind); code: bytes of the function's symbol. Engines: `f64`, `f32` the \
          default module (libm, every output); `-std` with `--math std`; `-controller` with \
-         only the IDM's `forces` and the DDM's platform acceleration; `-batch` four states \
-         per call.\n"
+         only the IDM's `forces` and the DDM's platform acceleration; `-batch` two states \
+         per call (four over f32), per state.\n"
     );
     let mut header = String::from("| function |");
     let mut rule = String::from("|---|");

@@ -126,10 +126,10 @@ pub enum EngineKind {
     F64Controller,
     /// Over f32, only a controller's outputs.
     F32Controller,
-    /// `idm_batch` over f64 (`hexgen_generated::batch`): four states per
+    /// `idm_batch` over f64 (`hexgen_generated::batch`): two states per
     /// call, its numbers per state.
     F64Batch,
-    /// `idm_batch_f32`.
+    /// `idm_batch_f32`: four states per call.
     F32Batch,
     /// The generic reference (nalgebra, f64).
     Reference,
@@ -157,10 +157,12 @@ impl EngineKind {
         )
     }
 
-    /// States per call: 4 for a batch function, 1 otherwise.
+    /// States per call: a batch function's lanes (2 over f64, 4 over
+    /// f32), 1 otherwise.
     pub fn states_per_call(self) -> usize {
         match self {
-            EngineKind::F64Batch | EngineKind::F32Batch => 4,
+            EngineKind::F64Batch => 2,
+            EngineKind::F32Batch => 4,
             _ => 1,
         }
     }

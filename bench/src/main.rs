@@ -74,7 +74,7 @@ impl Visitor for Calls {
         for input in inputs {
             black_box(call(black_box(input)));
         }
-        // `calls` states: a batch function is called a quarter as often.
+        // `calls` states: a batch function is called once per its lanes.
         for input in inputs.iter().cycle().take(self.calls / per_call) {
             black_box(call(black_box(input)));
         }

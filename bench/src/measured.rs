@@ -13,7 +13,7 @@ use super::{EngineKind, Function, Model, Workload};
 
 /// What a measurement does with one function: gets its inputs (one per
 /// call, already in the function's own types), how many states each call
-/// answers (4 for a batch function), and the function itself.
+/// answers (a batch function's lanes), and the function itself.
 pub trait Visitor {
     fn visit<I, O, F: Fn(&I) -> O>(&mut self, inputs: &[I], states_per_call: usize, call: F);
 }
@@ -57,12 +57,12 @@ macro_rules! generated {
                 m::ddm_f32(input)
             }
 
-            /// The module's inputs for `inputs` in groups of four (the
-            /// last ones dropped if their number is not a multiple of four).
-            pub fn batches<I: Copy>(inputs: &[I]) -> Vec<[I; 4]> {
+            /// The module's inputs for `inputs` in groups of `N` (the
+            /// last ones dropped if their number is not a multiple of `N`).
+            pub fn batches<I: Copy, const N: usize>(inputs: &[I]) -> Vec<[I; N]> {
                 inputs
-                    .chunks_exact(4)
-                    .map(|four| [four[0], four[1], four[2], four[3]])
+                    .chunks_exact(N)
+                    .map(|group| std::array::from_fn(|k| group[k]))
                     .collect()
             }
 
@@ -107,7 +107,7 @@ pub mod batch {
     use hexgen_generated::batch::sample as m;
 
     #[inline(never)]
-    pub fn idm(states: &[m::IdmInput<f64>; 4]) -> [Result<m::IdmOutput<f64>, m::Error>; 4] {
+    pub fn idm(states: &[m::IdmInput<f64>; 2]) -> [Result<m::IdmOutput<f64>, m::Error>; 2] {
         m::idm_batch(states)
     }
 
@@ -117,7 +117,7 @@ pub mod batch {
     }
 
     #[inline(never)]
-    pub fn ddm(states: &[m::DdmInput<f64>; 4]) -> [Result<m::DdmOutput<f64>, m::Error>; 4] {
+    pub fn ddm(states: &[m::DdmInput<f64>; 2]) -> [Result<m::DdmOutput<f64>, m::Error>; 2] {
         m::ddm_batch(states)
     }
 
@@ -127,25 +127,26 @@ pub mod batch {
     }
 }
 
-/// Hands a batch function to the visitor: the inputs in groups of four.
+/// Hands a batch function to the visitor: the inputs in groups of its
+/// lanes (two f64 states, four f32).
 fn visit_batch(model: Model, f32: bool, w: &Workload, v: &mut impl Visitor) {
     use sample_batch::{batches, ddm_input, idm_input};
     match (model, f32) {
         (Model::Idm, false) => {
             let inputs: Vec<_> = w.idm.iter().map(|i| idm_input(i, to_f64)).collect();
-            v.visit(&batches(&inputs), 4, batch::idm);
+            v.visit(&batches::<_, 2>(&inputs), 2, batch::idm);
         }
         (Model::Idm, true) => {
             let inputs: Vec<_> = w.idm.iter().map(|i| idm_input(i, to_f32)).collect();
-            v.visit(&batches(&inputs), 4, batch::idm_f32);
+            v.visit(&batches::<_, 4>(&inputs), 4, batch::idm_f32);
         }
         (Model::Ddm, false) => {
             let inputs: Vec<_> = w.ddm.iter().map(|i| ddm_input(i, to_f64)).collect();
-            v.visit(&batches(&inputs), 4, batch::ddm);
+            v.visit(&batches::<_, 2>(&inputs), 2, batch::ddm);
         }
         (Model::Ddm, true) => {
             let inputs: Vec<_> = w.ddm.iter().map(|i| ddm_input(i, to_f32)).collect();
-            v.visit(&batches(&inputs), 4, batch::ddm_f32);
+            v.visit(&batches::<_, 4>(&inputs), 4, batch::ddm_f32);
         }
     }
 }

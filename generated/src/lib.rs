@@ -9,7 +9,7 @@
 //! `pub mod` that this file includes; [`controller::sample`] is the same
 //! geometry with only what a controller reads (`hexgen::Builder::outputs`),
 //! [`batch::sample`] the same with the batch functions too
-//! (`hexgen::Builder::batch`: `idm_batch`, four states per call), and
+//! (`hexgen::Builder::batch`: `idm_batch`, two states per call, four over f32), and
 //! `regressor::sample` and `regressor::rotary` with their base regressors
 //! (`hexgen::Builder::regressor`; with the feature `regressor`).
 //! The crate is `no_std` without
@@ -53,7 +53,7 @@ pub mod regressor {
 }
 
 /// The sample's models with their batch functions: `idm_batch`,
-/// `ddm_batch` (and `_f32`), each on four states per call.
+/// `ddm_batch` on two states per call (and `_f32` on four).
 pub mod batch {
     include!(concat!(env!("OUT_DIR"), "/batch/sample.rs"));
 }

@@ -137,8 +137,8 @@ enum Command {
         /// another model); by default every output of every model.
         #[arg(long, value_name = "MODEL=OUTPUT[,OUTPUT…]")]
         outputs: Vec<String>,
-        /// Also emit each model's batch function (`idm_batch`: four states
-        /// per call, side by side in SIMD lanes).
+        /// Also emit each model's batch function (`idm_batch`: two states
+        /// per call, four for `idm_batch_f32`, side by side in SIMD lanes).
         #[arg(long)]
         batch: bool,
         /// Also emit the joint-space IDM (`joint_idm`: forces from the

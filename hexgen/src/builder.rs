@@ -152,8 +152,8 @@ impl Builder {
         self
     }
 
-    /// Also emit the batch functions (`idm_batch`, …: four states per
-    /// call, side by side in SIMD lanes). Off by default.
+    /// Also emit the batch functions (`idm_batch`, …: two states per call,
+    /// four for `idm_batch_f32`, side by side in SIMD lanes). Off by default.
     pub fn batch(mut self, batch: bool) -> Self {
         self.batch = batch;
         self

@@ -1,5 +1,5 @@
 //! The batch functions (`hexgen_generated::batch::sample`: `idm_batch`,
-//! `ddm_batch` and their f32 twins, four states per call) answer for each
+//! `ddm_batch` over two states per call, their f32 twins over four) answer for each
 //! state exactly what the scalar function answers, bit for bit, its
 //! refusal included, with refused and accepted states mixed in one call,
 //! on states inside and far outside the workspace.
@@ -20,6 +20,15 @@ fn bits<O: Copy, const N: usize>(
     answer.map(|out| numbers(&out))
 }
 
+/// The f64 batch function's answers for four states, two by two.
+fn pairs<I: Copy, O: Copy>(states: &[I; 4], batch: fn(&[I; 2]) -> [O; 2]) -> [O; 4] {
+    let ([a, b], [c, d]) = (
+        batch(&[states[0], states[1]]),
+        batch(&[states[2], states[3]]),
+    );
+    [a, b, c, d]
+}
+
 #[test]
 fn each_lane_is_the_scalar_function_bit_for_bit() {
     let geometry = example("sample");
@@ -33,7 +42,7 @@ fn each_lane_is_the_scalar_function_bit_for_bit() {
             let numbers: Vec<f64> = sampler.idm_input().to_numbers();
             m::IdmInput::from_array(numbers.try_into().expect("the IDM's inputs"))
         });
-        let batch = m::idm_batch(&idm);
+        let batch = pairs(&idm, m::idm_batch);
         let f32_idm = idm.map(|s| m::IdmInput::from_array(s.to_array().map(narrow)));
         let f32_batch = m::idm_batch_f32(&f32_idm);
         let ddm: [m::DdmInput<f64>; 4] = std::array::from_fn(|k| {
@@ -44,7 +53,7 @@ fn each_lane_is_the_scalar_function_bit_for_bit() {
                 .to_numbers();
             m::DdmInput::from_array(numbers.try_into().expect("the DDM's inputs"))
         });
-        let ddm_batch = m::ddm_batch(&ddm);
+        let ddm_batch = pairs(&ddm, m::ddm_batch);
         let f32_ddm = ddm.map(|s| m::DdmInput::from_array(s.to_array().map(narrow)));
         let f32_ddm_batch = m::ddm_batch_f32(&f32_ddm);
         for k in 0..4 {
@@ -94,9 +103,16 @@ fn a_non_finite_number_is_refused_in_its_own_lane_only() {
     let mut states = [home; 4];
     states[2].velocity[1] = f64::NAN;
     states[3].acceleration[0] = f64::INFINITY;
-    let answers = m::idm_batch(&states);
+    let answers = pairs(&states, m::idm_batch);
     assert!(answers[0].is_ok() && answers[1].is_ok(), "{answers:?}");
     assert_eq!(answers[0], m::idm(&home));
+    assert_eq!(answers[2], Err(m::Error::NonFiniteInput));
+    assert_eq!(answers[3], Err(m::Error::NonFiniteInput));
+    // And in the f32 function's four lanes.
+    let narrowed = states.map(|s| m::IdmInput::from_array(s.to_array().map(narrow)));
+    let answers = m::idm_batch_f32(&narrowed);
+    assert!(answers[0].is_ok() && answers[1].is_ok(), "{answers:?}");
+    assert_eq!(answers[1], m::idm_f32(&narrowed[1]));
     assert_eq!(answers[2], Err(m::Error::NonFiniteInput));
     assert_eq!(answers[3], Err(m::Error::NonFiniteInput));
 }

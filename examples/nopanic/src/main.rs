@@ -48,21 +48,21 @@ macro_rules! wrappers {
         wrappers!(@ $name, [$($module)::+], {
             #[cfg_attr(feature = "prove", no_panic::no_panic)]
             #[inline(never)]
-            pub fn idm_batch(states: &[IdmInput<f64>; 4]) -> [Result<IdmOutput<f64>, Error>; 4] {
+            pub fn idm_batch(states: &[IdmInput<f64>; 2]) -> [Result<IdmOutput<f64>, Error>; 2] {
                 generated::idm_batch(states)
             }
 
             #[cfg_attr(feature = "prove", no_panic::no_panic)]
             #[inline(never)]
-            pub fn ddm_batch(states: &[DdmInput<f64>; 4]) -> [Result<DdmOutput<f64>, Error>; 4] {
+            pub fn ddm_batch(states: &[DdmInput<f64>; 2]) -> [Result<DdmOutput<f64>, Error>; 2] {
                 generated::ddm_batch(states)
             }
 
             #[cfg_attr(feature = "prove", no_panic::no_panic)]
             #[inline(never)]
             pub fn fk_rates_batch(
-                states: &[FkRatesInput<f64>; 4],
-            ) -> [Result<FkRatesOutput<f64>, Error>; 4] {
+                states: &[FkRatesInput<f64>; 2],
+            ) -> [Result<FkRatesOutput<f64>, Error>; 2] {
                 generated::fk_rates_batch(states)
             }
 
@@ -524,15 +524,17 @@ fn exercise(sample_height: f64, asymmetric_height: f64) -> String {
             rotation: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
             ..IdmInput::default()
         });
+        // Two f64 states per call (one answered, one out of reach), four f32.
+        let pair = [states[1], states[3]];
         let forces =
-            wrapped::batch::idm_batch(&states).map(|out| out.map(|o| o.forces).unwrap_or_default());
+            wrapped::batch::idm_batch(&pair).map(|out| out.map(|o| o.forces).unwrap_or_default());
         let ddm = wrapped::batch::ddm_batch(&black_box(std::array::from_fn(|k| DdmInput {
-            position: states[k].position,
-            rotation: states[k].rotation,
+            position: pair[k].position,
+            rotation: pair[k].rotation,
             forces: forces[k],
             ..DdmInput::default()
         })));
-        let rates = wrapped::batch::fk_rates_batch(&black_box(states.map(|s| FkRatesInput {
+        let rates = wrapped::batch::fk_rates_batch(&black_box(pair.map(|s| FkRatesInput {
             position: s.position,
             rotation: s.rotation,
             actuator_rates: [0.01; 6],
@@ -550,7 +552,7 @@ fn exercise(sample_height: f64, asymmetric_height: f64) -> String {
             wrapped::batch::ddm_batch_f32(&black_box(std::array::from_fn(|k| DdmInput {
                 position: f32_states[k].position,
                 rotation: f32_states[k].rotation,
-                forces: forces[k].map(|f| f as f32),
+                forces: forces[k / 2].map(|f| f as f32),
                 ..DdmInput::default()
             })));
         let f32_rates =

@@ -1,11 +1,12 @@
-//! The batch functions: one model on four states per call
-//! ([`Options::batch`](super::Options::batch)).
+//! The batch functions: one model on several states per call
+//! ([`Options::batch`](super::Options::batch)), as many as one 16-byte
+//! SIMD register holds ([`lanes`]).
 //!
-//! Every number of the graph is a `[T; 4]`, one lane per state, and every
+//! Every number of the graph is a `[T; N]`, one lane per state, and every
 //! operation a call of the `lanes` module's function of its name
-//! (`add(a, b)`, `sqrt(a)`, `splat(c)` for a constant): four independent
-//! scalar operations on plain arrays, which the compiler packs into SIMD
-//! instructions (two SSE2 or one AVX per operation on x86-64), without a
+//! (`add(a, b)`, `sqrt(a)`, `splat(c)` for a constant): independent scalar
+//! operations, one per lane, on plain arrays, which the compiler packs into SIMD
+//! instructions (one SSE2 instruction per operation on x86-64), without a
 //! shuffle between them, since each lane is a column of its own. Each lane
 //! is the scalar function's very operations in the same order, so
 //! `idm_batch(&states)[k]` is `idm(&states[k])`, bit for bit, its error
@@ -27,11 +28,28 @@ use crate::model::Model;
 use crate::numbers::Numbers;
 use crate::symbolic::Node;
 
-/// States per batch call.
-pub(super) const LANES: usize = 4;
+/// States per batch call: as many as one 16-byte SIMD register holds
+/// (SSE2 on every x86-64, NEON on AArch64), two `f64` or four `f32`.
+/// With four `f64` lanes, two registers per number, the code spilled
+/// more: two lanes take 11 % less time per state than four on the default
+/// target, 18 % less on `x86-64-v3` (docs/performance.md).
+pub(super) fn lanes(float: Float) -> usize {
+    match float {
+        Float::F64 => 2,
+        Float::F32 => 4,
+    }
+}
+
+/// `two` or `four`, for the docs.
+fn in_words(lanes: usize) -> &'static str {
+    match lanes {
+        2 => "two",
+        _ => "four",
+    }
+}
 
 /// The `lanes` module (`lanes_f32` for `f32`): each graph operation over
-/// `[T; 4]`, lane by lane, with the scalar functions' math.
+/// `[T; N]` ([`lanes`]), lane by lane, with the scalar functions' math.
 pub(super) fn helpers(float: Float, math: Math, uses_sign: bool) -> TokenStream {
     let ty = float.ty();
     let module = format_ident!("lanes{}", float.fn_suffix());
@@ -75,9 +93,10 @@ pub(super) fn helpers(float: Float, math: Math, uses_sign: bool) -> TokenStream 
     // path call, not `outputs.map(…)`: clippy's method lints follow a
     // method's receiver back through every `let` before it, exponentially
     // in the depth of straight-line code (see `emit::expr`).
-    let lane = (0..LANES).map(|k| {
+    let count = lanes(float);
+    let lane = (0..count).map(|k| {
         let name = format_ident!("lane{k}");
-        let pattern = (0..LANES).map(|j| if j == k { quote!(x) } else { quote!(_) });
+        let pattern = (0..count).map(|j| if j == k { quote!(x) } else { quote!(_) });
         quote! {
             #[inline(always)]
             pub(super) fn #name<const N: usize>(a: [Lanes; N]) -> [#ty; N] {
@@ -85,31 +104,43 @@ pub(super) fn helpers(float: Float, math: Math, uses_sign: bool) -> TokenStream 
             }
         }
     });
+    let a: Vec<Ident> = (0..count).map(|k| format_ident!("a{k}")).collect();
+    let b: Vec<Ident> = (0..count).map(|k| format_ident!("b{k}")).collect();
+    let length = proc_macro2::Literal::usize_unsuffixed(count);
+    let doc_module = format!(
+        " Lane-wise operations over {} numbers, one per state of a\n \
+         batch: plain arrays the compiler turns into SIMD instructions.",
+        in_words(count)
+    );
+    let doc_module = super::doc(&doc_module);
+    let doc_lanes = super::doc(&format!(
+        " One number of each of the {} states.",
+        in_words(count)
+    ));
     quote! {
-        /// Lane-wise operations over four numbers, one per state of a
-        /// batch: plain arrays the compiler turns into SIMD instructions.
+        #doc_module
         #[allow(dead_code)]
         mod #module {
-            /// One number of each of the four states.
-            pub(super) type Lanes = [#ty; 4];
+            #doc_lanes
+            pub(super) type Lanes = [#ty; #length];
 
             #[inline(always)]
             fn map(a: Lanes, f: impl Fn(#ty) -> #ty) -> Lanes {
-                let [a0, a1, a2, a3] = a;
-                [f(a0), f(a1), f(a2), f(a3)]
+                let [#(#a),*] = a;
+                [#(f(#a)),*]
             }
 
             #[inline(always)]
             fn zip(a: Lanes, b: Lanes, f: impl Fn(#ty, #ty) -> #ty) -> Lanes {
-                let ([a0, a1, a2, a3], [b0, b1, b2, b3]) = (a, b);
-                [f(a0, b0), f(a1, b1), f(a2, b2), f(a3, b3)]
+                let ([#(#a),*], [#(#b),*]) = (a, b);
+                [#(f(#a, #b)),*]
             }
 
             #(#lane)*
 
             #[inline(always)]
             pub(super) fn splat(x: #ty) -> Lanes {
-                [x; 4]
+                [x; #length]
             }
 
             #[inline(always)]
@@ -218,8 +249,9 @@ fn used(expanded: &Expanded) -> Vec<&'static str> {
     used
 }
 
-/// `pub fn idm_batch(states: &[IdmInput<f64>; 4]) -> [Result<IdmOutput<f64>, Error>; 4]`
-/// (or `idm_batch_f32`) for model `M`, and the per-lane verdict it calls.
+/// `pub fn idm_batch(states: &[IdmInput<f64>; 2]) -> [Result<IdmOutput<f64>, Error>; 2]`
+/// (or `idm_batch_f32` over four) for model `M`, and the per-lane verdict
+/// it calls.
 pub(super) fn function<M: Model>(
     geometry: &Geometry,
     expanded: &Expanded,
@@ -227,8 +259,9 @@ pub(super) fn function<M: Model>(
     math: Math,
 ) -> TokenStream {
     let ty = float.ty();
-    let lanes: Vec<Ident> = (0..LANES).map(|k| format_ident!("s{k}")).collect();
-    // Each input number: its lanes' scalars (`p0_0 … p0_3`), gathered into `p0`.
+    let count = lanes(float);
+    let states: Vec<Ident> = (0..count).map(|k| format_ident!("s{k}")).collect();
+    // Each input number: its lanes' scalars (`p0_0`, `p0_1`, …), gathered into `p0`.
     // Only the numbers the graph reads are gathered (`_` in the patterns
     // for the others); each lane's verdict checks all of them finite.
     let mut read = vec![false; expanded.dag.inputs().len()];
@@ -245,7 +278,7 @@ pub(super) fn function<M: Model>(
         let names = variables(block);
         let first = gathered.len();
         let key = ident(block.key);
-        for (k, lane) in lanes.iter().enumerate() {
+        for (k, lane) in states.iter().enumerate() {
             let mut items = names.iter().enumerate().map(|(n, name)| {
                 if read[first + n] {
                     let name = format_ident!("{name}_{k}");
@@ -261,7 +294,7 @@ pub(super) fn function<M: Model>(
             gathered.push(ident(name));
             if read[first + n] {
                 let name = ident(name);
-                let lanes = (0..LANES).map(|k| format_ident!("{name}_{k}"));
+                let lanes = (0..count).map(|k| format_ident!("{name}_{k}"));
                 gather.push(quote!(let #name = [#(#lanes),*];));
             }
         }
@@ -283,7 +316,7 @@ pub(super) fn function<M: Model>(
     let used = used(expanded).into_iter().map(ident);
     let verdict_name = format_ident!("{}_verdict{}", M::NAME, float.fn_suffix());
     // Each state's verdict on its lane of the outputs and checks.
-    let answers = lanes.iter().enumerate().map(|(k, state)| {
+    let answers = states.iter().enumerate().map(|(k, state)| {
         let lane = format_ident!("lane{k}");
         quote!(#verdict_name(#state, #module::#lane(outputs), #module::#lane(checks)))
     });
@@ -293,20 +326,22 @@ pub(super) fn function<M: Model>(
     let input_type = format_ident!("{}Input", M::TYPES);
     let output_type = format_ident!("{}Output", M::TYPES);
     let doc = super::doc(&format!(
-        " [`{scalar}`] on four states at once (`{}`): answer `k` is\n \
-         `{scalar}(&states[k])`, bit for bit. Every number is computed for the four\n \
+        " [`{scalar}`] on {words} states at once (`{}`): answer `k` is\n \
+         `{scalar}(&states[k])`, bit for bit. Every number is computed for the {words}\n \
          states side by side, in arrays the compiler turns into SIMD instructions,\n \
          then each state's checks run on its own numbers.",
         geometry.name,
+        words = in_words(count),
     ));
+    let length = proc_macro2::Literal::usize_unsuffixed(count);
     let allow = lints(float);
     let verdict = verdict_function::<M>(expanded, float, &lowered);
     quote! {
         #doc
         #allow
-        pub fn #name(states: &[#input_type<#ty>; 4]) -> [Result<#output_type<#ty>, Error>; 4] {
+        pub fn #name(states: &[#input_type<#ty>; #length]) -> [Result<#output_type<#ty>, Error>; #length] {
             use #module::{#(#used),*};
-            let [#(#lanes),*] = states;
+            let [#(#states),*] = states;
             #(#destructure)*
             #(#gather)*
             #(#statements)*

@@ -109,8 +109,9 @@ pub struct Options {
     pub track: Option<PathBuf>,
     /// Which outputs each model computes ([`Outputs::all`] by default).
     pub outputs: Outputs,
-    /// Also emit `idm_batch`, … (`idm_batch_f32`, …): each model on four
-    /// states per call, the states side by side in SIMD lanes. Off by default.
+    /// Also emit `idm_batch`, … (`idm_batch_f32`, …): each model on two
+    /// states per call (four for `f32`: one 16-byte SIMD register's worth),
+    /// the states side by side in SIMD lanes. Off by default.
     pub batch: bool,
     /// Also emit `joint_idm` (and `joint_idm_f32`): the joint-space IDM at
     /// the pose `fk` found, the rate maps and the IDM in one graph. Off by
@@ -142,7 +143,7 @@ struct Emitted {
     /// Its input and output structs, the output's with the given blocks.
     structs: fn(&[Block]) -> TokenStream,
     function: EmitFunction,
-    /// Its batch function over four states, if it has one.
+    /// Its batch function over several states, if it has one.
     batch: Option<EmitFunction>,
 }
 
