@@ -104,93 +104,85 @@ fn leg(out: &mut dyn Write, index: usize, leg: &Leg) -> io::Result<()> {
     writeln!(out, "leg {} ({})", index + 1, leg.kind.name())?;
     let line = |out: &mut dyn Write, key: &str, text: String| writeln!(out, "  {key:<9} {text}");
     let branch = |sigma: f64| format!("{}", sigma as i32);
-    match &leg.kind {
-        LegKind::Ups => {
-            line(
-                out,
-                "A",
-                format!("{} m (F0, U-joint centre)", vector(&leg.base)),
-            )?;
-            line(
-                out,
-                "b",
-                format!("{} m (Fp, S-joint centre)", vector(&leg.platform)),
-            )?;
-            line(
-                out,
-                "s",
-                format!("{} (first U-joint axis, F0)", vector(&leg.u_axis)),
-            )?;
-            line(
-                out,
-                "u0",
-                format!(
-                    "{} (leg direction at q1 = q2 = 0, F0)",
-                    vector(&leg.zero_direction)
+    let platform = format!("{} m (Fp, S-joint centre)", vector(&leg.platform));
+    // Per kind: the lines of its numbers, then its two bodies.
+    let (lines, bodies) = match &leg.kind {
+        LegKind::Ups => (
+            vec![
+                ("A", format!("{} m (F0, U-joint centre)", vector(&leg.base))),
+                ("b", platform),
+                (
+                    "s",
+                    format!("{} (first U-joint axis, F0)", vector(&leg.u_axis)),
                 ),
-            )?;
-            body(out, "cylinder", &leg.cylinder, "leg frame, origin A")?;
-            body(out, "rod", &leg.rod, "leg frame, origin B")?;
-        }
-        LegKind::Rus(rus) => {
-            line(
-                out,
-                "A",
-                format!("{} m (F0, on the motor's axis)", vector(&leg.base)),
-            )?;
-            line(
-                out,
-                "b",
-                format!("{} m (Fp, S-joint centre)", vector(&leg.platform)),
-            )?;
-            line(
-                out,
-                "s",
-                format!("{} (motor axis, F0)", vector(&rus.crank_axis)),
-            )?;
-            line(
-                out,
-                "e1",
-                format!("{} (crank at q1 = 0, F0)", vector(&rus.crank_zero)),
-            )?;
-            line(
-                out,
-                "lengths",
-                format!(
-                    "crank {} m, rod {} m; branch {}",
-                    rus.crank_length,
-                    rus.rod_length,
-                    branch(rus.branch)
+                (
+                    "u0",
+                    format!(
+                        "{} (leg direction at q1 = q2 = 0, F0)",
+                        vector(&leg.zero_direction)
+                    ),
                 ),
-            )?;
-            body(out, "crank", &rus.crank, "crank frame, origin A")?;
-            body(out, "rod", &leg.rod, "rod frame, origin C")?;
-        }
-        LegKind::Pus(pus) => {
-            line(
-                out,
-                "A",
-                format!("{} m (F0, the rail's origin)", vector(&leg.base)),
-            )?;
-            line(
-                out,
-                "b",
-                format!("{} m (Fp, S-joint centre)", vector(&leg.platform)),
-            )?;
-            line(out, "rail", format!("{} (F0)", vector(&pus.slide_axis)))?;
-            line(
-                out,
-                "s_u",
-                format!("{} (first U-joint axis, F0)", vector(&leg.u_axis)),
-            )?;
-            line(
-                out,
-                "lengths",
-                format!("rod {} m; branch {}", pus.rod_length, branch(pus.branch)),
-            )?;
-            body(out, "slider", &pus.slider, "F0's axes, origin C")?;
-            body(out, "rod", &leg.rod, "rod frame, origin C")?;
-        }
+            ],
+            [
+                ("cylinder", &leg.cylinder, "leg frame, origin A"),
+                ("rod", &leg.rod, "leg frame, origin B"),
+            ],
+        ),
+        LegKind::Rus(rus) => (
+            vec![
+                (
+                    "A",
+                    format!("{} m (F0, on the motor's axis)", vector(&leg.base)),
+                ),
+                ("b", platform),
+                ("s", format!("{} (motor axis, F0)", vector(&rus.crank_axis))),
+                (
+                    "e1",
+                    format!("{} (crank at q1 = 0, F0)", vector(&rus.crank_zero)),
+                ),
+                (
+                    "lengths",
+                    format!(
+                        "crank {} m, rod {} m; branch {}",
+                        rus.crank_length,
+                        rus.rod_length,
+                        branch(rus.branch)
+                    ),
+                ),
+            ],
+            [
+                ("crank", &rus.crank, "crank frame, origin A"),
+                ("rod", &leg.rod, "rod frame, origin C"),
+            ],
+        ),
+        LegKind::Pus(pus) => (
+            vec![
+                (
+                    "A",
+                    format!("{} m (F0, the rail's origin)", vector(&leg.base)),
+                ),
+                ("b", platform),
+                ("rail", format!("{} (F0)", vector(&pus.slide_axis))),
+                (
+                    "s_u",
+                    format!("{} (first U-joint axis, F0)", vector(&leg.u_axis)),
+                ),
+                (
+                    "lengths",
+                    format!("rod {} m; branch {}", pus.rod_length, branch(pus.branch)),
+                ),
+            ],
+            [
+                ("slider", &pus.slider, "F0's axes, origin C"),
+                ("rod", &leg.rod, "rod frame, origin C"),
+            ],
+        ),
+    };
+    for (key, text) in lines {
+        line(out, key, text)?;
+    }
+    for (name, inertial, frame) in bodies {
+        body(out, name, inertial, frame)?;
     }
     match Coordinate::of(&leg.kind) {
         Coordinate::Length => line(
