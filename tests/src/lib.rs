@@ -6,6 +6,7 @@ pub mod engines;
 pub mod fk;
 pub mod generated;
 pub mod geometry_text;
+pub mod outputs;
 pub mod physics;
 pub mod scaling;
 pub mod second_formulation;

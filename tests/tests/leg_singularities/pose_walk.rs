@@ -18,7 +18,8 @@ use hexgen::model;
 use hexgen::reference;
 use hexgen::state::{DdmInput, DdmOutput, FkInput, IdmInput, IdmOutput, Pose};
 use hexgen_tests::generated::{Generated, Refusal};
-use hexgen_tests::{engines, flat, relative_deviation};
+use hexgen_tests::outputs::{ddm_error, ddm_finite, idm_error, idm_finite};
+use hexgen_tests::{engines, relative_deviation};
 use nalgebra::Vector3;
 
 use crate::measures::{self, cosine, expected, moving, reach, tip};
@@ -90,69 +91,6 @@ fn walk(geometry: &Geometry, direction: [f64; 3]) -> Vec<Step> {
         }
     };
     measures().into_iter().chain([0.0]).map(step).collect()
-}
-
-/// `max |actual − expected| / max |expected|` of every IDM output, each
-/// array on its own scale: the worst (the U-P-S walks' measure,
-/// `singularities/walk.rs`).
-fn idm_error(actual: &IdmOutput, exact: &IdmOutput) -> f64 {
-    [
-        relative_deviation(&actual.forces, &exact.forces),
-        relative_deviation(
-            &flat(&actual.spherical_forces),
-            &flat(&exact.spherical_forces),
-        ),
-        relative_deviation(
-            &flat(&actual.joint_positions),
-            &flat(&exact.joint_positions),
-        ),
-        relative_deviation(
-            &flat(&actual.joint_velocities),
-            &flat(&exact.joint_velocities),
-        ),
-        relative_deviation(
-            &flat(&actual.joint_accelerations),
-            &flat(&exact.joint_accelerations),
-        ),
-    ]
-    .into_iter()
-    .fold(0.0, f64::max)
-}
-
-/// The same for the DDM's outputs.
-fn ddm_error(actual: &DdmOutput, exact: &DdmOutput) -> f64 {
-    [
-        relative_deviation(&actual.accel.acceleration, &exact.accel.acceleration),
-        relative_deviation(
-            &actual.accel.angular_acceleration,
-            &exact.accel.angular_acceleration,
-        ),
-        relative_deviation(
-            &flat(&actual.joint_accelerations),
-            &flat(&exact.joint_accelerations),
-        ),
-    ]
-    .into_iter()
-    .fold(0.0, f64::max)
-}
-
-fn idm_finite(out: &IdmOutput) -> bool {
-    out.forces
-        .iter()
-        .chain(out.joint_positions.as_flattened())
-        .chain(out.joint_velocities.as_flattened())
-        .chain(out.joint_accelerations.as_flattened())
-        .chain(out.spherical_forces.as_flattened())
-        .all(|x| x.is_finite())
-}
-
-fn ddm_finite(out: &DdmOutput) -> bool {
-    let a = &out.accel;
-    a.acceleration
-        .iter()
-        .chain(&a.angular_acceleration)
-        .chain(out.joint_accelerations.as_flattened())
-        .all(|x| x.is_finite())
 }
 
 /// The f64 symbolic model without its checks: the answer the f32 one is

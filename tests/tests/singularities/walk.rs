@@ -7,7 +7,8 @@ use crate::truth::Checks;
 use hexgen::Geometry;
 use hexgen::state::{DdmInput, DdmOutput, IdmInput, IdmOutput};
 
-use hexgen_tests::{maximum, minimum, relative_deviation};
+use hexgen_tests::outputs::{ddm_error, ddm_finite, idm_error, idm_finite};
+use hexgen_tests::{flat, maximum, minimum, relative_deviation};
 
 use crate::double_double::DoubleDouble;
 use crate::subjects::{Status, Subject};
@@ -134,77 +135,6 @@ fn ddm_input(idm: &IdmInput, forces: [f64; 6]) -> DdmInput {
     }
 }
 
-/// `max |actual − expected| / max |expected|` (a NaN or an infinity is
-/// infinitely far).
-pub fn relative(actual: &[f64], expected: &[f64]) -> f64 {
-    relative_deviation(actual, expected)
-}
-
-fn flat<const N: usize>(rows: &[[f64; 3]; N]) -> Vec<f64> {
-    rows.iter().flatten().copied().collect()
-}
-
-/// Every IDM output, each array relative to its own scale: the worst.
-pub fn idm_error(actual: &IdmOutput, exact: &IdmOutput) -> f64 {
-    [
-        relative(&actual.forces, &exact.forces),
-        relative(
-            &flat(&actual.spherical_forces),
-            &flat(&exact.spherical_forces),
-        ),
-        relative(
-            &flat(&actual.joint_positions),
-            &flat(&exact.joint_positions),
-        ),
-        relative(
-            &flat(&actual.joint_velocities),
-            &flat(&exact.joint_velocities),
-        ),
-        relative(
-            &flat(&actual.joint_accelerations),
-            &flat(&exact.joint_accelerations),
-        ),
-    ]
-    .into_iter()
-    .fold(0.0, maximum)
-}
-
-/// Every DDM output, each array relative to its own scale: the worst.
-pub fn ddm_error(actual: &DdmOutput, exact: &DdmOutput) -> f64 {
-    [
-        relative(&actual.accel.acceleration, &exact.accel.acceleration),
-        relative(
-            &actual.accel.angular_acceleration,
-            &exact.accel.angular_acceleration,
-        ),
-        relative(
-            &flat(&actual.joint_accelerations),
-            &flat(&exact.joint_accelerations),
-        ),
-    ]
-    .into_iter()
-    .fold(0.0, maximum)
-}
-
-fn idm_finite(out: &IdmOutput) -> bool {
-    out.forces
-        .iter()
-        .chain(out.joint_positions.as_flattened())
-        .chain(out.joint_velocities.as_flattened())
-        .chain(out.joint_accelerations.as_flattened())
-        .chain(out.spherical_forces.as_flattened())
-        .all(|x| x.is_finite())
-}
-
-fn ddm_finite(out: &DdmOutput) -> bool {
-    out.accel
-        .acceleration
-        .iter()
-        .chain(&out.accel.angular_acceleration)
-        .chain(out.joint_accelerations.as_flattened())
-        .all(|x| x.is_finite())
-}
-
 /// What one engine said at one step, and how far from the exact answers.
 pub struct Seen {
     pub idm: Status,
@@ -233,8 +163,8 @@ pub fn observe(subject: &dyn Subject, input: &IdmInput, forces: [f64; 6], exact:
             Ok(back) => {
                 finite &= ddm_finite(&back);
                 round_trip_error = Some(maximum(
-                    relative(&back.accel.acceleration, &input.accel.acceleration),
-                    relative(
+                    relative_deviation(&back.accel.acceleration, &input.accel.acceleration),
+                    relative_deviation(
                         &back.accel.angular_acceleration,
                         &input.accel.angular_acceleration,
                     ),
@@ -371,8 +301,8 @@ impl Walk {
                     idm_error: idm_error(&idm, &exact.idm),
                     ddm_error: ddm_error(&ddm, &exact.ddm),
                     round_trip_error: maximum(
-                        relative(&back.accel.acceleration, &accel.acceleration),
-                        relative(
+                        relative_deviation(&back.accel.acceleration, &accel.acceleration),
+                        relative_deviation(
                             &back.accel.angular_acceleration,
                             &accel.angular_acceleration,
                         ),
