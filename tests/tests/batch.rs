@@ -100,19 +100,21 @@ fn a_non_finite_number_is_refused_in_its_own_lane_only() {
         rotation: m::HOME_ROTATION,
         ..m::IdmInput::default()
     };
+    // Each f64 call (lanes 0 and 1, then 2 and 3) holds a good state and a
+    // bad one; the f32 call all four.
     let mut states = [home; 4];
-    states[2].velocity[1] = f64::NAN;
+    states[1].velocity[1] = f64::NAN;
     states[3].acceleration[0] = f64::INFINITY;
     let answers = pairs(&states, m::idm_batch);
-    assert!(answers[0].is_ok() && answers[1].is_ok(), "{answers:?}");
+    assert!(answers[0].is_ok() && answers[2].is_ok(), "{answers:?}");
     assert_eq!(answers[0], m::idm(&home));
-    assert_eq!(answers[2], Err(m::Error::NonFiniteInput));
+    assert_eq!(answers[2], m::idm(&home));
+    assert_eq!(answers[1], Err(m::Error::NonFiniteInput));
     assert_eq!(answers[3], Err(m::Error::NonFiniteInput));
-    // And in the f32 function's four lanes.
     let narrowed = states.map(|s| m::IdmInput::from_array(s.to_array().map(narrow)));
     let answers = m::idm_batch_f32(&narrowed);
-    assert!(answers[0].is_ok() && answers[1].is_ok(), "{answers:?}");
-    assert_eq!(answers[1], m::idm_f32(&narrowed[1]));
-    assert_eq!(answers[2], Err(m::Error::NonFiniteInput));
+    assert!(answers[0].is_ok() && answers[2].is_ok(), "{answers:?}");
+    assert_eq!(answers[2], m::idm_f32(&narrowed[2]));
+    assert_eq!(answers[1], Err(m::Error::NonFiniteInput));
     assert_eq!(answers[3], Err(m::Error::NonFiniteInput));
 }

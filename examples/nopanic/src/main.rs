@@ -547,12 +547,11 @@ fn exercise(sample_height: f64, asymmetric_height: f64) -> String {
             ..IdmInput::default()
         });
         let f32_idm = wrapped::batch::idm_batch_f32(&f32_states);
-        #[allow(clippy::cast_possible_truncation)]
         let f32_ddm =
             wrapped::batch::ddm_batch_f32(&black_box(std::array::from_fn(|k| DdmInput {
                 position: f32_states[k].position,
                 rotation: f32_states[k].rotation,
-                forces: forces[k / 2].map(|f| f as f32),
+                forces: f32_idm[k].map_or([0.0; 6], |o| o.forces),
                 ..DdmInput::default()
             })));
         let f32_rates =

@@ -6,7 +6,8 @@
 //! operation a call of the `lanes` module's function of its name
 //! (`add(a, b)`, `sqrt(a)`, `splat(c)` for a constant): independent scalar
 //! operations, one per lane, on plain arrays, which the compiler packs into SIMD
-//! instructions (one SSE2 instruction per operation on x86-64), without a
+//! instructions (one SSE2 instruction per arithmetic operation on x86-64;
+//! `atan2`, `asin`, `sin` and `cos` stay one call per lane), without a
 //! shuffle between them, since each lane is a column of its own. Each lane
 //! is the scalar function's very operations in the same order, so
 //! `idm_batch(&states)[k]` is `idm(&states[k])`, bit for bit, its error

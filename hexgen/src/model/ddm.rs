@@ -189,8 +189,7 @@ mod tests {
     use crate::state::WorkspaceSampler;
 
     /// With the file's own standard parameters, `ddm_with` (every body's
-    /// ten, the legs' inertia read off their loads) is `ddm` (the folded
-    /// constants, the legs' inertia in closed form), on every leg kind.
+    /// ten as a value) is `ddm` (the folded constants), on every leg kind.
     #[test]
     fn the_file_s_parameters_give_the_folded_ddm() {
         for name in ["sample", "asymmetric", "rotary", "hexaglide"] {

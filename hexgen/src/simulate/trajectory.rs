@@ -310,7 +310,8 @@ mod tests {
                 let size = sizes
                     .iter()
                     .find(|(name, _)| *name == what)
-                    .map_or(0.0, |s| s.1);
+                    .expect("a size")
+                    .1;
                 assert!(
                     (numeric - analytic).norm() <= 1e-6 * size,
                     "{what} at {t}: {numeric:?} vs {analytic:?}"

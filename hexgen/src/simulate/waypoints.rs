@@ -295,12 +295,17 @@ position = [0.01, 0.0, -0.02]
         let peak_angular_acceleration = peak(&|x| x.accel.angular_acceleration);
         // At rest at a waypoint, the acceleration grows as the jerk: a
         // minimum-jerk segment's peak jerk is 10.4 peak accelerations per
-        // span, and the shortest span here is 1.0.
+        // span (60 D/T³ against 10 D/(√3 T²)); the shortest span bounds all.
+        let times: Vec<f64> = waypoints.points.iter().map(|p| p.time).collect();
+        let shortest = times
+            .windows(2)
+            .map(|t| t[1] - t[0])
+            .fold(f64::INFINITY, f64::min);
         for h in [1e-4, 1e-6] {
             for side in [waypoints.at(1.0 - h), waypoints.at(1.0 + h)] {
                 let near_rest = |a: [f64; 3], peak: f64| {
                     assert!(
-                        a.iter().all(|x| x.abs() <= 11.0 * h * peak),
+                        a.iter().all(|x| x.abs() <= 11.0 * h / shortest * peak),
                         "{h}: {a:?} against a peak of {peak}"
                     );
                 };
@@ -320,7 +325,8 @@ position = [0.01, 0.0, -0.02]
                 let size = sizes
                     .iter()
                     .find(|(name, _)| *name == what)
-                    .map_or(0.0, |s| s.1);
+                    .expect("a size")
+                    .1;
                 for (n, a) in numeric.iter().zip(analytic) {
                     assert!(
                         (n - a).abs() <= 1e-6 * size,

@@ -524,6 +524,40 @@ impl Chain {
         ]
     }
 
+    /// `Λ = J⁻ᵀ A J⁻¹`, `A`'s column `k` the joint forces `joint_forces`
+    /// gives at rest for a unit `q̈_k` (without gravity or friction).
+    fn tip_inertia<S: Scalar>(
+        &self,
+        pose: &ChainPose<S>,
+        joint_forces: impl Fn(&Kinematics<S>) -> [S; 3],
+    ) -> [[S; 3]; 3] {
+        let still = ChainRates {
+            qd: [zero(); 3],
+            relative: [zero(); 3],
+            omega_first: [zero(); 3],
+            omega_cross: [zero(); 3],
+            omega_rod: [zero(); 3],
+        };
+        let columns: [[S; 3]; 3] = std::array::from_fn(|k| {
+            let qdd: [S; 3] = std::array::from_fn(|i| S::constant(if i == k { 1.0 } else { 0.0 }));
+            let a_c = match self.joint {
+                Joint::Crank { radius, .. } => scale_k(radius, scale(qdd[0], pose.t)),
+                Joint::Slider => vec_k(self.s, qdd[0]),
+            };
+            joint_forces(&self.kinematics(pose, &still, qdd, a_c))
+        });
+        // A[r][c] = columns[c][r]; M = A J⁻¹, Λ = J⁻ᵀ M.
+        let inv = self.inverse_matrix(pose);
+        let m: [[S; 3]; 3] = std::array::from_fn(|r| {
+            std::array::from_fn(|c| {
+                columns[0][r] * inv[0][c] + columns[1][r] * inv[1][c] + columns[2][r] * inv[2][c]
+            })
+        });
+        std::array::from_fn(|r| {
+            std::array::from_fn(|c| inv[0][r] * m[0][c] + inv[1][r] * m[1][c] + inv[2][r] * m[2][c])
+        })
+    }
+
     /// `J⁻¹` as rows: column `i` is `J⁻¹ e_i`.
     fn inverse_matrix<S: Scalar>(&self, pose: &ChainPose<S>) -> [[S; 3]; 3] {
         let unit = |i: usize| std::array::from_fn(|k| S::constant(if k == i { 1.0 } else { 0.0 }));
@@ -677,31 +711,21 @@ impl Leg for Chain {
     /// `Λ = J⁻ᵀ A J⁻¹`, `A`'s column `k` the joint forces at rest, without
     /// gravity or friction, for `q̈ = e_k`.
     fn inertia_at_tip<S: Scalar>(&self, pose: &ChainPose<S>) -> [[S; 3]; 3] {
-        let still = ChainRates {
-            qd: [zero(); 3],
-            relative: [zero(); 3],
-            omega_first: [zero(); 3],
-            omega_cross: [zero(); 3],
-            omega_rod: [zero(); 3],
-        };
-        let columns: [[S; 3]; 3] = std::array::from_fn(|k| {
-            let qdd: [S; 3] = std::array::from_fn(|i| S::constant(if i == k { 1.0 } else { 0.0 }));
-            let a_c = match self.joint {
-                Joint::Crank { radius, .. } => scale_k(radius, scale(qdd[0], pose.t)),
-                Joint::Slider => vec_k(self.s, qdd[0]),
-            };
-            let kinematics = self.kinematics(pose, &still, qdd, a_c);
-            self.newton_euler(pose, &kinematics, [0.0; 3], false)
-        });
-        // A[r][c] = columns[c][r]; M = A J⁻¹, Λ = J⁻ᵀ M.
-        let inv = self.inverse_matrix(pose);
-        let m: [[S; 3]; 3] = std::array::from_fn(|r| {
-            std::array::from_fn(|c| {
-                columns[0][r] * inv[0][c] + columns[1][r] * inv[1][c] + columns[2][r] * inv[2][c]
-            })
-        });
-        std::array::from_fn(|r| {
-            std::array::from_fn(|c| inv[0][r] * m[0][c] + inv[1][r] * m[1][c] + inv[2][r] * m[2][c])
+        self.tip_inertia(pose, |kinematics| {
+            self.newton_euler(pose, kinematics, [0.0; 3], false)
+        })
+    }
+
+    /// The same `J⁻ᵀ A J⁻¹`, `A`'s columns from the bodies' standard
+    /// parameters (the default reads `Λ` off three loads at unit tip
+    /// accelerations, each through `J⁻¹` again).
+    fn inertia_at_tip_with<S: Scalar>(
+        &self,
+        pose: &ChainPose<S>,
+        parameters: &LegStandard<S>,
+    ) -> [[S; 3]; 3] {
+        self.tip_inertia(pose, |kinematics| {
+            self.newton_euler_with(pose, kinematics, parameters, [0.0; 3])
         })
     }
 

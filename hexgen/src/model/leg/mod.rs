@@ -139,27 +139,15 @@ pub trait Leg {
     /// its force on the platform in its tip's acceleration.
     fn inertia_at_tip<S: Scalar>(&self, pose: &Self::Pose<S>) -> [[S; 3]; 3];
     /// [`Leg::inertia_at_tip`] with the leg's standard parameters
-    /// `parameters`: its force on the platform is affine in the tip's
-    /// acceleration, so column `k` is minus that force at a unit
+    /// `parameters`. Its force on the platform is affine in the tip's
+    /// acceleration, so column `k` is also minus that force at a unit
     /// acceleration along axis `k`, at rest, without gravity and with no
-    /// actuator force ([`Leg::load_with`] there has no other term).
+    /// actuator force: the check each kind's own form is held to (tests).
     fn inertia_at_tip_with<S: Scalar>(
         &self,
         pose: &Self::Pose<S>,
         parameters: &LegStandard<S>,
-    ) -> [[S; 3]; 3] {
-        let zero = S::constant(0.0);
-        let rest = self.rates(pose, [zero; 3]);
-        let line = self.line(pose);
-        std::array::from_fn(|k| {
-            let unit = std::array::from_fn(|i| S::constant(if i == k { 1.0 } else { 0.0 }));
-            let accel = self.accel(pose, &rest, unit);
-            let load = self.load_with(pose, &rest, &accel, parameters, [0.0; 3]);
-            let along = self.actuation(pose, &load).along(zero);
-            let normal = self.normal_force(pose, &load);
-            std::array::from_fn(|i| -(normal[i] + line[i] * along))
-        })
-    }
+    ) -> [[S; 3]; 3];
 
     /// Which of `[q1, q2, q3]` its actuator drives (the forward
     /// kinematics' `actuator_positions`): 2 for a U-P-S leg's length.
@@ -215,3 +203,64 @@ macro_rules! on_leg {
     };
 }
 pub(crate) use on_leg;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::Geometry;
+    use crate::model::robot::Robot;
+    use crate::model::standard::StandardParameters;
+    use crate::model::vector::rotate_k;
+    use crate::parameters::Standard;
+    use crate::state::WorkspaceSampler;
+
+    /// `Λ` read off the loads (see [`Leg::inertia_at_tip_with`]).
+    fn from_loads<L: Leg>(leg: &L, pose: &L::Pose<f64>, p: &LegStandard<f64>) -> [[f64; 3]; 3] {
+        let rest = leg.rates(pose, [0.0; 3]);
+        let line = leg.line(pose);
+        std::array::from_fn(|k| {
+            let unit = std::array::from_fn(|i| if i == k { 1.0 } else { 0.0 });
+            let accel = leg.accel(pose, &rest, unit);
+            let load = leg.load_with(pose, &rest, &accel, p, [0.0; 3]);
+            let along = leg.actuation(pose, &load).along(0.0);
+            let normal = leg.normal_force(pose, &load);
+            std::array::from_fn(|i| -(normal[i] + line[i] * along))
+        })
+    }
+
+    /// Each kind's `Λ` with parameters (U-P-S in closed form, chains as
+    /// `J⁻ᵀ A J⁻¹`) is the one its loads give, with parameters unlike the
+    /// file's (each value scaled by its own factor).
+    #[test]
+    fn each_kind_s_inertia_with_parameters_is_its_loads_slope() {
+        for name in ["sample", "asymmetric", "rotary", "hexaglide"] {
+            let path = format!("{}/../geometries/{name}.toml", env!("CARGO_MANIFEST_DIR"));
+            let geometry = Geometry::from_path(&path).expect("bundled geometry");
+            let mut values = Standard::of(&geometry).values();
+            for (k, v) in values.iter_mut().enumerate() {
+                *v *= 1.0 + 0.3 * (k as f64).sin();
+            }
+            let parameters = StandardParameters::from_values(&values);
+            let robot = Robot::new(&geometry);
+            let mut sampler = WorkspaceSampler::new(&geometry, 5);
+            for _ in 0..20 {
+                let state = sampler.state();
+                for (i, constants) in robot.legs.iter().enumerate() {
+                    let r = rotate_k(&state.rotation, geometry.legs[i].platform);
+                    let own = &parameters.legs[i];
+                    let (form, loads) = on_leg!(constants, leg => {
+                        let pose = leg.pose(state.position, r);
+                        (leg.inertia_at_tip_with(&pose, own), from_loads(leg, &pose, own))
+                    });
+                    let size = loads.iter().flatten().fold(0.0f64, |m, x| m.max(x.abs()));
+                    for (a, b) in form.iter().flatten().zip(loads.iter().flatten()) {
+                        assert!(
+                            (a - b).abs() <= 1e-12 * size,
+                            "{name} leg {i}: {form:?} vs {loads:?}"
+                        );
+                    }
+                }
+            }
+        }
+    }
+}

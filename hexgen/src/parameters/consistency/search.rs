@@ -530,7 +530,7 @@ mod tests {
         assert!(!possible(&Inertial(std::array::from_fn(|k| chi[k]))));
         assert!(possible(&standard.platform));
         assert!(standard.legs[0].friction[0] > 0.0);
-        // Legs 1's bodies (10..30) untouched, in the scaled coordinates.
+        // Leg 1's bodies (10..30) untouched, in the scaled coordinates.
         let (before, after) = (coordinates.scaled(&chi), coordinates.scaled(&projected));
         let (a, b) = (after.rows(10, 20), before.rows(10, 20));
         assert!((a - b).amax() <= 1e-12 * b.amax(), "{a} {b}");
