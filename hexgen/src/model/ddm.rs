@@ -3,7 +3,7 @@
 use super::leg::{Leg, on_leg};
 use super::robot::Robot;
 use super::solve::ldlt_solve;
-use super::standard::{self, LegStandard, StandardParameters};
+use super::standard::{LegStandard, StandardParameters};
 use super::vector::{Vec3, add, cross, rotate_k};
 use super::{Answer, Model, Scalar};
 use crate::engine::Engine;
@@ -105,22 +105,8 @@ pub fn ddm_with<S: Scalar>(
     let robot = Robot::new(geometry);
     let state = &input.state;
 
-    let (mut mass, bias) = match parameters {
-        None => {
-            let moment = robot.platform.moment(state);
-            (
-                robot.platform.mass_matrix(state, moment),
-                robot.platform.wrench(state, moment, None),
-            )
-        }
-        Some(p) => {
-            let rest = ([S::constant(0.0); 3], [S::constant(0.0); 3]);
-            (
-                standard::platform_mass_matrix(&p.platform, state),
-                standard::platform_wrench(&p.platform, state, rest, robot.gravity),
-            )
-        }
-    };
+    let mut mass = robot.platform_mass_matrix(state, parameters);
+    let bias = robot.platform_wrench(state, None, parameters);
     let mut rhs = [S::constant(0.0); 6];
 
     let legs: [LegDdm<'_, S>; 6] = std::array::from_fn(|i| {

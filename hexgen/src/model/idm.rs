@@ -3,7 +3,7 @@
 use super::leg::{Actuation, Leg, on_leg};
 use super::robot::Robot;
 use super::solve::qr_solve;
-use super::standard::{self, LegStandard, StandardParameters};
+use super::standard::{LegStandard, StandardParameters};
 use super::vector::{Vec3, add, cross, rotate_k, scaled};
 use super::{Answer, Model, Scalar};
 use crate::engine::Engine;
@@ -114,13 +114,7 @@ pub fn idm_with<S: Scalar>(
         let b = geometry.legs[i].platform.map(|x| x * per_radius);
         rotate_k(&state.rotation, b)
     });
-    let wrench = match parameters {
-        None => {
-            let moment = robot.platform.moment(state);
-            robot.platform.wrench(state, moment, Some(accel))
-        }
-        Some(p) => standard::platform_wrench(&p.platform, state, accel, robot.gravity),
-    };
+    let wrench = robot.platform_wrench(state, Some(accel), parameters);
     let mut rhs: [S; 6] = std::array::from_fn(|k| {
         if k < 3 {
             wrench[k]
