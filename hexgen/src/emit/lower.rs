@@ -240,6 +240,17 @@ mod tests {
     use crate::scalar::Scalar;
     use crate::symbolic::{Expr, Graph, Rules};
 
+    /// `dag` lowered with `float` and `math`, its inputs named `p0, p1, p2`.
+    fn lower_with(dag: &Dag, float: Float, math: Math) -> Lowered {
+        let variables = ["p0", "p1", "p2"].map(|name| Ident::new(name, Span::call_site()));
+        let builder = Builder {
+            float,
+            math,
+            lanes: false,
+        };
+        lower(dag, &variables, &builder)
+    }
+
     /// The statements lowering `model` of inputs `a, b, c` (no rule, so the
     /// graph keeps the operations as written), tokens without spaces.
     fn lowered(
@@ -250,16 +261,7 @@ mod tests {
         let graph = Graph::with_rules(Rules::none());
         let inputs = ["position[0]", "position[1]", "position[2]"].map(|name| graph.input(name));
         graph.output("y", model(inputs));
-        let variables = ["p0", "p1", "p2"].map(|name| Ident::new(name, Span::call_site()));
-        let lowered = lower(
-            &graph.dag(),
-            &variables,
-            &Builder {
-                float,
-                math,
-                lanes: false,
-            },
-        );
+        let lowered = lower_with(&graph.dag(), float, math);
         let text: String = lowered.statements.iter().map(ToString::to_string).collect();
         text.replace(' ', "")
     }
@@ -354,13 +356,7 @@ mod tests {
         let s = a * a;
         graph.output("y", (s - c) / s);
         graph.output("z", (t - c) / t);
-        let builder = Builder {
-            float: Float::F64,
-            math: Math::Std,
-            lanes: false,
-        };
-        let variables = ["p0", "p1", "p2"].map(|name| Ident::new(name, Span::call_site()));
-        let lowered = lower(&graph.dag(), &variables, &builder);
+        let lowered = lower_with(&graph.dag(), Float::F64, Math::Std);
         let text: String = lowered.statements.iter().map(ToString::to_string).collect();
         assert_eq!(
             text.replace(' ', ""),
@@ -394,13 +390,7 @@ mod tests {
             y = y * y + a;
         }
         graph.output("y", y + first);
-        let builder = Builder {
-            float: Float::F64,
-            math: Math::Std,
-            lanes: false,
-        };
-        let variables = ["p0", "p1", "p2"].map(|name| Ident::new(name, Span::call_site()));
-        let lowered = lower(&graph.dag(), &variables, &builder);
+        let lowered = lower_with(&graph.dag(), Float::F64, Math::Std);
         let heads: Vec<String> = lowered
             .statements
             .iter()
