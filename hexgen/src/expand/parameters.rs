@@ -126,20 +126,18 @@ pub fn idm_with_parameters(geometry: &Geometry, base: &Base, rules: Rules) -> Ex
     let graph = Graph::with_rules(rules);
     let input: IdmInput<Expr<'_>> = super::inputs(&graph);
     let answer = idm_with(geometry, &input, Some(&standard_of_base(&graph, base)));
-    let forces = Answer {
-        output: answer
-            .output
-            .forces
-            .iter()
-            .enumerate()
-            .map(|(i, &force)| (format!("forces[{i}]"), force))
-            .collect(),
-        checks: answer.checks,
-    };
     let block = IdmOutput::<f64>::block_list()
         .into_iter()
         .find(|block| block.key == "forces")
         .unwrap_or_else(|| unreachable!("the IDM gives forces"));
+    let forces = Answer {
+        output: block
+            .paths()
+            .into_iter()
+            .zip(answer.output.forces)
+            .collect(),
+        checks: answer.checks,
+    };
     with_checks(&graph, "idm", &forces, vec![block])
 }
 
