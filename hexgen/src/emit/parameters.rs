@@ -164,19 +164,9 @@ impl RunTime {
         math: Math,
     ) -> TokenStream {
         let ty = float.ty();
-        let input_blocks = match function {
-            Function::Ddm => DdmInput::<f64>::block_list(),
-            Function::Idm | Function::Regressor => IdmInput::<f64>::block_list(),
-        };
+        let (input_type, input_blocks) = function.input();
         let (mut pattern, mut variables) = destructured(&input_blocks);
-        let input_type = format_ident!(
-            "{}",
-            if function == Function::Ddm {
-                "DdmInput"
-            } else {
-                "IdmInput"
-            }
-        );
+        let input_type = format_ident!("{input_type}");
         let mut arguments = vec![quote!(input: &#input_type<#ty>)];
         if function != Function::Regressor {
             let chi: Vec<Ident> = variables_of(&self.block())
@@ -243,6 +233,14 @@ impl Function {
             Function::Idm => "idm_with_parameters",
             Function::Ddm => "ddm_with_parameters",
             Function::Regressor => "regressor",
+        }
+    }
+
+    /// Its input struct: its name and its blocks.
+    fn input(self) -> (&'static str, Vec<Block>) {
+        match self {
+            Function::Ddm => ("DdmInput", DdmInput::<f64>::block_list()),
+            Function::Idm | Function::Regressor => ("IdmInput", IdmInput::<f64>::block_list()),
         }
     }
 
