@@ -156,10 +156,22 @@ fn summary(file: &Path, module: &str, code: &str, cost: &Cost, seconds: f64) -> 
     let rows: String = cost.models.iter().map(|(name, c)| row(name, c)).collect();
     // Written a moment ago, so it resolves; if not, the path as given.
     let absolute = std::fs::canonicalize(file).unwrap_or_else(|_| file.to_path_buf());
-    let libm = if code.contains("::libm::") {
-        " (the crate needs `libm = \"0.2\"` in its [dependencies])"
+    // The crates the code names: libm's math, the batch functions' `wide`.
+    let needs: Vec<&str> = [
+        ("::libm::", "`libm = \"0.2\"`"),
+        ("::wide::", "`wide = \"1.7\"`"),
+    ]
+    .into_iter()
+    .filter(|(path, _)| code.contains(path))
+    .map(|(_, dependency)| dependency)
+    .collect();
+    let libm = if needs.is_empty() {
+        String::new()
     } else {
-        ""
+        format!(
+            " (the crate needs {} in its [dependencies])",
+            needs.join(" and ")
+        )
     };
     format!(
         "wrote {}: module `{module}`, {} lines, generated in {:.0} ms\n{rows}\

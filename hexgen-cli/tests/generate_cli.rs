@@ -122,6 +122,33 @@ fn a_missing_folder_is_created_and_the_include_hint_works_from_anywhere() {
     std::fs::remove_dir_all(&dir).expect("cleaned up");
 }
 
+/// The hint names every crate the code uses: `wide` with the batch
+/// functions, and not `libm` with std math.
+#[test]
+fn the_include_hint_names_the_crates_the_code_needs() {
+    let dir = scratch("generate-needs");
+    let file = dir.join("sample.rs").display().to_string();
+    let path = geometry("sample").display().to_string();
+    let hint = |args: &[&str]| {
+        let (code, _, stderr) = generate(&[&[path.as_str(), "-o", &file], args].concat());
+        assert_eq!(code, 0, "{stderr}");
+        let last = stderr.lines().last().unwrap_or_default().to_string();
+        last.split_once(");`")
+            .map(|(_, hint)| hint.to_string())
+            .unwrap_or(last)
+    };
+    assert_eq!(
+        hint(&["--batch"]),
+        " (the crate needs `libm = \"0.2\"` and `wide = \"1.7\"` in its [dependencies])"
+    );
+    assert_eq!(
+        hint(&["--batch", "--math", "std"]),
+        " (the crate needs `wide = \"1.7\"` in its [dependencies])"
+    );
+    assert_eq!(hint(&["--math", "std"]), "");
+    std::fs::remove_dir_all(&dir).expect("cleaned up");
+}
+
 #[test]
 fn a_refused_geometry_exits_2_with_the_reason_on_stderr() {
     let dir = std::env::temp_dir().join(format!("hexgen-generate-bad-{}", std::process::id()));

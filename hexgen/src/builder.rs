@@ -153,7 +153,9 @@ impl Builder {
     }
 
     /// Also emit the batch functions (`idm_batch`, …: two states per call,
-    /// four for `idm_batch_f32`, side by side in SIMD lanes). Off by default.
+    /// four for `idm_batch_f32`, side by side in SIMD lanes). Off by default;
+    /// the crate then depends on `wide` (`default-features = false` for
+    /// `no_std`).
     pub fn batch(mut self, batch: bool) -> Self {
         self.batch = batch;
         self

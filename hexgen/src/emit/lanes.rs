@@ -2,17 +2,21 @@
 //! ([`Options::batch`](super::Options::batch)), as many as one 16-byte
 //! SIMD register holds ([`lanes`]).
 //!
-//! Every number of the graph is a `[T; N]`, one lane per state, and every
-//! operation a call of the `lanes` module's function of its name
-//! (`add(a, b)`, `sqrt(a)`, `splat(c)` for a constant): independent scalar
-//! operations, one per lane, on plain arrays, which the compiler packs into SIMD
-//! instructions (one SSE2 instruction per arithmetic operation on x86-64;
-//! `atan2`, `asin`, `sin` and `cos` stay one call per lane), without a
-//! shuffle between them, since each lane is a column of its own. Each lane
-//! is the scalar function's very operations in the same order, so
-//! `idm_batch(&states)[k]` is `idm(&states[k])`, bit for bit, its error
-//! included: the checks run per lane, after the lanes are computed (a
-//! refused state computes NaNs or garbage in its own lane only).
+//! Every number of the graph is one `wide` SIMD vector (`f64x2`,
+//! `f32x4`), one lane per state, and every operation a call of the
+//! `lanes` module's function of its name (`add(a, b)`, `sqrt(a)`,
+//! `splat(c)` for a constant): one packed instruction per arithmetic
+//! operation and square root (SSE2 on x86-64, NEON on AArch64; `wide`
+//! falls back to arrays elsewhere), with `atan2`, `asin`, `sin`, `cos`,
+//! `min`, `max` and `copysign` one scalar call per lane. Plain arrays,
+//! which the compiler may pack, were measured first: LLVM's SLP
+//! vectoriser left most of the DDM's lanes unpaired, and the DDM batch
+//! was slower than the scalar DDM (docs/performance.md). Each lane is the
+//! scalar function's very operations in the same order, each correctly
+//! rounded (`sqrt` too), so `idm_batch(&states)[k]` is `idm(&states[k])`,
+//! bit for bit, its error included: the checks run per lane, after the
+//! lanes are computed (a refused state computes NaNs or garbage in its
+//! own lane only).
 
 use proc_macro2::{Ident, TokenStream};
 use quote::{format_ident, quote};
@@ -67,14 +71,6 @@ pub(super) fn helpers(float: Float, math: Math, uses_sign: bool) -> TokenStream 
             }
         }
     };
-    // libm's square root through the module's `sqrt` (`items::sqrt`).
-    let sqrt = match math {
-        Math::Std => scalar("sqrt"),
-        Math::Libm => {
-            let sqrt = format_ident!("sqrt{}", float.fn_suffix());
-            quote!(super::#sqrt)
-        }
-    };
     let (asin, sin, cos, atan2) = (
         scalar("asin"),
         scalar("sin"),
@@ -101,16 +97,21 @@ pub(super) fn helpers(float: Float, math: Math, uses_sign: bool) -> TokenStream 
         quote! {
             #[inline(always)]
             pub(super) fn #name<const N: usize>(a: [Lanes; N]) -> [#ty; N] {
-                <[Lanes; N]>::map(a, |[#(#pattern),*]| x)
+                <[Lanes; N]>::map(a, |lanes| {
+                    let [#(#pattern),*] = lanes.to_array();
+                    x
+                })
             }
         }
     });
     let a: Vec<Ident> = (0..count).map(|k| format_ident!("a{k}")).collect();
     let b: Vec<Ident> = (0..count).map(|k| format_ident!("b{k}")).collect();
+    let vector = format_ident!("{}x{}", ty.to_string(), count);
     let length = proc_macro2::Literal::usize_unsuffixed(count);
     let doc_module = format!(
         " Lane-wise operations over {} numbers, one per state of a\n \
-         batch: plain arrays the compiler turns into SIMD instructions.",
+         batch, in one SIMD register: `wide::{vector}` (SSE2 on x86-64, NEON on\n \
+         AArch64, an array elsewhere).",
         in_words(count)
     );
     let doc_module = super::doc(&doc_module);
@@ -123,55 +124,63 @@ pub(super) fn helpers(float: Float, math: Math, uses_sign: bool) -> TokenStream 
         #[allow(dead_code)]
         mod #module {
             #doc_lanes
-            pub(super) type Lanes = [#ty; #length];
+            pub(super) type Lanes = ::wide::#vector;
 
             #[inline(always)]
             fn map(a: Lanes, f: impl Fn(#ty) -> #ty) -> Lanes {
-                let [#(#a),*] = a;
-                [#(f(#a)),*]
+                let [#(#a),*] = a.to_array();
+                Lanes::new([#(f(#a)),*])
             }
 
             #[inline(always)]
             fn zip(a: Lanes, b: Lanes, f: impl Fn(#ty, #ty) -> #ty) -> Lanes {
-                let ([#(#a),*], [#(#b),*]) = (a, b);
-                [#(f(#a, #b)),*]
+                let ([#(#a),*], [#(#b),*]) = (a.to_array(), b.to_array());
+                Lanes::new([#(f(#a, #b)),*])
+            }
+
+            /// The states' numbers into one register.
+            #[inline(always)]
+            pub(super) fn join(a: [#ty; #length]) -> Lanes {
+                Lanes::new(a)
             }
 
             #(#lane)*
 
             #[inline(always)]
             pub(super) fn splat(x: #ty) -> Lanes {
-                [x; #length]
+                Lanes::splat(x)
             }
 
             #[inline(always)]
             pub(super) fn add(a: Lanes, b: Lanes) -> Lanes {
-                zip(a, b, |x, y| x + y)
+                a + b
             }
 
             #[inline(always)]
             pub(super) fn sub(a: Lanes, b: Lanes) -> Lanes {
-                zip(a, b, |x, y| x - y)
+                a - b
             }
 
             #[inline(always)]
             pub(super) fn mul(a: Lanes, b: Lanes) -> Lanes {
-                zip(a, b, |x, y| x * y)
+                a * b
             }
 
             #[inline(always)]
             pub(super) fn div(a: Lanes, b: Lanes) -> Lanes {
-                zip(a, b, |x, y| x / y)
+                a / b
             }
 
+            /// The sign bit flipped, as `-x`.
             #[inline(always)]
             pub(super) fn neg(a: Lanes) -> Lanes {
-                map(a, |x| -x)
+                -a
             }
 
+            /// The sign bit cleared, as `abs`.
             #[inline(always)]
             pub(super) fn abs(a: Lanes) -> Lanes {
-                map(a, #ty::abs)
+                a.abs()
             }
 
             #[inline(always)]
@@ -191,9 +200,10 @@ pub(super) fn helpers(float: Float, math: Math, uses_sign: bool) -> TokenStream 
 
             #sign_lanes
 
+            /// Correctly rounded, as the scalar `sqrt`: the same bits.
             #[inline(always)]
             pub(super) fn sqrt(a: Lanes) -> Lanes {
-                map(a, #sqrt)
+                a.sqrt()
             }
 
             #[inline(always)]
@@ -262,6 +272,7 @@ pub(super) fn function<M: Model>(
     let ty = float.ty();
     let count = lanes(float);
     let states: Vec<Ident> = (0..count).map(|k| format_ident!("s{k}")).collect();
+    let module = format_ident!("lanes{}", float.fn_suffix());
     // Each input number: its lanes' scalars (`p0_0`, `p0_1`, …), gathered into `p0`.
     // Only the numbers the graph reads are gathered (`_` in the patterns
     // for the others); each lane's verdict checks all of them finite.
@@ -296,7 +307,7 @@ pub(super) fn function<M: Model>(
             if read[first + n] {
                 let name = ident(name);
                 let lanes = (0..count).map(|k| format_ident!("{name}_{k}"));
-                gather.push(quote!(let #name = [#(#lanes),*];));
+                gather.push(quote!(let #name = #module::join([#(#lanes),*]);));
             }
         }
     }
@@ -313,7 +324,6 @@ pub(super) fn function<M: Model>(
     };
     let outputs = values(&lowered.outputs[..expanded.outputs]);
     let checks = values(&lowered.outputs[expanded.outputs..]);
-    let module = format_ident!("lanes{}", float.fn_suffix());
     let used = used(expanded).into_iter().map(ident);
     let verdict_name = format_ident!("{}_verdict{}", M::NAME, float.fn_suffix());
     // Each state's verdict on its lane of the outputs and checks.
@@ -329,7 +339,7 @@ pub(super) fn function<M: Model>(
     let doc = super::doc(&format!(
         " [`{scalar}`] on {words} states at once (`{}`): answer `k` is\n \
          `{scalar}(&states[k])`, bit for bit. Every number is computed for the {words}\n \
-         states side by side, in arrays the compiler turns into SIMD instructions,\n \
+         states side by side in the lanes of one SIMD register,\n \
          then each state's checks run on its own numbers.",
         geometry.name,
         words = in_words(count),

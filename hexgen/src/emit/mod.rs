@@ -111,7 +111,8 @@ pub struct Options {
     pub outputs: Outputs,
     /// Also emit `idm_batch`, … (`idm_batch_f32`, …): each model on two
     /// states per call (four for `f32`: one 16-byte SIMD register's worth),
-    /// the states side by side in SIMD lanes. Off by default.
+    /// the states side by side in the lanes of one `wide` SIMD vector (the
+    /// crate using the code depends on `wide`, `no_std`). Off by default.
     pub batch: bool,
     /// Also emit `joint_idm` (and `joint_idm_f32`): the joint-space IDM at
     /// the pose `fk` found, the rate maps and the IDM in one graph. Off by
@@ -450,6 +451,13 @@ fn module_doc(geometry: &Geometry, options: &Options, cost: &Cost) -> String {
              target's `vsqrtsd` instead, through `core::arch`)."
         }
         Math::Std => "Square roots, `atan2`, `asin`, `sin` and `cos` are `std`'s methods.",
+    };
+    let math = if options.batch {
+        format!(
+            "{math}\n The batch functions' lanes are the `wide` crate's SIMD vectors (`no_std`)."
+        )
+    } else {
+        math.to_string()
     };
     let costs: String = cost
         .models
