@@ -62,16 +62,16 @@ pub fn run(
             return ExitCode::from(2);
         }
     };
-    if parameters || regressor {
-        if let Err(error) = hexgen::parameters::Base::of(&geometry, hexgen::parameters::SEED) {
-            let flag = if parameters {
-                "--run-time-parameters"
-            } else {
-                "--regressor"
-            };
-            eprintln!("error: {flag}: {error}");
-            return ExitCode::from(2);
-        }
+    if (parameters || regressor)
+        && let Err(error) = hexgen::parameters::Base::of(&geometry, hexgen::parameters::SEED)
+    {
+        let flag = if parameters {
+            "--run-time-parameters"
+        } else {
+            "--regressor"
+        };
+        eprintln!("error: {flag}: {error}");
+        return ExitCode::from(2);
     }
     let options = Options {
         math: match math {
@@ -156,16 +156,20 @@ fn summary(file: &Path, module: &str, code: &str, cost: &Cost, seconds: f64) -> 
     let rows: String = cost.models.iter().map(|(name, c)| row(name, c)).collect();
     // Written a moment ago, so it resolves; if not, the path as given.
     let absolute = std::fs::canonicalize(file).unwrap_or_else(|_| file.to_path_buf());
-    // The crates the code names: libm's math, the batch functions' `wide`.
+    // The crates the code names: libm's math, the batch functions' `wide`
+    // (without its `std` feature, for a `no_std` crate).
     let needs: Vec<&str> = [
         ("::libm::", "`libm = \"0.2\"`"),
-        ("::wide::", "`wide = \"1.7\"`"),
+        (
+            "::wide::",
+            "`wide = { version = \"1.7\", default-features = false }`",
+        ),
     ]
     .into_iter()
     .filter(|(path, _)| code.contains(path))
     .map(|(_, dependency)| dependency)
     .collect();
-    let libm = if needs.is_empty() {
+    let needs = if needs.is_empty() {
         String::new()
     } else {
         format!(
@@ -175,7 +179,7 @@ fn summary(file: &Path, module: &str, code: &str, cost: &Cost, seconds: f64) -> 
     };
     format!(
         "wrote {}: module `{module}`, {} lines, generated in {:.0} ms\n{rows}\
-         include it from any file with `include!({:?});`{libm}\n",
+         include it from any file with `include!({:?});`{needs}\n",
         file.display(),
         code.lines().count(),
         seconds * 1e3,

@@ -138,7 +138,8 @@ enum Command {
         #[arg(long, value_name = "MODEL=OUTPUT[,OUTPUT…]")]
         outputs: Vec<String>,
         /// Also emit each model's batch function (`idm_batch`: two states
-        /// per call, four for `idm_batch_f32`, side by side in SIMD lanes).
+        /// per call, four for `idm_batch_f32`, side by side in SIMD lanes;
+        /// the crate using it depends on `wide`).
         #[arg(long)]
         batch: bool,
         /// Also emit the joint-space IDM (`joint_idm`: forces from the

@@ -139,11 +139,11 @@ fn the_include_hint_names_the_crates_the_code_needs() {
     };
     assert_eq!(
         hint(&["--batch"]),
-        " (the crate needs `libm = \"0.2\"` and `wide = \"1.7\"` in its [dependencies])"
+        " (the crate needs `libm = \"0.2\"` and `wide = { version = \"1.7\", default-features = false }` in its [dependencies])"
     );
     assert_eq!(
         hint(&["--batch", "--math", "std"]),
-        " (the crate needs `wide = \"1.7\"` in its [dependencies])"
+        " (the crate needs `wide = { version = \"1.7\", default-features = false }` in its [dependencies])"
     );
     assert_eq!(hint(&["--math", "std"]), "");
     std::fs::remove_dir_all(&dir).expect("cleaned up");

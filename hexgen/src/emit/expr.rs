@@ -105,7 +105,7 @@ impl Expression {
 pub(super) struct Builder {
     pub(super) float: Float,
     pub(super) math: Math,
-    /// Whether every value is a `[T; N]` of lanes (a batch function): each
+    /// Whether every value is a `wide` vector of lanes (a batch function): each
     /// operation is then a call of the `lanes` module's function of its
     /// name (`add(a, b)`, `sqrt(a)`) and a constant is `splat(c)`.
     pub(super) lanes: bool,

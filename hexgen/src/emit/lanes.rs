@@ -6,9 +6,10 @@
 //! `f32x4`), one lane per state, and every operation a call of the
 //! `lanes` module's function of its name (`add(a, b)`, `sqrt(a)`,
 //! `splat(c)` for a constant): one packed instruction per arithmetic
-//! operation and square root (SSE2 on x86-64, NEON on AArch64; `wide`
-//! falls back to arrays elsewhere), with `atan2`, `asin`, `sin`, `cos`,
-//! `min`, `max` and `copysign` one scalar call per lane. Plain arrays,
+//! operation and square root (SSE2 on x86-64, NEON on AArch64, simd128 on
+//! wasm32; `wide` falls back to arrays elsewhere), with `atan2`, `asin`,
+//! `sin`, `cos`, `min`, `max`, `copysign` and `sign` one scalar call per
+//! lane. Plain arrays,
 //! which the compiler may pack, were measured first: LLVM's SLP
 //! vectoriser left most of the DDM's lanes unpaired, and the DDM batch
 //! was slower than the scalar DDM (docs/performance.md). Each lane is the
@@ -36,8 +37,9 @@ use crate::symbolic::Node;
 /// States per batch call: as many as one 16-byte SIMD register holds
 /// (SSE2 on every x86-64, NEON on AArch64), two `f64` or four `f32`.
 /// With four `f64` lanes, two registers per number, the code spilled
-/// more: two lanes take 11 % less time per state than four on the default
-/// target, 18 % less on `x86-64-v3` (docs/performance.md).
+/// more: two lanes took 11 % less time per state than four on the default
+/// target, 18 % less on `x86-64-v3` (measured as arrays,
+/// docs/performance.md).
 pub(super) fn lanes(float: Float) -> usize {
     match float {
         Float::F64 => 2,
@@ -54,7 +56,7 @@ fn in_words(lanes: usize) -> &'static str {
 }
 
 /// The `lanes` module (`lanes_f32` for `f32`): each graph operation over
-/// `[T; N]` ([`lanes`]), lane by lane, with the scalar functions' math.
+/// one `wide` vector of [`lanes`], with the scalar functions' math.
 pub(super) fn helpers(float: Float, math: Math, uses_sign: bool) -> TokenStream {
     let ty = float.ty();
     let module = format_ident!("lanes{}", float.fn_suffix());
@@ -111,7 +113,7 @@ pub(super) fn helpers(float: Float, math: Math, uses_sign: bool) -> TokenStream 
     let doc_module = format!(
         " Lane-wise operations over {} numbers, one per state of a\n \
          batch, in one SIMD register: `wide::{vector}` (SSE2 on x86-64, NEON on\n \
-         AArch64, an array elsewhere).",
+         AArch64, simd128 on wasm32, an array elsewhere).",
         in_words(count)
     );
     let doc_module = super::doc(&doc_module);
