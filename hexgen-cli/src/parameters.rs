@@ -72,10 +72,10 @@ pub fn run_parameters(path: &Path, output: Option<&Path>) -> ExitCode {
     };
     let file = ParametersFile::nominal(&geometry, &base);
     // The file first: a reader that closes stdout early still gets it.
-    if let Some(output) = output {
-        if let Err(e) = write(&file, output) {
-            return fail(1, format!("{}: {e}", output.display()));
-        }
+    if let Some(output) = output
+        && let Err(e) = write(&file, output)
+    {
+        return fail(1, format!("{}: {e}", output.display()));
     }
     crate::stdout::report(|out| {
         writeln!(

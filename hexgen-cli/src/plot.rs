@@ -73,7 +73,7 @@ fn thinned(times: &[f64], values: &[f64]) -> Vec<(f64, f64)> {
         .step_by(stride)
         .map(|(&t, &v)| (t, v))
         .collect();
-    if (times.len() - 1) % stride != 0 {
+    if !(times.len() - 1).is_multiple_of(stride) {
         points.push((times[times.len() - 1], values[values.len() - 1]));
     }
     points

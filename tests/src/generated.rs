@@ -74,7 +74,7 @@ pub enum Precision {
 /// A generated module's functions, over numbers in field order; as an
 /// [`Engine`], its f64 functions called as [`engine_answer`] says.
 pub trait Generated: Engine {
-    /// This as an [`Engine`] (without trait upcasting, for Rust 1.85).
+    /// This as an [`Engine`] (without trait upcasting, stable only since Rust 1.86).
     fn as_engine(&self) -> &dyn Engine;
 
     /// Model `model` (its [`Model::NAME`]) in `precision` on `input`;

@@ -20,11 +20,11 @@ impl Builder {
             return folded;
         }
         for (index, rewrite) in REWRITES.iter().enumerate() {
-            if self.enabled(rewrite.rule) {
-                if let Some(replacement) = (rewrite.apply)(self, node) {
-                    self.hit(index);
-                    return replacement;
-                }
+            if self.enabled(rewrite.rule)
+                && let Some(replacement) = (rewrite.apply)(self, node)
+            {
+                self.hit(index);
+                return replacement;
             }
         }
         self.intern(node)

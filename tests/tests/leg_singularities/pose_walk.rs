@@ -136,15 +136,15 @@ fn f64_engines_agree(
                 assert_eq!(got, want, "{at}, {engine_name} {model}");
             }
         }
-        if *engine_name == "reference" {
-            if let (Ok(idm), Ok(ddm)) = (&idm, &ddm) {
-                let errors = [idm_error(idm, exact_idm), ddm_error(ddm, exact_ddm)];
-                assert!(
-                    errors[0].max(errors[1]) <= 1e-9,
-                    "{at}: the reference and the f64 model {errors:?}"
-                );
-                agreement = Some(errors);
-            }
+        if *engine_name == "reference"
+            && let (Ok(idm), Ok(ddm)) = (&idm, &ddm)
+        {
+            let errors = [idm_error(idm, exact_idm), ddm_error(ddm, exact_ddm)];
+            assert!(
+                errors[0].max(errors[1]) <= 1e-9,
+                "{at}: the reference and the f64 model {errors:?}"
+            );
+            agreement = Some(errors);
         }
     }
     agreement
