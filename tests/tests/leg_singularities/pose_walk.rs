@@ -18,7 +18,7 @@ use hexgen::model;
 use hexgen::reference;
 use hexgen::state::{DdmInput, DdmOutput, FkInput, IdmInput, IdmOutput, Pose};
 use hexgen_tests::generated::{Generated, Refusal};
-use hexgen_tests::outputs::{ddm_error, ddm_finite, idm_error, idm_finite};
+use hexgen_tests::outputs;
 use hexgen_tests::{engines, relative_deviation};
 use nalgebra::Vector3;
 
@@ -139,7 +139,10 @@ fn f64_engines_agree(
         if *engine_name == "reference"
             && let (Ok(idm), Ok(ddm)) = (&idm, &ddm)
         {
-            let errors = [idm_error(idm, exact_idm), ddm_error(ddm, exact_ddm)];
+            let errors = [
+                outputs::error(idm, exact_idm),
+                outputs::error(ddm, exact_ddm),
+            ];
             assert!(
                 errors[0].max(errors[1]) <= 1e-9,
                 "{at}: the reference and the f64 model {errors:?}"
@@ -250,11 +253,11 @@ fn check(name: &str, geometry: &Geometry, code: &dyn Generated, direction: [f64;
         let idm = code.idm_f32(input);
         let ddm = code.ddm_f32(&ddm_input);
         let errors = [
-            idm.as_ref().ok().map(|out| idm_error(out, &exact_idm)),
+            idm.as_ref().ok().map(|out| outputs::error(out, &exact_idm)),
             idm.as_ref()
                 .ok()
                 .map(|out| relative_deviation(&out.forces, &exact_idm.forces)),
-            ddm.as_ref().ok().map(|out| ddm_error(out, &exact_ddm)),
+            ddm.as_ref().ok().map(|out| outputs::error(out, &exact_ddm)),
             ddm.as_ref().ok().map(|out| {
                 let accel = |o: &DdmOutput| {
                     let a = o.accel;
@@ -290,13 +293,13 @@ fn check(name: &str, geometry: &Geometry, code: &dyn Generated, direction: [f64;
                     "idm_f32",
                     idm.as_ref().err().copied(),
                     errors[0],
-                    idm.as_ref().map_or(true, idm_finite),
+                    idm.as_ref().map_or(true, outputs::finite),
                 ),
                 (
                     "ddm_f32",
                     ddm.as_ref().err().copied(),
                     errors[2],
-                    ddm.as_ref().map_or(true, ddm_finite),
+                    ddm.as_ref().map_or(true, outputs::finite),
                 ),
             ],
         ));

@@ -7,7 +7,7 @@ use crate::truth::Checks;
 use hexgen::Geometry;
 use hexgen::state::{DdmInput, DdmOutput, IdmInput, IdmOutput};
 
-use hexgen_tests::outputs::{ddm_error, ddm_finite, idm_error, idm_finite};
+use hexgen_tests::outputs;
 use hexgen_tests::{flat, maximum, minimum, relative_deviation};
 
 use crate::double_double::DoubleDouble;
@@ -158,10 +158,10 @@ pub fn observe(subject: &dyn Subject, input: &IdmInput, forces: [f64; 6], exact:
     let mut round_trip_error = None;
     let mut round_trip_status = Status::Answered;
     if let Ok(out) = &idm {
-        finite &= idm_finite(out);
+        finite &= outputs::finite(out);
         match subject.ddm(&ddm_input(input, out.forces)) {
             Ok(back) => {
-                finite &= ddm_finite(&back);
+                finite &= outputs::finite(&back);
                 round_trip_error = Some(maximum(
                     relative_deviation(&back.accel.acceleration, &input.accel.acceleration),
                     relative_deviation(
@@ -174,13 +174,13 @@ pub fn observe(subject: &dyn Subject, input: &IdmInput, forces: [f64; 6], exact:
         }
     }
     if let Ok(out) = &ddm {
-        finite &= ddm_finite(out);
+        finite &= outputs::finite(out);
     }
     Seen {
         idm: idm.as_ref().err().copied().unwrap_or(Status::Answered),
         ddm: ddm.as_ref().err().copied().unwrap_or(Status::Answered),
-        idm_error: idm.as_ref().ok().map(|out| idm_error(out, &exact.idm)),
-        ddm_error: ddm.as_ref().ok().map(|out| ddm_error(out, &exact.ddm)),
+        idm_error: idm.as_ref().ok().map(|out| outputs::error(out, &exact.idm)),
+        ddm_error: ddm.as_ref().ok().map(|out| outputs::error(out, &exact.ddm)),
         round_trip_error,
         round_trip_status,
         finite,
@@ -298,8 +298,8 @@ impl Walk {
                     truth::ddm::<f64>(&step.geometry, &ddm_input(&step.input, idm.forces));
                 let accel = &step.input.accel;
                 Unchecked {
-                    idm_error: idm_error(&idm, &exact.idm),
-                    ddm_error: ddm_error(&ddm, &exact.ddm),
+                    idm_error: outputs::error(&idm, &exact.idm),
+                    ddm_error: outputs::error(&ddm, &exact.ddm),
                     round_trip_error: maximum(
                         relative_deviation(&back.accel.acceleration, &accel.acceleration),
                         relative_deviation(
