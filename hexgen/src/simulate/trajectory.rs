@@ -293,25 +293,15 @@ mod tests {
                 .map(|i| Vector3::from(f(&manoeuvre.at(f64::from(i) * 1e-3))).norm())
                 .fold(0.0, f64::max)
         };
-        let sizes = [
-            ("velocity", peak(&|x| x.state.velocity)),
-            ("acceleration", peak(&|x| x.accel.acceleration)),
-            ("angular velocity", peak(&|x| x.state.angular_velocity)),
-            (
-                "angular acceleration",
-                peak(&|x| x.accel.angular_acceleration),
-            ),
-        ];
+        let velocity = peak(&|x| x.state.velocity);
+        let acceleration = peak(&|x| x.accel.acceleration);
+        let angular_velocity = peak(&|x| x.state.angular_velocity);
+        let angular_acceleration = peak(&|x| x.accel.angular_acceleration);
         let h = 1e-5;
         for t in [0.13, 0.71, 1.38] {
             let (before, now, after) = (manoeuvre.at(t - h), manoeuvre.at(t), manoeuvre.at(t + h));
-            let near = |what: &str, numeric: Vector3<f64>, analytic: [f64; 3]| {
+            let near = |what: &str, numeric: Vector3<f64>, analytic: [f64; 3], size: f64| {
                 let analytic = Vector3::from(analytic);
-                let size = sizes
-                    .iter()
-                    .find(|(name, _)| *name == what)
-                    .expect("a size")
-                    .1;
                 assert!(
                     (numeric - analytic).norm() <= 1e-6 * size,
                     "{what} at {t}: {numeric:?} vs {analytic:?}"
@@ -324,21 +314,29 @@ mod tests {
                 "velocity",
                 (p(&after) - p(&before)) / (2.0 * h),
                 now.state.velocity,
+                velocity,
             );
             near(
                 "acceleration",
                 (v(&after) - v(&before)) / (2.0 * h),
                 now.accel.acceleration,
+                acceleration,
             );
             // ω = vee(Ṙ Rᵀ).
             let r = |x: &Target| rotation::matrix(&x.state.rotation);
             let wr = (r(&after) - r(&before)) / (2.0 * h) * r(&now).transpose();
             let omega = Vector3::new(wr[(2, 1)], wr[(0, 2)], wr[(1, 0)]);
-            near("angular velocity", omega, now.state.angular_velocity);
+            near(
+                "angular velocity",
+                omega,
+                now.state.angular_velocity,
+                angular_velocity,
+            );
             near(
                 "angular acceleration",
                 (w(&after) - w(&before)) / (2.0 * h),
                 now.accel.angular_acceleration,
+                angular_acceleration,
             );
         }
     }

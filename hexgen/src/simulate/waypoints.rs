@@ -314,19 +314,10 @@ position = [0.01, 0.0, -0.02]
             }
         }
         let h = 1e-5;
-        let sizes = [
-            ("velocity", peak(&|x| x.state.velocity)),
-            ("acceleration", peak_acceleration),
-            ("angular acceleration", peak_angular_acceleration),
-        ];
+        let peak_velocity = peak(&|x| x.state.velocity);
         for t in [0.21, 0.77, 1.63, 2.2] {
             let (before, now, after) = (waypoints.at(t - h), waypoints.at(t), waypoints.at(t + h));
-            let close = |what: &str, numeric: [f64; 3], analytic: [f64; 3]| {
-                let size = sizes
-                    .iter()
-                    .find(|(name, _)| *name == what)
-                    .expect("a size")
-                    .1;
+            let close = |what: &str, numeric: [f64; 3], analytic: [f64; 3], size: f64| {
                 for (n, a) in numeric.iter().zip(analytic) {
                     assert!(
                         (n - a).abs() <= 1e-6 * size,
@@ -338,16 +329,23 @@ position = [0.01, 0.0, -0.02]
                 let (a, b) = (f(&after), f(&before));
                 std::array::from_fn(|k| (a[k] - b[k]) / (2.0 * h))
             };
-            close("velocity", diff(&|x| x.state.position), now.state.velocity);
+            close(
+                "velocity",
+                diff(&|x| x.state.position),
+                now.state.velocity,
+                peak_velocity,
+            );
             close(
                 "acceleration",
                 diff(&|x| x.state.velocity),
                 now.accel.acceleration,
+                peak_acceleration,
             );
             close(
                 "angular acceleration",
                 diff(&|x| x.state.angular_velocity),
                 now.accel.angular_acceleration,
+                peak_angular_acceleration,
             );
         }
     }

@@ -717,8 +717,8 @@ impl Leg for Chain {
     }
 
     /// The same `J⁻ᵀ A J⁻¹`, `A`'s columns from the bodies' standard
-    /// parameters (the default reads `Λ` off three loads at unit tip
-    /// accelerations, each through `J⁻¹` again).
+    /// parameters (cheaper than reading `Λ` off three loads at unit tip
+    /// accelerations, each through `J⁻¹` again: the test's check).
     fn inertia_at_tip_with<S: Scalar>(
         &self,
         pose: &ChainPose<S>,
